@@ -1,0 +1,1 @@
+//! c_joint_pd (under construction).

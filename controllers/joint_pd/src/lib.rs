@@ -1,0 +1,1 @@
+//! joint_pd (under construction).

@@ -1,0 +1,255 @@
+//! The C ABI, version 1.0: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
+//!
+//! These types are the single Rust source of truth for the boundary; the host and the SDK both
+//! use them. A test in the C example plugin checks sizes and field offsets against the header.
+
+use std::ffi::{c_char, c_void};
+
+/// ABI major version: a host and a plugin must agree on it exactly.
+pub const ABI_MAJOR: u16 = 1;
+/// ABI minor version: a host accepts plugins built against this minor or an older one.
+pub const ABI_MINOR: u16 = 0;
+/// Name of the one symbol a plugin exports.
+pub const DESCRIPTOR_SYMBOL: &str = "forcelab_controller_descriptor";
+
+/// Status code of an ABI call (FMI style).
+pub type FlStatus = i32;
+/// The call succeeded.
+pub const FL_OK: FlStatus = 0;
+/// The call succeeded; its message is worth logging.
+pub const FL_WARNING: FlStatus = 1;
+/// The result of this tick is not usable: the host holds the previous command.
+pub const FL_DISCARD: FlStatus = 2;
+/// The run stops; the instance may still be destroyed.
+pub const FL_ERROR: FlStatus = 3;
+/// The run stops; the instance is not called again.
+pub const FL_FATAL: FlStatus = 4;
+
+/// Parameter kind: a number (integers included), in `number`.
+pub const FL_PARAM_NUMBER: u32 = 0;
+/// Parameter kind: a boolean, as 0.0 or 1.0 in `number`.
+pub const FL_PARAM_BOOL: u32 = 1;
+/// Parameter kind: a string, in `text`.
+pub const FL_PARAM_STRING: u32 = 2;
+/// Parameter kind: an array of numbers, in `array` / `array_len`.
+pub const FL_PARAM_NUMBER_ARRAY: u32 = 3;
+
+/// Commands are joint torques, N·m (revolute) or N (prismatic).
+pub const FL_COMMAND_JOINT_TORQUE: u32 = 0;
+/// Commands are joint rates for a rate servo, rad/s or m/s.
+pub const FL_COMMAND_JOINT_RATE: u32 = 1;
+
+/// One typed parameter from the scene's `[controller.params]` table.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlParam {
+    /// Key, NUL-terminated.
+    pub name: *const c_char,
+    /// One of the `FL_PARAM_*` kinds.
+    pub kind: u32,
+    /// Value of a number or boolean parameter.
+    pub number: f64,
+    /// Value of a string parameter, else null.
+    pub text: *const c_char,
+    /// Values of an array parameter, else null.
+    pub array: *const f64,
+    /// Length of `array`.
+    pub array_len: usize,
+}
+
+/// The robot as the controller may know it: actuated joints in command order.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlRobot {
+    /// `size_of::<FlRobot>()` as the host was built.
+    pub struct_size: u32,
+    /// One of the `FL_COMMAND_*` kinds.
+    pub command_kind: u32,
+    /// Number of actuated joints.
+    pub n_joints: usize,
+    /// `n_joints` joint names.
+    pub joint_names: *const *const c_char,
+    /// Lower joint limits, rad or m (−∞ where unlimited).
+    pub q_min: *const f64,
+    /// Upper joint limits, rad or m (+∞ where unlimited).
+    pub q_max: *const f64,
+    /// Effort limits, N·m or N.
+    pub effort_max: *const f64,
+    /// Velocity limits, rad/s or m/s.
+    pub velocity_max: *const f64,
+    /// Number of links of the nominal model.
+    pub n_links: usize,
+    /// `n_links` link names.
+    pub link_names: *const *const c_char,
+    /// Index of the tool frame, −1 if none.
+    pub tool_link: i32,
+    /// Index of the F/T sensor frame, −1 if none.
+    pub sensor_link: i32,
+    /// Path of the URDF the nominal model was loaded from.
+    pub urdf_path: *const c_char,
+}
+
+/// Model services on the controller's nominal model (see the header for the conventions).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlModel {
+    /// `size_of::<FlModel>()` as the host was built.
+    pub struct_size: u32,
+    /// Host context passed back to every service.
+    pub ctx: *mut c_void,
+    /// World pose of a link frame as a column-major 4×4 homogeneous matrix.
+    pub link_pose: unsafe extern "C" fn(*mut c_void, *const f64, usize, *mut f64) -> FlStatus,
+    /// Geometric Jacobian (6×n, column-major, rows vx vy vz wx wy wz) of a link frame origin.
+    pub jacobian: unsafe extern "C" fn(*mut c_void, *const f64, usize, *mut f64) -> FlStatus,
+    /// J̇·q̇ of a link frame origin (6 values).
+    pub jdot_qdot:
+        unsafe extern "C" fn(*mut c_void, *const f64, *const f64, usize, *mut f64) -> FlStatus,
+    /// Joint-space mass matrix (n×n, column-major).
+    pub mass_matrix: unsafe extern "C" fn(*mut c_void, *const f64, *mut f64) -> FlStatus,
+    /// Gravity torques g(q).
+    pub gravity: unsafe extern "C" fn(*mut c_void, *const f64, *mut f64) -> FlStatus,
+    /// Coriolis and centrifugal torques h(q, q̇).
+    pub coriolis: unsafe extern "C" fn(*mut c_void, *const f64, *const f64, *mut f64) -> FlStatus,
+    /// Inverse dynamics (RNEA) τ = M(q)q̈ + h(q, q̇) + g(q).
+    pub inverse_dynamics: unsafe extern "C" fn(
+        *mut c_void,
+        *const f64,
+        *const f64,
+        *const f64,
+        *mut f64,
+    ) -> FlStatus,
+}
+
+/// Arguments of `create`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlCreateArgs {
+    /// `size_of::<FlCreateArgs>()` as the host was built.
+    pub struct_size: u32,
+    /// The host's ABI major version.
+    pub abi_major: u16,
+    /// The host's ABI minor version.
+    pub abi_minor: u16,
+    /// Time between two step calls, s.
+    pub control_period_s: f64,
+    /// The scene's seed.
+    pub seed: u64,
+    /// The robot description.
+    pub robot: *const FlRobot,
+    /// The scene's controller parameters.
+    pub params: *const FlParam,
+    /// Number of parameters.
+    pub n_params: usize,
+    /// Names of the scene's reference channels.
+    pub reference_names: *const *const c_char,
+    /// Number of reference channels.
+    pub n_references: usize,
+    /// Model services, valid until destroy.
+    pub model: *const FlModel,
+}
+
+/// A log channel declared by the plugin: one CSV column.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlChannel {
+    /// Channel name, `[A-Za-z0-9_]+`.
+    pub name: *const c_char,
+    /// Unit, e.g. `"N"`, `"m/s"`, `""`.
+    pub unit: *const c_char,
+}
+
+/// What `create` tells the host about the new instance.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlInstanceInfo {
+    /// `size_of::<FlInstanceInfo>()` as the host was built.
+    pub struct_size: u32,
+    /// Declared channels, owned by the instance.
+    pub channels: *const FlChannel,
+    /// Number of declared channels.
+    pub n_channels: usize,
+}
+
+/// Inputs of one control tick.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlInputs {
+    /// `size_of::<FlInputs>()` as the host was built.
+    pub struct_size: u32,
+    /// 0 when the robot has no F/T sensor.
+    pub wrench_valid: u32,
+    /// Tick counter from 0.
+    pub tick: u64,
+    /// `tick · control_period_s`, s.
+    pub time_s: f64,
+    /// Measured joint positions.
+    pub q: *const f64,
+    /// Number of joints.
+    pub n_joints: usize,
+    /// Measured wrench in the sensor frame (fx fy fz N, tx ty tz N·m), robot side on tool side.
+    pub wrench: [f64; 6],
+    /// Reference channel values.
+    pub references: *const f64,
+    /// Number of reference channels.
+    pub n_references: usize,
+}
+
+/// Outputs of one control tick (host-owned buffers).
+#[repr(C)]
+#[derive(Debug)]
+pub struct FlOutputs {
+    /// Commands, pre-filled with the previous command.
+    pub commands: *mut f64,
+    /// Number of commands (= joints).
+    pub n_commands: usize,
+    /// Declared log channel values.
+    pub channels: *mut f64,
+    /// Number of channels.
+    pub n_channels: usize,
+}
+
+/// `create` entry point.
+pub type FlCreateFn = unsafe extern "C" fn(
+    *const FlCreateArgs,
+    *mut *mut c_void,
+    *mut FlInstanceInfo,
+    *mut c_char,
+    usize,
+) -> FlStatus;
+/// `step` entry point.
+pub type FlStepFn = unsafe extern "C" fn(*mut c_void, *const FlInputs, *mut FlOutputs) -> FlStatus;
+/// `reset` entry point.
+pub type FlResetFn = unsafe extern "C" fn(*mut c_void) -> FlStatus;
+/// `destroy` entry point.
+pub type FlDestroyFn = unsafe extern "C" fn(*mut c_void);
+/// `message` entry point.
+pub type FlMessageFn = unsafe extern "C" fn(*mut c_void) -> *const c_char;
+
+/// The plugin's entry table.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlDescriptor {
+    /// `size_of::<FlDescriptor>()` as the plugin was built.
+    pub struct_size: u32,
+    /// ABI major version the plugin was built against.
+    pub abi_major: u16,
+    /// ABI minor version the plugin was built against.
+    pub abi_minor: u16,
+    /// Plugin name.
+    pub name: *const c_char,
+    /// Plugin version.
+    pub version: *const c_char,
+    /// Creates an instance.
+    pub create: FlCreateFn,
+    /// Runs one control tick.
+    pub step: FlStepFn,
+    /// Returns the instance to its just-created state.
+    pub reset: FlResetFn,
+    /// Frees the instance.
+    pub destroy: FlDestroyFn,
+    /// The last message of the instance.
+    pub message: FlMessageFn,
+}
+
+/// Signature of the exported `forcelab_controller_descriptor` symbol.
+pub type FlDescriptorFn = unsafe extern "C" fn() -> *const FlDescriptor;

@@ -1,0 +1,2 @@
+//! forcelab SDK (under construction).
+pub mod abi;

@@ -1,0 +1,1 @@
+//! torque_playback (under construction).

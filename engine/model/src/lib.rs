@@ -1,0 +1,3 @@
+//! forcelab robot model (under construction).
+pub mod robot;
+pub use robot::*;

@@ -1,0 +1,1 @@
+//! forcelab plant (under construction).
