@@ -1,1 +1,23 @@
-//! forcelab plant (under construction).
+//! The forcelab plant: a Rapier (double precision, reduced coordinates) world built from a
+//! [`forcelab_model::RobotModel`].
+//!
+//! - [`assembly`]: URDF links merged into rigid bodies across fixed joints, inertias exactly as
+//!   written, multibody joints built from the joint origins and axes.
+//! - [`sensor`]: the compliant 6-axis F/T joint and the wrench transmitted through it.
+//! - [`environment`]: the surface body on a compliant prismatic spring-damper joint.
+//! - [`plant`]: the [`Plant`] itself: applying joint efforts exactly, stepping, reading state and
+//!   ground truth.
+//!
+//! The plant knows nothing of scene files or controllers: it is configured by [`PlantConfig`].
+
+pub mod assembly;
+pub mod config;
+mod convert;
+pub mod environment;
+pub mod error;
+pub mod plant;
+pub mod sensor;
+
+pub use config::{EnvironmentConfig, PlantConfig, SensorJointConfig};
+pub use error::PlantError;
+pub use plant::{ContactTruth, Plant};

@@ -1,1 +1,143 @@
-//! forcelab scene (under construction).
+//! forcelab scene files: TOML → a validated, typed [`Scene`].
+//!
+//! Every error names the file, the 1-based line and column of the offending key or value, and
+//! its dotted key path (`references.q_j2.end_s`, `events[1].at_s`). Unknown keys are rejected
+//! with the list of allowed ones. Relative paths are resolved against the scene's directory;
+//! whether the files they name exist is left to the runtime. The format is documented in
+//! `scenes/README.md`.
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod error;
+mod events;
+mod model;
+mod profile;
+mod reader;
+mod sections;
+mod timing;
+
+#[cfg(test)]
+mod tests;
+
+use std::path::{Path, PathBuf};
+
+use toml::de::DeTable;
+
+pub use error::SceneError;
+pub use model::{
+    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Material, OutputSpec,
+    ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
+};
+pub use profile::Profile;
+
+use events::{read_events, read_references, EventRules};
+use reader::{Bounds, Ctx, Field, Table};
+use sections::{read_controller, read_environment, read_output, read_robot, read_safety};
+use timing::read_timing;
+
+/// Reads and validates the scene file at `path`.
+pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| SceneError::io(path, format!("cannot read scene file: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let offset = e.utf8_error().valid_up_to();
+        let text = String::from_utf8_lossy(e.as_bytes());
+        SceneError::at(
+            path,
+            &text,
+            offset,
+            "",
+            "the file is not valid UTF-8".into(),
+        )
+    })?;
+    parse_scene(&text, path)
+}
+
+/// Validates the scene `text`; `path` is used in messages and to resolve relative paths.
+pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let root = DeTable::parse(text).map_err(|e| syntax_error(path, text, &e))?;
+    let dir = scene_dir(path);
+    let ctx = Ctx {
+        text,
+        file: path,
+        dir: &dir,
+    };
+    let table = Table::new(&ctx, root.get_ref(), root.span(), String::new());
+    let mut scene = read_scene(&ctx, table)?;
+    scene.path = path.to_path_buf();
+    scene.dir = dir;
+    Ok(scene)
+}
+
+/// A TOML syntax error, quoting the offending text when it is short.
+fn syntax_error(path: &Path, text: &str, e: &toml::de::Error) -> SceneError {
+    let span = e.span().unwrap_or(0..0);
+    let mut message = e.message().trim().replace('\n', "; ");
+    let quoted = text
+        .get(span.clone())
+        .filter(|s| !s.trim().is_empty() && s.len() <= 40 && !s.contains('\n'));
+    if let Some(quoted) = quoted {
+        message = format!("{message}: `{quoted}`");
+    }
+    SceneError::at(path, text, span.start, "", message)
+}
+
+/// The directory of the scene file (`.` for a bare file name).
+fn scene_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Reads the document root; `path` and `dir` are filled in by the caller.
+fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
+    let name = t.req("name")?.nonempty_text()?.to_string();
+    let description = t
+        .opt_with("description", |f| f.text().map(str::to_string))?
+        .unwrap_or_default();
+    let duration_s = t
+        .req("duration_s")?
+        .number_in(Bounds::POSITIVE.at_most(3600.0))?;
+    let seed = t.opt_with("seed", Field::u64)?.unwrap_or(0);
+    let timing = read_timing(t.req("timing")?.table()?)?;
+    let robot = read_robot(t.req("robot")?.table()?)?;
+    let environment = t.opt_with("environment", |f| read_environment(f.table()?))?;
+    let controller = read_controller(ctx, t.req("controller")?.table()?)?;
+    let references = t
+        .opt_with("references", read_references)?
+        .unwrap_or_default();
+    let rules = EventRules {
+        duration_s,
+        has_environment: environment.is_some(),
+        references: &references,
+    };
+    let events = t
+        .opt_with("events", |f| read_events(f, &rules))?
+        .unwrap_or_default();
+    let output = t
+        .opt_with("output", |f| read_output(f.table()?))?
+        .unwrap_or(OutputSpec { dir: None });
+    let safety = t
+        .opt_with("safety", |f| read_safety(f.table()?))?
+        .unwrap_or_default();
+    t.finish()?;
+    Ok(Scene {
+        path: PathBuf::new(),
+        dir: PathBuf::new(),
+        text: ctx.text.to_string(),
+        name,
+        description,
+        duration_s,
+        seed,
+        timing,
+        robot,
+        environment,
+        controller,
+        references,
+        events,
+        output,
+        safety,
+    })
+}

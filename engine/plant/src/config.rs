@@ -1,0 +1,57 @@
+//! The plant's own configuration: what the runtime derives from a validated scene.
+
+use nalgebra::Vector3;
+
+/// Everything the plant needs besides the robot model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantConfig {
+    /// Physics step, s.
+    pub dt_s: f64,
+    /// Gravity in the world (= robot base) frame, m/s².
+    pub gravity_m_s2: Vector3<f64>,
+    /// Initial joint positions in the model's dof order, rad or m.
+    pub initial_q: Vec<f64>,
+    /// Initial joint velocities in the model's dof order, rad/s or m/s.
+    pub initial_qd: Vec<f64>,
+    /// Apply the URDF `<dynamics>` damping (viscous) and friction (Coulomb) in the joints.
+    pub joint_dynamics: bool,
+    /// The compliant F/T sensor joint, if the robot has one.
+    pub sensor: Option<SensorJointConfig>,
+    /// Links whose collision geometry may touch the environment.
+    pub contact_links: Vec<String>,
+    /// The compliant environment surface, if any.
+    pub environment: Option<EnvironmentConfig>,
+}
+
+/// A URDF fixed joint turned into a compliant 6-axis spring-damper: the strain-gauge section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorJointConfig {
+    /// Name of the URDF fixed joint.
+    pub joint: String,
+    /// Stiffness along x, y, z of the joint frame (N/m), then about x, y, z (N·m/rad).
+    pub stiffness: [f64; 6],
+    /// Damping along x, y, z (N·s/m), then about x, y, z (N·m·s/rad).
+    pub damping: [f64; 6],
+}
+
+/// The environment: a block whose surface body rides on a compliant prismatic joint along the
+/// surface normal (mass, stiffness, damping), touched by the robot through unilateral contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvironmentConfig {
+    /// A point of the nominal (expected) surface, world frame, m.
+    pub surface_point_m: Vector3<f64>,
+    /// Outward surface normal, world frame (unit).
+    pub surface_normal: Vector3<f64>,
+    /// Block size: two tangent extents and the thickness along the normal, m.
+    pub size_m: Vector3<f64>,
+    /// Offset of the actual surface from the nominal one along the normal, m.
+    pub d0_m: f64,
+    /// Surface stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Surface damping, N·s/m.
+    pub damping_n_s_m: f64,
+    /// Moving mass of the surface, kg.
+    pub mass_kg: f64,
+    /// Coulomb friction coefficient between tool and surface.
+    pub friction: f64,
+}

@@ -1,0 +1,288 @@
+//! The typed, validated scene.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use crate::profile::Profile;
+
+/// A validated scene: everything a run needs, with paths resolved against the scene directory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// The scene file as given.
+    pub path: PathBuf,
+    /// The scene file's directory (`.` for a bare file name).
+    pub dir: PathBuf,
+    /// The file's text exactly as read (the runtime hashes it).
+    pub text: String,
+    /// Scene name.
+    pub name: String,
+    /// Free-text description (default empty).
+    pub description: String,
+    /// Simulated time in seconds, in (0, 3600].
+    pub duration_s: f64,
+    /// Seed for everything random in the run (default 0).
+    pub seed: u64,
+    /// Control and physics rates.
+    pub timing: Timing,
+    /// The robot.
+    pub robot: RobotSpec,
+    /// The contact environment, if any.
+    pub environment: Option<EnvironmentSpec>,
+    /// The controller plugin and its parameters.
+    pub controller: ControllerSpec,
+    /// Named reference channels, sorted by name.
+    pub references: Vec<Reference>,
+    /// Timed events, sorted by time (stable: equal times keep file order).
+    pub events: Vec<Event>,
+    /// Where results go.
+    pub output: OutputSpec,
+    /// Limits that abort a run.
+    pub safety: Safety,
+}
+
+/// Control rate and the physics step that divides it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Timing {
+    /// Controller rate in Hz.
+    pub control_rate_hz: f64,
+    /// Controller period `1 / control_rate_hz` in seconds.
+    pub control_period_s: f64,
+    /// Physics step in seconds, exactly `control_period_s / steps_per_tick`.
+    pub physics_dt_s: f64,
+    /// Physics steps per controller tick.
+    pub steps_per_tick: u32,
+}
+
+/// The robot: its URDF, initial state and the optional compliant F/T sensor joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSpec {
+    /// The URDF file, resolved against the scene directory.
+    pub urdf: PathBuf,
+    /// Directories searched for `package://` URIs, resolved against the scene directory.
+    pub package_paths: Vec<PathBuf>,
+    /// Initial joint positions by joint name (rad or m); missing joints start at 0.
+    pub initial_q: BTreeMap<String, f64>,
+    /// Initial joint velocities by joint name (rad/s or m/s); missing joints start at 0.
+    pub initial_qd: BTreeMap<String, f64>,
+    /// The tool link, if named.
+    pub tool_link: Option<String>,
+    /// Links whose collision geometry touches the environment.
+    pub contact_links: Vec<String>,
+    /// Gravity in the world frame, m/s².
+    pub gravity_m_s2: [f64; 3],
+    /// Whether the plant applies URDF `<dynamics>` damping and friction.
+    pub joint_dynamics: bool,
+    /// The fixed joint made into a compliant 6-axis force/torque sensor, if any.
+    pub sensor: Option<SensorSpec>,
+}
+
+/// A fixed URDF joint modelled as a stiff spring-damper that measures force and torque.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorSpec {
+    /// The URDF fixed joint.
+    pub joint: String,
+    /// Translational stiffness along x y z of the joint frame, N/m.
+    pub stiffness_n_m: [f64; 3],
+    /// Rotational stiffness about x y z of the joint frame, N·m/rad.
+    pub stiffness_nm_rad: [f64; 3],
+    /// Translational damping along x y z, N·s/m.
+    pub damping_n_s_m: [f64; 3],
+    /// Rotational damping about x y z, N·m·s/rad.
+    pub damping_nm_s_rad: [f64; 3],
+}
+
+impl SensorSpec {
+    /// Default translational stiffness (Lord 15/50 / ATI Gamma stand-in), N/m.
+    pub const DEFAULT_STIFFNESS_N_M: [f64; 3] = [1.8e7, 9.1e6, 9.1e6];
+    /// Default rotational stiffness, N·m/rad.
+    pub const DEFAULT_STIFFNESS_NM_RAD: [f64; 3] = [1.6e4, 1.1e4, 1.1e4];
+    /// Default translational damping, N·s/m.
+    pub const DEFAULT_DAMPING_N_S_M: [f64; 3] = [130.0, 90.0, 90.0];
+    /// Default rotational damping, N·m·s/rad.
+    pub const DEFAULT_DAMPING_NM_S_RAD: [f64; 3] = [0.05, 0.075, 0.075];
+}
+
+/// A named environment material.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Preset {
+    /// Aluminium block: k 5e6 N/m, c 100 N·s/m, m 0.1 kg.
+    Aluminium,
+    /// Bubble sheet: k 500 N/m, c 3 N·s/m, m 0.01 kg.
+    BubbleSheet,
+    /// Soft spring: k 7.5 N/m, c 0.05 N·s/m, m 0.005 kg.
+    SoftSpring,
+    /// Rubber pad: k 5e4 N/m, c 50 N·s/m, m 0.05 kg.
+    RubberPad,
+}
+
+impl Preset {
+    /// Every preset, in documentation order.
+    pub const ALL: [Preset; 4] = [
+        Preset::Aluminium,
+        Preset::BubbleSheet,
+        Preset::SoftSpring,
+        Preset::RubberPad,
+    ];
+
+    /// The preset's material values.
+    pub fn material(self) -> Material {
+        let (stiffness_n_m, damping_n_s_m, mass_kg) = match self {
+            Preset::Aluminium => (5e6, 100.0, 0.1),
+            Preset::BubbleSheet => (500.0, 3.0, 0.01),
+            Preset::SoftSpring => (7.5, 0.05, 0.005),
+            Preset::RubberPad => (5e4, 50.0, 0.05),
+        };
+        Material {
+            stiffness_n_m,
+            damping_n_s_m,
+            mass_kg,
+        }
+    }
+
+    /// The name used in scene files (`aluminium`, `bubble_sheet`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Aluminium => "aluminium",
+            Preset::BubbleSheet => "bubble_sheet",
+            Preset::SoftSpring => "soft_spring",
+            Preset::RubberPad => "rubber_pad",
+        }
+    }
+
+    /// The preset called `name` in scene files.
+    pub fn from_name(name: &str) -> Option<Preset> {
+        Preset::ALL.into_iter().find(|p| p.name() == name)
+    }
+}
+
+/// Contact material of the environment: a spring-damper surface with a moving mass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Normal stiffness, N/m.
+    pub stiffness_n_m: f64,
+    /// Normal damping, N·s/m.
+    pub damping_n_s_m: f64,
+    /// Effective surface mass, kg.
+    pub mass_kg: f64,
+}
+
+/// The block the tool touches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnvironmentSpec {
+    /// The preset named in the scene.
+    pub preset: Preset,
+    /// The preset's values with the scene's overrides applied.
+    pub material: Material,
+    /// Coulomb friction coefficient tool/surface.
+    pub friction: f64,
+    /// A point on the nominal surface, world frame, m.
+    pub surface_point_m: [f64; 3],
+    /// Outward surface normal, unit length.
+    pub surface_normal: [f64; 3],
+    /// Block size: tangent 1, tangent 2, thickness, m.
+    pub size_m: [f64; 3],
+    /// Surface offset along the normal (actual − expected), m.
+    pub d0_m: f64,
+}
+
+/// Which controller plugin to load and what it is given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerSpec {
+    /// A plugin name (searched by the runtime) or a path (relative ones resolved against the scene directory).
+    pub plugin: String,
+    /// What the controller commands.
+    pub command: CommandKind,
+    /// Free-form parameters handed to the plugin.
+    pub params: BTreeMap<String, ParamValue>,
+}
+
+/// What a controller's output means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CommandKind {
+    /// Joint torques (N·m) or forces (N).
+    JointTorque,
+    /// Joint velocities (rad/s or m/s).
+    JointRate,
+}
+
+/// One controller parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    /// A number (TOML integers become numbers too).
+    Number(f64),
+    /// A boolean.
+    Bool(bool),
+    /// A string; for keys ending in `_path`, resolved against the scene directory.
+    Text(String),
+    /// An array of numbers.
+    Numbers(Vec<f64>),
+}
+
+/// A named reference channel the controller reads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Channel name, `[A-Za-z0-9_]+`.
+    pub name: String,
+    /// Its value over time.
+    pub profile: Profile,
+}
+
+/// Something that happens at a given time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    /// When, in seconds from the start, in [0, duration_s].
+    pub at_s: f64,
+    /// What happens.
+    pub action: EventAction,
+}
+
+/// What an event does.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EventAction {
+    /// Moves the environment surface along its normal by `delta_m` metres.
+    MoveSurface {
+        /// Displacement along the outward normal, m.
+        delta_m: f64,
+    },
+    /// Changes the environment material; `None` fields keep their values.
+    SetEnvironment {
+        /// A new preset (its values, then the overrides below).
+        preset: Option<Preset>,
+        /// New stiffness, N/m.
+        stiffness_n_m: Option<f64>,
+        /// New damping, N·s/m.
+        damping_n_s_m: Option<f64>,
+    },
+    /// Replaces the profile of a reference channel.
+    SetReference {
+        /// The reference channel (defined in the scene).
+        name: String,
+        /// Its new profile (times are absolute scene times).
+        profile: Profile,
+    },
+}
+
+/// Where results go.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputSpec {
+    /// Output directory as written (the runtime resolves it against its working directory).
+    pub dir: Option<PathBuf>,
+}
+
+/// Limits that abort a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Safety {
+    /// Maximum kinetic energy of the robot, J.
+    pub max_kinetic_energy_j: f64,
+    /// Maximum speed of any joint, rad/s (or m/s).
+    pub max_joint_speed_rad_s: f64,
+}
+
+impl Default for Safety {
+    fn default() -> Self {
+        Safety {
+            max_kinetic_energy_j: 1e4,
+            max_joint_speed_rad_s: 50.0,
+        }
+    }
+}

@@ -1,0 +1,242 @@
+//! `[robot]`, `[environment]`, `[controller]`, `[output]` and `[safety]`.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use toml::de::DeValue;
+
+use crate::model::{
+    CommandKind, ControllerSpec, EnvironmentSpec, Material, OutputSpec, ParamValue, Preset,
+    RobotSpec, Safety, SensorSpec,
+};
+use crate::reader::{Bounds, Ctx, Field, Result, Table};
+
+/// Reads `[robot]`.
+pub(crate) fn read_robot(mut t: Table<'_>) -> Result<RobotSpec> {
+    let robot = RobotSpec {
+        urdf: t.req("urdf")?.resolved_path()?,
+        package_paths: t.opt_with("package_paths", paths)?.unwrap_or_default(),
+        initial_q: t.opt_with("initial_q", joint_values)?.unwrap_or_default(),
+        initial_qd: t.opt_with("initial_qd", joint_values)?.unwrap_or_default(),
+        tool_link: t.opt_with("tool_link", |f| Ok(f.nonempty_text()?.to_string()))?,
+        contact_links: t
+            .opt_with("contact_links", Field::texts)?
+            .unwrap_or_default(),
+        gravity_m_s2: t
+            .opt_with("gravity_m_s2", |f| f.fixed(Bounds::ANY))?
+            .unwrap_or([0.0, 0.0, -9.81]),
+        joint_dynamics: t
+            .opt_with("joint_dynamics", Field::boolean)?
+            .unwrap_or(true),
+        sensor: t.opt_with("sensor", |f| read_sensor(f.table()?))?,
+    };
+    t.finish()?;
+    Ok(robot)
+}
+
+/// An array of paths, each resolved against the scene directory.
+fn paths(field: &Field<'_>) -> Result<Vec<PathBuf>> {
+    field.items()?.iter().map(Field::resolved_path).collect()
+}
+
+/// A table of joint name → number.
+fn joint_values(field: &Field<'_>) -> Result<BTreeMap<String, f64>> {
+    let table = field.table()?;
+    table
+        .entries()
+        .into_iter()
+        .map(|(key, value)| Ok((key.to_string(), value.number()?)))
+        .collect()
+}
+
+/// Reads `[robot.sensor]`.
+fn read_sensor(mut t: Table<'_>) -> Result<SensorSpec> {
+    let mut triple = |key, default, bounds| -> Result<[f64; 3]> {
+        Ok(t.opt_with(key, |f| f.fixed(bounds))?.unwrap_or(default))
+    };
+    let stiffness_n_m = triple(
+        "stiffness_n_m",
+        SensorSpec::DEFAULT_STIFFNESS_N_M,
+        Bounds::POSITIVE,
+    )?;
+    let stiffness_nm_rad = triple(
+        "stiffness_nm_rad",
+        SensorSpec::DEFAULT_STIFFNESS_NM_RAD,
+        Bounds::POSITIVE,
+    )?;
+    let damping_n_s_m = triple(
+        "damping_n_s_m",
+        SensorSpec::DEFAULT_DAMPING_N_S_M,
+        Bounds::NON_NEGATIVE,
+    )?;
+    let damping_nm_s_rad = triple(
+        "damping_nm_s_rad",
+        SensorSpec::DEFAULT_DAMPING_NM_S_RAD,
+        Bounds::NON_NEGATIVE,
+    )?;
+    let sensor = SensorSpec {
+        joint: t.req("joint")?.nonempty_text()?.to_string(),
+        stiffness_n_m,
+        stiffness_nm_rad,
+        damping_n_s_m,
+        damping_nm_s_rad,
+    };
+    t.finish()?;
+    Ok(sensor)
+}
+
+/// A preset name.
+pub(crate) fn preset(field: &Field<'_>) -> Result<Preset> {
+    let name = field.text()?;
+    Preset::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
+        field.error(format!(
+            "unknown preset `{name}`; expected one of {}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// A stiffness in N/m (> 0).
+pub(crate) fn stiffness(field: &Field<'_>) -> Result<f64> {
+    field.number_in(Bounds::POSITIVE)
+}
+
+/// A damping in N·s/m (≥ 0).
+pub(crate) fn damping(field: &Field<'_>) -> Result<f64> {
+    field.number_in(Bounds::NON_NEGATIVE)
+}
+
+/// Reads `[environment]`.
+pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
+    let preset = t.req("preset").and_then(|f| preset(&f))?;
+    let base = preset.material();
+    let material = Material {
+        stiffness_n_m: t
+            .opt_with("stiffness_n_m", stiffness)?
+            .unwrap_or(base.stiffness_n_m),
+        damping_n_s_m: t
+            .opt_with("damping_n_s_m", damping)?
+            .unwrap_or(base.damping_n_s_m),
+        mass_kg: t
+            .opt_with("mass_kg", |f| f.number_in(Bounds::POSITIVE))?
+            .unwrap_or(base.mass_kg),
+    };
+    let env = EnvironmentSpec {
+        preset,
+        material,
+        friction: t
+            .opt_with("friction", |f| f.number_in(Bounds::NON_NEGATIVE))?
+            .unwrap_or(0.3),
+        surface_point_m: t.req("surface_point_m")?.fixed(Bounds::ANY)?,
+        surface_normal: t
+            .opt_with("surface_normal", unit_vector)?
+            .unwrap_or([0.0, 0.0, 1.0]),
+        size_m: t
+            .opt_with("size_m", |f| f.fixed(Bounds::POSITIVE))?
+            .unwrap_or([0.2, 0.2, 0.05]),
+        d0_m: t.opt_with("d0_m", Field::number)?.unwrap_or(0.0),
+    };
+    t.finish()?;
+    Ok(env)
+}
+
+/// A non-zero 3-vector, normalised.
+fn unit_vector(field: &Field<'_>) -> Result<[f64; 3]> {
+    let v: [f64; 3] = field.fixed(Bounds::ANY)?;
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm > 0.0 && norm.is_finite() {
+        Ok(v.map(|x| x / norm))
+    } else {
+        Err(field.error("must be a non-zero vector"))
+    }
+}
+
+/// Reads `[controller]`.
+pub(crate) fn read_controller(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<ControllerSpec> {
+    let plugin = t.req("plugin")?.nonempty_text()?;
+    let spec = ControllerSpec {
+        plugin: plugin_location(ctx, plugin),
+        command: t
+            .opt_with("command", command_kind)?
+            .unwrap_or(CommandKind::JointTorque),
+        params: t
+            .opt_with("params", |f| params(ctx, f))?
+            .unwrap_or_default(),
+    };
+    t.finish()?;
+    Ok(spec)
+}
+
+/// A plugin name stays as written; a path (a separator or a library extension) is resolved.
+fn plugin_location(ctx: &Ctx<'_>, plugin: &str) -> String {
+    let is_path = plugin.contains(['/', '\\'])
+        || [".so", ".dylib", ".dll"]
+            .iter()
+            .any(|ext| plugin.ends_with(ext));
+    if is_path {
+        ctx.resolve(plugin).to_string_lossy().into_owned()
+    } else {
+        plugin.to_string()
+    }
+}
+
+/// `torque` or `rate`.
+fn command_kind(field: &Field<'_>) -> Result<CommandKind> {
+    match field.text()? {
+        "torque" => Ok(CommandKind::JointTorque),
+        "rate" => Ok(CommandKind::JointRate),
+        other => Err(field.error(format!(
+            "unknown command `{other}`; expected one of torque, rate"
+        ))),
+    }
+}
+
+/// `[controller.params]`: free-form numbers, booleans, strings and arrays of numbers.
+fn params(ctx: &Ctx<'_>, field: &Field<'_>) -> Result<BTreeMap<String, ParamValue>> {
+    let table = field.table()?;
+    table
+        .entries()
+        .into_iter()
+        .map(|(key, value)| Ok((key.to_string(), param(ctx, key, &value)?)))
+        .collect()
+}
+
+/// One parameter; strings of `*_path` keys are resolved against the scene directory.
+fn param(ctx: &Ctx<'_>, key: &str, field: &Field<'_>) -> Result<ParamValue> {
+    match field.raw() {
+        DeValue::Integer(_) | DeValue::Float(_) => field.number().map(ParamValue::Number),
+        DeValue::Boolean(b) => Ok(ParamValue::Bool(*b)),
+        DeValue::String(s) if key.ends_with("_path") => Ok(ParamValue::Text(
+            ctx.resolve(s).to_string_lossy().into_owned(),
+        )),
+        DeValue::String(s) => Ok(ParamValue::Text(s.to_string())),
+        DeValue::Array(_) => field.numbers(Bounds::ANY).map(ParamValue::Numbers),
+        DeValue::Datetime(_) | DeValue::Table(_) => {
+            Err(field.error("expected a number, boolean, string or array of numbers"))
+        }
+    }
+}
+
+/// Reads `[output]` (absent → no directory).
+pub(crate) fn read_output(mut t: Table<'_>) -> Result<OutputSpec> {
+    let dir = t.opt_with("dir", |f| Ok(PathBuf::from(f.nonempty_text()?)))?;
+    t.finish()?;
+    Ok(OutputSpec { dir })
+}
+
+/// Reads `[safety]`.
+pub(crate) fn read_safety(mut t: Table<'_>) -> Result<Safety> {
+    let defaults = Safety::default();
+    let positive = |f: &Field<'_>| f.number_in(Bounds::POSITIVE);
+    let safety = Safety {
+        max_kinetic_energy_j: t
+            .opt_with("max_kinetic_energy_j", positive)?
+            .unwrap_or(defaults.max_kinetic_energy_j),
+        max_joint_speed_rad_s: t
+            .opt_with("max_joint_speed_rad_s", positive)?
+            .unwrap_or(defaults.max_joint_speed_rad_s),
+    };
+    t.finish()?;
+    Ok(safety)
+}

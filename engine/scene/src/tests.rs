@@ -1,0 +1,672 @@
+//! Whole-scene tests: a full example, every kind of error with its location, paths.
+
+use std::path::{Path, PathBuf};
+
+use crate::*;
+
+const FILE: &str = "scenes/demo/x.toml";
+
+/// A minimal valid scene; text appended to it starts on line 12.
+const BASE: &str = r#"name = "t"
+duration_s = 2.0
+
+[timing]
+control_rate_hz = 1000.0
+
+[robot]
+urdf = "robot.urdf"
+
+[controller]
+plugin = "joint_pd"
+"#;
+
+const FULL: &str = r#"name = "arm_press"
+description = "DD Arm II presses its tool on an aluminium block"
+duration_s = 2.0
+seed = 7
+
+[timing]
+control_rate_hz = 300.0
+physics_dt_s = 9.803921568627451e-5
+
+[robot]
+urdf = "../../robots/dd_arm_ii/dd_arm_ii.urdf"
+package_paths = ["../../robots"]
+tool_link = "tcp"
+contact_links = ["end_effector"]
+gravity_m_s2 = [0.0, 0.0, -9.81]
+joint_dynamics = false
+[robot.initial_q]
+j2 = 0.35
+j3 = -1
+[robot.initial_qd]
+j1 = 0.1
+[robot.sensor]
+joint = "tool_mount"
+stiffness_n_m = [1.0e7, 9.1e6, 9.1e6]
+
+[environment]
+preset = "aluminium"
+stiffness_n_m = 4e6
+mass_kg = 0.2
+friction = 0.5
+surface_point_m = [0.564, 0.0, 0.14]
+surface_normal = [0.0, 0.0, 2.0]
+d0_m = 0.001
+
+[controller]
+plugin = "plugins/libjoint_pd.so"
+command = "rate"
+[controller.params]
+kp_nm_rad = [400.0, 400, 200.0]
+enabled = true
+gain = 3
+label = "press"
+log_path = "logs/ctrl.csv"
+
+[references.q_j2]
+profile = "ramp"
+from = 0.35
+to = 0.40
+start_s = 0.2
+end_s = 1.0
+
+[references.force]
+profile = "table"
+points = [[0.0, 0.0], [1.0, 10.0]]
+
+[[events]]
+at_s = 1.5
+action = "move_surface"
+delta_m = 0.001
+
+[[events]]
+at_s = 0.5
+action = "set_reference"
+reference = "force"
+profile = "step"
+before = 10.0
+after = 20.0
+"#;
+
+fn parse(text: &str) -> Result<Scene, SceneError> {
+    parse_scene(text, Path::new(FILE))
+}
+
+fn scene(text: &str) -> Scene {
+    match parse(text) {
+        Ok(s) => s,
+        Err(e) => panic!("unexpected error: {e}"),
+    }
+}
+
+fn error(text: &str) -> SceneError {
+    match parse(text) {
+        Ok(_) => panic!("scene parsed but should not have:\n{text}"),
+        Err(e) => e,
+    }
+}
+
+/// Asserts the error's position, key path and that its message contains `needle`.
+fn assert_error(text: &str, line: usize, column: usize, key_path: &str, needle: &str) {
+    let e = error(text);
+    assert_eq!(
+        (e.line, e.column, e.key_path.as_str()),
+        (line, column, key_path),
+        "{e}"
+    );
+    assert!(e.message.contains(needle), "`{needle}` not in: {e}");
+    assert_eq!(e.file, PathBuf::from(FILE));
+}
+
+fn with(tail: &str) -> String {
+    format!("{BASE}{tail}")
+}
+
+fn dir() -> PathBuf {
+    PathBuf::from("scenes/demo")
+}
+
+#[test]
+fn parses_the_base_scene_with_defaults() {
+    let s = scene(BASE);
+    assert_eq!(s.name, "t");
+    assert_eq!(s.description, "");
+    assert_eq!(s.seed, 0);
+    assert_eq!(s.dir, dir());
+    assert_eq!(s.path, PathBuf::from(FILE));
+    assert_eq!(s.text, BASE);
+    assert_eq!(s.timing.steps_per_tick, 10);
+    assert_eq!(s.robot.urdf, dir().join("robot.urdf"));
+    assert_eq!(s.robot.gravity_m_s2, [0.0, 0.0, -9.81]);
+    assert!(s.robot.joint_dynamics);
+    assert!(s.robot.sensor.is_none() && s.environment.is_none());
+    assert_eq!(s.controller.command, CommandKind::JointTorque);
+    assert!(s.references.is_empty() && s.events.is_empty());
+    assert_eq!(s.output.dir, None);
+    assert_eq!(s.safety, Safety::default());
+}
+
+#[test]
+fn parses_a_full_example() {
+    let s = scene(FULL);
+    assert_eq!(s.name, "arm_press");
+    assert_eq!(s.seed, 7);
+    assert_eq!(s.duration_s, 2.0);
+    assert_eq!(s.timing.steps_per_tick, 34);
+    assert!((s.timing.physics_dt_s - 1.0 / 300.0 / 34.0).abs() < 1e-18);
+
+    let r = &s.robot;
+    assert_eq!(r.urdf, dir().join("../../robots/dd_arm_ii/dd_arm_ii.urdf"));
+    assert_eq!(r.package_paths, vec![dir().join("../../robots")]);
+    assert_eq!(r.tool_link.as_deref(), Some("tcp"));
+    assert_eq!(r.contact_links, vec!["end_effector".to_string()]);
+    assert!(!r.joint_dynamics);
+    assert_eq!(r.initial_q.get("j2"), Some(&0.35));
+    assert_eq!(r.initial_q.get("j3"), Some(&-1.0));
+    assert_eq!(r.initial_qd.get("j1"), Some(&0.1));
+    let sensor = r
+        .sensor
+        .as_ref()
+        .map(|s| (s.joint.as_str(), s.stiffness_n_m, s.damping_n_s_m));
+    assert_eq!(
+        sensor,
+        Some((
+            "tool_mount",
+            [1.0e7, 9.1e6, 9.1e6],
+            SensorSpec::DEFAULT_DAMPING_N_S_M
+        ))
+    );
+
+    let env = s.environment.as_ref().map(|e| {
+        (
+            e.preset,
+            e.material,
+            e.friction,
+            e.surface_normal,
+            e.size_m,
+            e.d0_m,
+        )
+    });
+    let material = Material {
+        stiffness_n_m: 4e6,
+        damping_n_s_m: 100.0,
+        mass_kg: 0.2,
+    };
+    assert_eq!(
+        env,
+        Some((
+            Preset::Aluminium,
+            material,
+            0.5,
+            [0.0, 0.0, 1.0],
+            [0.2, 0.2, 0.05],
+            0.001
+        ))
+    );
+
+    let c = &s.controller;
+    assert_eq!(
+        c.plugin,
+        dir().join("plugins/libjoint_pd.so").to_string_lossy()
+    );
+    assert_eq!(c.command, CommandKind::JointRate);
+    let p = |k: &str| c.params.get(k).cloned();
+    assert_eq!(
+        p("kp_nm_rad"),
+        Some(ParamValue::Numbers(vec![400.0, 400.0, 200.0]))
+    );
+    assert_eq!(p("enabled"), Some(ParamValue::Bool(true)));
+    assert_eq!(p("gain"), Some(ParamValue::Number(3.0)));
+    assert_eq!(p("label"), Some(ParamValue::Text("press".into())));
+
+    let names: Vec<&str> = s.references.iter().map(|r| r.name.as_str()).collect();
+    assert_eq!(names, ["force", "q_j2"]);
+    let ramp = Profile::Ramp {
+        from: 0.35,
+        to: 0.40,
+        start_s: 0.2,
+        end_s: 1.0,
+    };
+    assert_eq!(s.references[1].profile, ramp);
+
+    let times: Vec<f64> = s.events.iter().map(|e| e.at_s).collect();
+    assert_eq!(times, [0.5, 1.5], "events are sorted by time");
+    let step = Profile::Step {
+        before: 10.0,
+        after: 20.0,
+        at_s: 0.5,
+    };
+    let set_force = EventAction::SetReference {
+        name: "force".into(),
+        profile: step,
+    };
+    assert_eq!(
+        s.events[0].action, set_force,
+        "a step's at_s is the event's"
+    );
+    assert_eq!(
+        s.events[1].action,
+        EventAction::MoveSurface { delta_m: 0.001 }
+    );
+}
+
+#[test]
+fn parses_the_readme_example() {
+    let readme = include_str!("../../../scenes/README.md");
+    let example = readme
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .unwrap_or_default();
+    let s = scene(example);
+    assert_eq!(s.timing.steps_per_tick, 34);
+    assert!(s.environment.is_some() && s.robot.sensor.is_some());
+    assert!(!s.references.is_empty() && !s.events.is_empty());
+}
+
+#[test]
+fn the_error_display_names_file_line_column_and_key() {
+    let e = error(&with("[controller.params]\nkp = { a = 1 }\n"));
+    assert_eq!(
+        e.to_string(),
+        "scenes/demo/x.toml:13:6: `controller.params.kp`: expected a number, boolean, string or array of numbers"
+    );
+    let e = error(&with("[safety]\nmax_kinetic_energy_j = \"big\"\n"));
+    assert_eq!(
+        e.to_string(),
+        "scenes/demo/x.toml:13:24: `safety.max_kinetic_energy_j`: expected a number, found a string"
+    );
+}
+
+#[test]
+fn rejects_unknown_keys_at_top_level() {
+    let text = format!("colour = \"red\"\n{BASE}");
+    assert_error(
+        &text,
+        1,
+        1,
+        "colour",
+        "unknown key `colour`; allowed keys: `name`",
+    );
+    assert!(error(&text).message.contains("`safety`"));
+}
+
+#[test]
+fn rejects_unknown_keys_in_nested_tables() {
+    let safety = with("[safety]\nmax_speed = 3.0\n");
+    assert_error(
+        &safety,
+        13,
+        1,
+        "safety.max_speed",
+        "`max_joint_speed_rad_s`",
+    );
+    let sensor = with("[robot.sensor]\njoint = \"j\"\n  stifness_n_m = [1, 2, 3]\n");
+    assert_error(
+        &sensor,
+        14,
+        3,
+        "robot.sensor.stifness_n_m",
+        "unknown key `stifness_n_m`",
+    );
+    let event = with("[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n[[events]]\nat_s = 1\naction = \"move_surface\"\ndelta_m = 1\nvalue = 2\n");
+    assert_error(
+        &event,
+        19,
+        1,
+        "events[0].value",
+        "allowed keys: `at_s`, `action`, `delta_m`",
+    );
+}
+
+#[test]
+fn rejects_wrong_types() {
+    let text = BASE.replace("duration_s = 2.0", "duration_s = \"2\"");
+    assert_error(
+        &text,
+        2,
+        14,
+        "duration_s",
+        "expected a number, found a string",
+    );
+    let seed = format!("seed = 1.5\n{BASE}");
+    assert_error(&seed, 1, 8, "seed", "expected an integer, found a float");
+    let timing = BASE.replace("[timing]\ncontrol_rate_hz = 1000.0", "timing = 3\n");
+    assert_error(
+        &timing,
+        4,
+        10,
+        "timing",
+        "expected a table, found an integer",
+    );
+    let vector = with("[robot.sensor]\njoint = \"j\"\ndamping_n_s_m = [1, 2]\n");
+    assert_error(
+        &vector,
+        14,
+        17,
+        "robot.sensor.damping_n_s_m",
+        "expected an array of 3 numbers",
+    );
+    let element = with("[controller.params]\nkp = [1.0, \"x\"]\n");
+    assert_error(
+        &element,
+        13,
+        12,
+        "controller.params.kp[1]",
+        "expected a number, found a string",
+    );
+}
+
+#[test]
+fn rejects_out_of_range_values() {
+    let long = BASE.replace("duration_s = 2.0", "duration_s = 4000.0");
+    assert_error(
+        &long,
+        2,
+        14,
+        "duration_s",
+        "4000 is out of range: must be > 0 and ≤ 3600",
+    );
+    let seed = format!("seed = -1\n{BASE}");
+    assert_error(&seed, 1, 8, "seed", "out of range: must be ≥ 0");
+    let rate = BASE.replace("1000.0", "0");
+    assert_error(
+        &rate,
+        5,
+        19,
+        "timing.control_rate_hz",
+        "must be > 0 and ≤ 100000",
+    );
+    let safety = with("[safety]\nmax_joint_speed_rad_s = -5\n");
+    assert_error(
+        &safety,
+        13,
+        25,
+        "safety.max_joint_speed_rad_s",
+        "must be > 0",
+    );
+    let normal = with("[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\nsurface_normal = [0, 0, 0]\n");
+    assert_error(&normal, 15, 18, "environment.surface_normal", "non-zero");
+    let preset = with("[environment]\npreset = \"steel\"\nsurface_point_m = [0, 0, 0]\n");
+    assert_error(
+        &preset,
+        13,
+        10,
+        "environment.preset",
+        "expected one of aluminium, bubble_sheet",
+    );
+    let command = BASE.replace(
+        "plugin = \"joint_pd\"",
+        "plugin = \"joint_pd\"\ncommand = \"force\"",
+    );
+    assert_error(
+        &command,
+        12,
+        11,
+        "controller.command",
+        "expected one of torque, rate",
+    );
+}
+
+#[test]
+fn rejects_a_physics_dt_that_does_not_divide_the_period() {
+    let text = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 300.0\nphysics_dt_s = 1e-4",
+    );
+    let e = error(&text);
+    assert_eq!(
+        (e.line, e.column, e.key_path.as_str()),
+        (6, 16, "timing.physics_dt_s")
+    );
+    for part in [
+        "T = 0.00333",
+        "T/dt = 33.33",
+        "nearest valid physics_dt_s = T/33 = 1.0101",
+    ] {
+        assert!(e.message.contains(part), "`{part}` not in: {e}");
+    }
+    let too_big = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nphysics_dt_s = 0.002",
+    );
+    assert_error(
+        &too_big,
+        6,
+        16,
+        "timing.physics_dt_s",
+        "must be > 0 and ≤ 0.001",
+    );
+}
+
+#[test]
+fn accepts_a_physics_dt_that_divides_the_period() {
+    let text = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nphysics_dt_s = 2.5e-4",
+    );
+    let t = scene(&text).timing;
+    assert_eq!(t.steps_per_tick, 4);
+    assert_eq!(t.physics_dt_s, 2.5e-4);
+}
+
+#[test]
+fn default_physics_dt() {
+    let t300 = scene(&BASE.replace("1000.0", "300.0")).timing;
+    assert_eq!(t300.steps_per_tick, 34);
+    assert!((t300.physics_dt_s - 98.0392e-6).abs() < 1e-10);
+    assert!((t300.control_period_s - 1.0 / 300.0).abs() < 1e-18);
+    let t1000 = scene(BASE).timing;
+    assert_eq!(t1000.steps_per_tick, 10);
+    assert!((t1000.physics_dt_s - 1e-4).abs() < 1e-18);
+}
+
+#[test]
+fn rejects_missing_required_keys() {
+    let urdf = BASE.replace("urdf = \"robot.urdf\"\n", "");
+    assert_error(&urdf, 7, 1, "robot.urdf", "missing required key `urdf`");
+    let name = BASE.replace("name = \"t\"\n", "");
+    assert_error(&name, 1, 1, "name", "missing required key `name`");
+    let controller = BASE.replace("[controller]\nplugin = \"joint_pd\"\n", "");
+    assert_error(
+        &controller,
+        1,
+        1,
+        "controller",
+        "missing required key `controller`",
+    );
+    let joint = with("[robot.sensor]\nstiffness_n_m = [1, 2, 3]\n");
+    assert_error(
+        &joint,
+        12,
+        1,
+        "robot.sensor.joint",
+        "missing required key `joint`",
+    );
+    let point = with("[environment]\npreset = \"rubber_pad\"\n");
+    assert_error(
+        &point,
+        12,
+        1,
+        "environment.surface_point_m",
+        "missing required key",
+    );
+}
+
+#[test]
+fn rejects_bad_profiles() {
+    let ramp =
+        with("[references.q]\nprofile = \"ramp\"\nfrom = 0\nto = 1\nstart_s = 1.0\nend_s = 0.5\n");
+    assert_error(&ramp, 17, 9, "references.q.end_s", "must be > start_s = 1");
+    let kind = with("[references.q]\nprofile = \"square\"\n");
+    assert_error(
+        &kind,
+        13,
+        11,
+        "references.q.profile",
+        "unknown profile `square`",
+    );
+    let order = with("[references.q]\nprofile = \"table\"\npoints = [[0, 1], [2, 3], [2, 4]]\n");
+    assert_error(
+        &order,
+        14,
+        27,
+        "references.q.points[2]",
+        "must be greater than the previous",
+    );
+    let empty = with("[references.q]\nprofile = \"table\"\npoints = []\n");
+    assert_error(&empty, 14, 10, "references.q.points", "at least one");
+    let sine =
+        with("[references.q]\nprofile = \"sine\"\noffset = 0\namplitude = 1\nfrequency_hz = -1\n");
+    assert_error(&sine, 16, 16, "references.q.frequency_hz", "must be ≥ 0");
+    let step = with("[references.q]\nprofile = \"step\"\nbefore = 0\nafter = 1\n");
+    assert_error(
+        &step,
+        12,
+        1,
+        "references.q.at_s",
+        "missing required key `at_s`",
+    );
+    let foreign = with("[references.q]\nprofile = \"constant\"\nvalue = 1\nfrom = 0\n");
+    assert_error(
+        &foreign,
+        15,
+        1,
+        "references.q.from",
+        "allowed keys: `profile`, `value`",
+    );
+    let name = with("[references.\"q-1\"]\nprofile = \"constant\"\nvalue = 1\n");
+    assert_error(&name, 12, 1, "references.q-1", "invalid reference name");
+}
+
+#[test]
+fn rejects_events_naming_unknown_references() {
+    let text = with(
+        "[references.q]\nprofile = \"constant\"\nvalue = 1\n\
+         [[events]]\nat_s = 0.1\naction = \"set_reference\"\nreference = \"q\"\nprofile = \"constant\"\nvalue = 2\n\
+         [[events]]\nat_s = 0.5\naction = \"set_reference\"\nreference = \"nope\"\nprofile = \"constant\"\nvalue = 1\n",
+    );
+    assert_error(
+        &text,
+        24,
+        13,
+        "events[1].reference",
+        "unknown reference `nope` (defined: q)",
+    );
+}
+
+#[test]
+fn rejects_bad_events() {
+    let late = with("[[events]]\nat_s = 3.0\naction = \"set_reference\"\n");
+    assert_error(&late, 13, 8, "events[0].at_s", "must be ≥ 0 and ≤ 2");
+    let no_env = with("[[events]]\nat_s = 1.0\naction = \"move_surface\"\ndelta_m = 0.01\n");
+    assert_error(
+        &no_env,
+        14,
+        10,
+        "events[0].action",
+        "needs an [environment]",
+    );
+    let action = with("[[events]]\nat_s = 1.0\naction = \"explode\"\n");
+    assert_error(
+        &action,
+        14,
+        10,
+        "events[0].action",
+        "unknown action `explode`",
+    );
+    let env = "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n";
+    let nothing = with(&format!(
+        "{env}[[events]]\nat_s = 1.0\naction = \"set_environment\"\n"
+    ));
+    assert_error(&nothing, 17, 10, "events[0].action", "at least one of");
+}
+
+#[test]
+fn reads_environment_events() {
+    let text = with(
+        "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n\
+         [[events]]\nat_s = 1.0\naction = \"set_environment\"\npreset = \"bubble_sheet\"\ndamping_n_s_m = 2\n",
+    );
+    let expected = EventAction::SetEnvironment {
+        preset: Some(Preset::BubbleSheet),
+        stiffness_n_m: None,
+        damping_n_s_m: Some(2.0),
+    };
+    assert_eq!(scene(&text).events[0].action, expected);
+}
+
+#[test]
+fn events_with_equal_times_keep_file_order() {
+    let env = "[environment]\npreset = \"soft_spring\"\nsurface_point_m = [0, 0, 0]\n";
+    let ev = |d: f64, t: f64| {
+        format!("[[events]]\nat_s = {t:?}\naction = \"move_surface\"\ndelta_m = {d:?}\n")
+    };
+    let text = with(&format!(
+        "{env}{}{}{}",
+        ev(1.0, 1.0),
+        ev(2.0, 0.5),
+        ev(3.0, 1.0)
+    ));
+    let deltas: Vec<EventAction> = scene(&text).events.into_iter().map(|e| e.action).collect();
+    let moves: Vec<EventAction> = [2.0, 1.0, 3.0]
+        .map(|delta_m| EventAction::MoveSurface { delta_m })
+        .into();
+    assert_eq!(deltas, moves);
+}
+
+#[test]
+fn resolves_path_params_and_plugin_paths() {
+    let s = scene(FULL);
+    let param = s.controller.params.get("log_path").cloned();
+    let resolved = dir().join("logs/ctrl.csv").to_string_lossy().into_owned();
+    assert_eq!(param, Some(ParamValue::Text(resolved)));
+    let absolute =
+        with("[controller.params]\nmodel_path = \"/opt/m.bin\"\nnot_a_path_key = \"a/b\"\n");
+    let params = scene(&absolute).controller.params;
+    assert_eq!(
+        params.get("model_path"),
+        Some(&ParamValue::Text("/opt/m.bin".into()))
+    );
+    assert_eq!(
+        params.get("not_a_path_key"),
+        Some(&ParamValue::Text("a/b".into()))
+    );
+    let named = scene(BASE).controller.plugin;
+    assert_eq!(named, "joint_pd");
+    let bare = parse_scene(BASE, Path::new("x.toml")).map(|s| (s.dir, s.robot.urdf));
+    assert_eq!(
+        bare,
+        Ok((PathBuf::from("."), PathBuf::from("./robot.urdf")))
+    );
+}
+
+#[test]
+fn reports_toml_syntax_errors_with_position() {
+    let e = error(&with("[safety\n"));
+    assert_eq!((e.line, e.key_path.as_str()), (12, ""), "{e}");
+    assert!(e.column >= 1, "{e}");
+}
+
+#[test]
+fn load_scene_reads_the_file_and_reports_io_errors() {
+    let dir = std::env::temp_dir().join(format!("forcelab-scene-test-{}", std::process::id()));
+    let file = dir.join("s.toml");
+    let written = std::fs::create_dir_all(&dir).and_then(|()| std::fs::write(&file, FULL));
+    assert!(written.is_ok(), "{written:?}");
+    let loaded = load_scene(&file);
+    let _ = std::fs::remove_dir_all(&dir);
+    let s = loaded.map_err(|e| e.to_string());
+    assert_eq!(
+        s.as_ref().map(|s| (s.text.as_str(), s.dir.clone())),
+        Ok((FULL, dir.clone()))
+    );
+
+    let missing = load_scene(Path::new("/nonexistent/forcelab/x.toml"));
+    let e = missing.err().map(|e| (e.line, e.column, e.to_string()));
+    assert!(
+        matches!(&e, Some((0, 0, m)) if m.starts_with("/nonexistent/forcelab/x.toml: cannot read")),
+        "{e:?}"
+    );
+}
