@@ -1,1 +1,327 @@
-//! c_joint_pd (under construction).
+//! c_joint_pd: builds the plain-C example controller `c_joint_pd.c` into `libc_joint_pd.so`,
+//! next to the Rust plugins in the cargo profile directory (see `build.rs`).
+//!
+//! Its tests check the C header against the Rust ABI mirror `forcelab_sdk::abi` (every size,
+//! field offset and constant, as compiled by the C compiler in `abi_layout.c`) and drive the
+//! built C plugin through its descriptor.
+
+/// File name of the C plugin in the profile directory (`target/<profile>/`).
+pub const LIBRARY_FILE_NAME: &str = "libc_joint_pd.so";
+
+#[cfg(test)]
+mod layout_tests {
+    use std::collections::BTreeMap;
+    use std::ffi::{c_char, CStr};
+    use std::mem::{offset_of, size_of};
+
+    use forcelab_sdk::abi::*;
+
+    #[repr(C)]
+    struct Entry {
+        name: *const c_char,
+        value: i64,
+    }
+
+    type LayoutFn = unsafe extern "C" fn(*mut *const Entry) -> usize;
+
+    /// The C side: name → value, as `abi_layout.c` was compiled.
+    fn c_layout() -> BTreeMap<String, i64> {
+        // SAFETY: the library is ours (abi_layout.c) and has no initialisers.
+        let lib = unsafe { libloading::Library::new(env!("FORCELAB_ABI_LAYOUT_SO")) }
+            .expect("load libforcelab_abi_layout.so");
+        // SAFETY: forcelab_abi_layout has this signature in abi_layout.c.
+        let layout: libloading::Symbol<LayoutFn> =
+            unsafe { lib.get(b"forcelab_abi_layout") }.expect("symbol forcelab_abi_layout");
+        let mut entries = std::ptr::null();
+        // SAFETY: writes a pointer to a static table and returns its length.
+        let n = unsafe { layout(&mut entries) };
+        // SAFETY: a static table of n entries with NUL-terminated names.
+        let entries = unsafe { std::slice::from_raw_parts(entries, n) };
+        entries
+            .iter()
+            // SAFETY: the names are string literals.
+            .map(|e| {
+                (
+                    unsafe { CStr::from_ptr(e.name) }
+                        .to_string_lossy()
+                        .into_owned(),
+                    e.value,
+                )
+            })
+            .collect()
+    }
+
+    macro_rules! layout {
+        ($map:ident, $rust:ty => $c:literal { $($field:ident),* $(,)? }) => {
+            $map.insert(format!("sizeof({})", $c), size_of::<$rust>() as i64);
+            $( $map.insert(format!("offsetof({}, {})", $c, stringify!($field)),
+                           offset_of!($rust, $field) as i64); )*
+        };
+    }
+
+    macro_rules! constants {
+        ($map:ident, $($c:literal = $rust:expr),* $(,)?) => {
+            $( $map.insert($c.to_owned(), i64::from($rust)); )*
+        };
+    }
+
+    /// The Rust side, in the same naming.
+    fn rust_layout() -> BTreeMap<String, i64> {
+        let mut m = BTreeMap::new();
+        layout!(m, FlParam => "fl_param" { name, kind, number, text, array, array_len });
+        layout!(m, FlRobot => "fl_robot" {
+            struct_size, command_kind, n_joints, joint_names, q_min, q_max, effort_max,
+            velocity_max, n_links, link_names, tool_link, sensor_link, urdf_path,
+        });
+        layout!(m, FlModel => "fl_model" {
+            struct_size, ctx, link_pose, jacobian, jdot_qdot, mass_matrix, gravity, coriolis,
+            inverse_dynamics,
+        });
+        layout!(m, FlCreateArgs => "fl_create_args" {
+            struct_size, abi_major, abi_minor, control_period_s, seed, robot, params, n_params,
+            reference_names, n_references, model,
+        });
+        layout!(m, FlChannel => "fl_channel" { name, unit });
+        layout!(m, FlInstanceInfo => "fl_instance_info" { struct_size, channels, n_channels });
+        layout!(m, FlInputs => "fl_inputs" {
+            struct_size, wrench_valid, tick, time_s, q, n_joints, wrench, references,
+            n_references,
+        });
+        layout!(m, FlOutputs => "fl_outputs" { commands, n_commands, channels, n_channels });
+        layout!(m, FlDescriptor => "fl_descriptor" {
+            struct_size, abi_major, abi_minor, name, version, create, step, reset, destroy,
+            message,
+        });
+        m.insert("sizeof(fl_status)".into(), size_of::<FlStatus>() as i64);
+        constants!(
+            m,
+            "FL_ABI_MAJOR" = ABI_MAJOR,
+            "FL_ABI_MINOR" = ABI_MINOR,
+            "FL_OK" = FL_OK,
+            "FL_WARNING" = FL_WARNING,
+            "FL_DISCARD" = FL_DISCARD,
+            "FL_ERROR" = FL_ERROR,
+            "FL_FATAL" = FL_FATAL,
+            "FL_PARAM_NUMBER" = FL_PARAM_NUMBER,
+            "FL_PARAM_BOOL" = FL_PARAM_BOOL,
+            "FL_PARAM_STRING" = FL_PARAM_STRING,
+            "FL_PARAM_NUMBER_ARRAY" = FL_PARAM_NUMBER_ARRAY,
+            "FL_COMMAND_JOINT_TORQUE" = FL_COMMAND_JOINT_TORQUE,
+            "FL_COMMAND_JOINT_RATE" = FL_COMMAND_JOINT_RATE,
+        );
+        m
+    }
+
+    #[test]
+    fn header_and_rust_mirror_agree_on_every_size_offset_and_constant() {
+        let (c, rust) = (c_layout(), rust_layout());
+        let diff: Vec<String> = c
+            .keys()
+            .chain(rust.keys())
+            .filter(|k| c.get(*k) != rust.get(*k))
+            .map(|k| format!("{k}: C {:?}, Rust {:?}", c.get(k), rust.get(k)))
+            .collect();
+        assert!(diff.is_empty(), "ABI drift:\n{}", diff.join("\n"));
+        assert!(c.len() > 80, "only {} layout entries from C", c.len());
+    }
+}
+
+#[cfg(test)]
+mod plugin_tests {
+    use std::ffi::{c_char, c_void, CStr};
+    use std::mem::size_of;
+    use std::ptr;
+
+    use forcelab_sdk::abi::*;
+
+    /// Fake gravity: g(q) = 3·q for 2 joints.
+    unsafe extern "C" fn gravity(_: *mut c_void, q: *const f64, tau: *mut f64) -> FlStatus {
+        for j in 0..2 {
+            // SAFETY: the plugin passes 2-entry buffers.
+            unsafe { *tau.add(j) = 3.0 * *q.add(j) };
+        }
+        FL_OK
+    }
+    unsafe extern "C" fn no2(_: *mut c_void, _: *const f64, _: *mut f64) -> FlStatus {
+        FL_ERROR
+    }
+    unsafe extern "C" fn no3(_: *mut c_void, _: *const f64, _: usize, _: *mut f64) -> FlStatus {
+        FL_ERROR
+    }
+    unsafe extern "C" fn no3b(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+    unsafe extern "C" fn no4(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: usize,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+    unsafe extern "C" fn no4b(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: *const f64,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+
+    const MODEL: FlModel = FlModel {
+        struct_size: size_of::<FlModel>() as u32,
+        ctx: ptr::null_mut(),
+        link_pose: no3,
+        jacobian: no3,
+        jdot_qdot: no4,
+        mass_matrix: no2,
+        gravity,
+        coriolis: no3b,
+        inverse_dynamics: no4b,
+    };
+
+    fn descriptor(lib: &libloading::Library) -> FlDescriptor {
+        // SAFETY: the symbol has the ABI's signature and returns a static table.
+        unsafe {
+            let f: libloading::Symbol<FlDescriptorFn> = lib
+                .get(DESCRIPTOR_SYMBOL.as_bytes())
+                .expect("descriptor symbol");
+            *f()
+        }
+    }
+
+    /// Creates a 2-joint instance with these number parameters; Err carries the message.
+    fn create(
+        d: &FlDescriptor,
+        params: &[(&CStr, f64)],
+        model: Option<&FlModel>,
+    ) -> Result<(*mut c_void, FlInstanceInfo), String> {
+        let names = [c"j0".as_ptr(), c"j1".as_ptr()];
+        let limits = [1.0; 2];
+        let robot = FlRobot {
+            struct_size: size_of::<FlRobot>() as u32,
+            command_kind: FL_COMMAND_JOINT_TORQUE,
+            n_joints: 2,
+            joint_names: names.as_ptr(),
+            q_min: limits.as_ptr(),
+            q_max: limits.as_ptr(),
+            effort_max: limits.as_ptr(),
+            velocity_max: limits.as_ptr(),
+            n_links: 0,
+            link_names: ptr::null(),
+            tool_link: -1,
+            sensor_link: -1,
+            urdf_path: c"robot.urdf".as_ptr(),
+        };
+        let raw: Vec<FlParam> = params
+            .iter()
+            .map(|(name, number)| FlParam {
+                name: name.as_ptr(),
+                kind: FL_PARAM_NUMBER,
+                number: *number,
+                text: ptr::null(),
+                array: ptr::null(),
+                array_len: 0,
+            })
+            .collect();
+        let args = FlCreateArgs {
+            struct_size: size_of::<FlCreateArgs>() as u32,
+            abi_major: ABI_MAJOR,
+            abi_minor: ABI_MINOR,
+            control_period_s: 0.5,
+            seed: 0,
+            robot: &robot,
+            params: raw.as_ptr(),
+            n_params: raw.len(),
+            reference_names: ptr::null(),
+            n_references: 0,
+            model: model.map_or(ptr::null(), |m| m as *const FlModel),
+        };
+        let mut info = FlInstanceInfo {
+            struct_size: size_of::<FlInstanceInfo>() as u32,
+            channels: ptr::null(),
+            n_channels: 0,
+        };
+        let mut instance = ptr::null_mut();
+        let mut message = [0 as c_char; 128];
+        // SAFETY: every pointer is valid for the call.
+        let status = unsafe {
+            (d.create)(
+                &args,
+                &mut instance,
+                &mut info,
+                message.as_mut_ptr(),
+                message.len(),
+            )
+        };
+        if status == FL_OK {
+            Ok((instance, info))
+        } else {
+            // SAFETY: the plugin NUL-terminates within the capacity.
+            Err(unsafe { CStr::from_ptr(message.as_ptr()) }
+                .to_string_lossy()
+                .into_owned())
+        }
+    }
+
+    fn step(d: &FlDescriptor, instance: *mut c_void, tick: u64, q: [f64; 2]) -> ([f64; 2], f64) {
+        let inputs = FlInputs {
+            struct_size: size_of::<FlInputs>() as u32,
+            wrench_valid: 0,
+            tick,
+            time_s: tick as f64 * 0.5,
+            q: q.as_ptr(),
+            n_joints: 2,
+            wrench: [0.0; 6],
+            references: ptr::null(),
+            n_references: 0,
+        };
+        let (mut commands, mut channel) = ([0.0; 2], [0.0]);
+        let mut outputs = FlOutputs {
+            commands: commands.as_mut_ptr(),
+            n_commands: 2,
+            channels: channel.as_mut_ptr(),
+            n_channels: 1,
+        };
+        // SAFETY: a live instance and valid buffers.
+        assert_eq!(unsafe { (d.step)(instance, &inputs, &mut outputs) }, FL_OK);
+        (commands, channel[0])
+    }
+
+    #[test]
+    fn c_plugin_runs_pd_with_gravity_and_reports_errors() {
+        // SAFETY: our own C plugin; it has no initialisers.
+        let lib = unsafe { libloading::Library::new(env!("C_JOINT_PD_SO")) }.expect("load plugin");
+        let d = descriptor(&lib);
+        // SAFETY: a static C string.
+        assert_eq!(unsafe { CStr::from_ptr(d.name) }, c"c_joint_pd");
+
+        let (instance, info) =
+            create(&d, &[(c"kp", 10.0), (c"kd", 1.0)], Some(&MODEL)).expect("create");
+        assert_eq!(info.n_channels, 1);
+        // SAFETY: the channel table is valid until destroy.
+        assert_eq!(unsafe { CStr::from_ptr((*info.channels).name) }, c"q_err_0");
+        assert_eq!(step(&d, instance, 0, [1.0, 2.0]), ([3.0, 6.0], 0.0));
+        // Moved by +0.5 in 0.5 s: qd = 1 rad/s. tau = 10·(−0.5) − 1·1 + 3·q.
+        assert_eq!(
+            step(&d, instance, 1, [1.5, 2.5]),
+            ([-6.0 + 4.5, -6.0 + 7.5], -0.5)
+        );
+        // SAFETY: a live instance, destroyed once.
+        unsafe { (d.destroy)(instance) };
+
+        assert_eq!(
+            create(&d, &[(c"kpp", 1.0)], Some(&MODEL)).err().as_deref(),
+            Some("unknown parameter `kpp` for controller c_joint_pd (known: kp, kd)")
+        );
+        let err = create(&d, &[], None).err().unwrap_or_default();
+        assert!(err.contains("needs the host's model services"), "{err}");
+    }
+}

@@ -1,1 +1,234 @@
-//! joint_pd (under construction).
+//! joint_pd: joint PD with gravity compensation (Volpe & Khosla eq. 23 without the integral
+//! term), `τ = K_p (q_ref − q) − K_d q̇_est + g(q)`, with `q̇_est` by n-cycle differencing
+//! (eq. 27).
+//!
+//! Parameters: `kp_nm_rad` (scalar or per joint, default 200), `kd_nm_s_rad` (default 20),
+//! `gravity_compensation` (default true, needs the model services), `velocity_window` (n of
+//! eq. 27, scalar or per joint, default 1). Reference: channel `q_<joint>` (rad) where the scene
+//! defines it, else the position measured at tick 0. Log channels: `q_err_<joint>` (rad).
+
+use forcelab_sdk::{
+    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext,
+    DifferencingVelocity, Model, Params, StepInput, StepOutput, StepStatus,
+};
+
+/// Largest accepted `velocity_window`, cycles.
+const MAX_VELOCITY_WINDOW: f64 = 10_000.0;
+
+/// The joint PD controller.
+pub struct JointPd {
+    kp_nm_rad: Vec<f64>,
+    kd_nm_s_rad: Vec<f64>,
+    model: Option<Model>,
+    velocity: DifferencingVelocity,
+    /// Per joint: index of its reference channel, if the scene has one.
+    reference: Vec<Option<usize>>,
+    channel_names: Vec<String>,
+    /// Position held where a joint has no reference, measured at the first step.
+    hold: Vec<f64>,
+    /// Whether `hold` is measured yet (false after create and reset).
+    holding: bool,
+    gravity_nm: Vec<f64>,
+}
+
+fn gains(
+    params: &mut Params,
+    name: &str,
+    n: usize,
+    default: f64,
+) -> Result<Vec<f64>, ControllerError> {
+    let values = params.per_joint(name, n, default)?;
+    match values.iter().find(|k| !(k.is_finite() && **k >= 0.0)) {
+        Some(bad) => Err(ControllerError::new(format!(
+            "parameter `{name}`: gains must be finite and >= 0, found {bad}"
+        ))),
+        None => Ok(values),
+    }
+}
+
+fn windows(params: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError> {
+    let values = params.per_joint("velocity_window", n, 1.0)?;
+    values
+        .iter()
+        .map(|&w| {
+            if w.fract() == 0.0 && (1.0..=MAX_VELOCITY_WINDOW).contains(&w) {
+                Ok(w as usize)
+            } else {
+                Err(ControllerError::new(format!(
+                    "parameter `velocity_window`: expected whole numbers of cycles in 1..={MAX_VELOCITY_WINDOW}, found {w}"
+                )))
+            }
+        })
+        .collect()
+}
+
+fn gravity_model(ctx: &mut CreateContext<'_>) -> Result<Option<Model>, ControllerError> {
+    if !ctx.params().bool_or("gravity_compensation", true)? {
+        return Ok(None);
+    }
+    ctx.model().map(Some).ok_or_else(|| {
+        ControllerError::new(
+            "gravity_compensation = true needs the host's model services, which this host does not offer; set gravity_compensation = false",
+        )
+    })
+}
+
+impl Controller for JointPd {
+    fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
+        if ctx.robot().command_kind != CommandKind::JointTorque {
+            return Err(ControllerError::new(
+                "joint_pd commands joint torques, but the scene's actuators take joint rates",
+            ));
+        }
+        let joints = ctx.robot().joint_names.clone();
+        let n = joints.len();
+        let kp_nm_rad = gains(ctx.params(), "kp_nm_rad", n, 200.0)?;
+        let kd_nm_s_rad = gains(ctx.params(), "kd_nm_s_rad", n, 20.0)?;
+        let model = gravity_model(ctx)?;
+        let windows = windows(ctx.params(), n)?;
+        ctx.params().finish()?;
+        Ok(Self {
+            kp_nm_rad,
+            kd_nm_s_rad,
+            model,
+            velocity: DifferencingVelocity::new(&windows, ctx.control_period_s()),
+            reference: joints
+                .iter()
+                .map(|j| ctx.reference_index(&format!("q_{j}")))
+                .collect(),
+            channel_names: joints
+                .iter()
+                .map(|j| format!("q_err_{}", Channel::sanitize(j)))
+                .collect(),
+            hold: vec![0.0; n],
+            holding: false,
+            gravity_nm: vec![0.0; n],
+        })
+    }
+
+    fn channels(&self) -> Vec<Channel> {
+        self.channel_names
+            .iter()
+            .map(|name| Channel::new(name.clone(), "rad"))
+            .collect()
+    }
+
+    fn step(
+        &mut self,
+        input: &StepInput<'_>,
+        output: &mut StepOutput<'_>,
+    ) -> Result<StepStatus, ControllerError> {
+        let q = input.q();
+        if !self.holding {
+            self.hold.copy_from_slice(q);
+            self.holding = true;
+        }
+        match self.model {
+            Some(model) => model.gravity(q, &mut self.gravity_nm)?,
+            None => self.gravity_nm.fill(0.0),
+        }
+        let qd = self.velocity.update(q);
+        let references = input.references();
+        for j in 0..q.len() {
+            let q_ref = self.reference[j].map_or(self.hold[j], |r| references[r]);
+            let error_rad = q_ref - q[j];
+            output.commands()[j] =
+                self.kp_nm_rad[j] * error_rad - self.kd_nm_s_rad[j] * qd[j] + self.gravity_nm[j];
+            output.channels()[j] = error_rad;
+        }
+        Ok(StepStatus::Ok)
+    }
+
+    fn reset(&mut self) -> Result<(), ControllerError> {
+        self.holding = false;
+        self.velocity.reset();
+        Ok(())
+    }
+}
+
+export_controller!(JointPd);
+
+#[cfg(test)]
+mod tests {
+    use forcelab_sdk::{ParamValue, RobotInfo};
+
+    use super::*;
+
+    fn create(
+        values: Vec<(&str, ParamValue)>,
+        references: &[&str],
+    ) -> Result<JointPd, ControllerError> {
+        let robot = RobotInfo::with_joints(&["a", "b"]);
+        let mut params = Params::new(
+            "joint_pd",
+            values.into_iter().map(|(k, v)| (k.to_owned(), v)),
+        );
+        let refs: Vec<String> = references.iter().map(|s| (*s).to_owned()).collect();
+        JointPd::create(&mut CreateContext::new(0.5, 0, &robot, &mut params, &refs))
+    }
+
+    fn no_gravity() -> (&'static str, ParamValue) {
+        ("gravity_compensation", ParamValue::Bool(false))
+    }
+
+    fn step(pd: &mut JointPd, tick: u64, q: &[f64; 2], refs: &[f64]) -> ([f64; 2], [f64; 2]) {
+        let (mut tau, mut err) = ([0.0; 2], [0.0; 2]);
+        let input = StepInput::new(tick, tick as f64 * 0.5, q, None, refs);
+        let status = pd.step(&input, &mut StepOutput::new(&mut tau, &mut err));
+        assert_eq!(status, Ok(StepStatus::Ok));
+        (tau, err)
+    }
+
+    #[test]
+    fn holds_the_start_position_with_pd_torques() {
+        let mut pd = create(
+            vec![
+                no_gravity(),
+                ("kp_nm_rad", ParamValue::Numbers(vec![10.0, 100.0])),
+                ("kd_nm_s_rad", ParamValue::Number(2.0)),
+            ],
+            &[],
+        )
+        .unwrap();
+        assert_eq!(pd.channels()[1], Channel::new("q_err_b", "rad"));
+        assert_eq!(step(&mut pd, 0, &[1.0, 2.0], &[]), ([0.0, 0.0], [0.0, 0.0]));
+        // q moved by +0.5 in 0.5 s: velocity 1 rad/s.
+        let (tau, err) = step(&mut pd, 1, &[1.5, 2.5], &[]);
+        assert_eq!(err, [-0.5, -0.5]);
+        assert_eq!(tau, [10.0 * -0.5 - 2.0, 100.0 * -0.5 - 2.0]);
+    }
+
+    #[test]
+    fn follows_reference_channels_where_the_scene_has_them() {
+        let mut pd = create(vec![no_gravity()], &["x", "q_b"]).unwrap();
+        let (tau, err) = step(&mut pd, 0, &[1.0, 2.0], &[0.0, 2.25]);
+        assert_eq!(err, [0.0, 0.25]);
+        assert_eq!(tau, [0.0, 200.0 * 0.25]);
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        let msg = |v| {
+            create(v, &[])
+                .err()
+                .map(|e| e.to_string())
+                .unwrap_or_default()
+        };
+        assert!(
+            msg(vec![no_gravity(), ("kpp", ParamValue::Number(1.0))]).starts_with(
+                "unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, kd_nm_s_rad"
+            )
+        );
+        assert!(msg(vec![]).contains("needs the host's model services"));
+        assert!(msg(vec![
+            no_gravity(),
+            ("velocity_window", ParamValue::Number(1.5))
+        ])
+        .contains("velocity_window"));
+        assert!(msg(vec![
+            no_gravity(),
+            ("kd_nm_s_rad", ParamValue::Number(-1.0))
+        ])
+        .contains("finite and >= 0"));
+    }
+}

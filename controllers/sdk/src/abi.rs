@@ -111,13 +111,8 @@ pub struct FlModel {
     /// Coriolis and centrifugal torques h(q, q̇).
     pub coriolis: unsafe extern "C" fn(*mut c_void, *const f64, *const f64, *mut f64) -> FlStatus,
     /// Inverse dynamics (RNEA) τ = M(q)q̈ + h(q, q̇) + g(q).
-    pub inverse_dynamics: unsafe extern "C" fn(
-        *mut c_void,
-        *const f64,
-        *const f64,
-        *const f64,
-        *mut f64,
-    ) -> FlStatus,
+    pub inverse_dynamics:
+        unsafe extern "C" fn(*mut c_void, *const f64, *const f64, *const f64, *mut f64) -> FlStatus,
 }
 
 /// Arguments of `create`.

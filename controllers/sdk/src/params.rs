@@ -1,0 +1,254 @@
+//! The scene's typed controller parameters, with strict checking of names and types.
+
+use crate::ControllerError;
+
+/// The value of one scene parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    /// A number (integers arrive as numbers too).
+    Number(f64),
+    /// A boolean.
+    Bool(bool),
+    /// A string (keys ending in `_path` are already resolved by the host).
+    Text(String),
+    /// An array of numbers.
+    Numbers(Vec<f64>),
+}
+
+impl ParamValue {
+    /// How the value reads in an error message: "a number", "an array of 3 numbers", ...
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Number(_) => "a number".to_owned(),
+            Self::Bool(_) => "a boolean".to_owned(),
+            Self::Text(_) => "a string".to_owned(),
+            Self::Numbers(v) => format!("an array of {} numbers", v.len()),
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Entry {
+    name: String,
+    value: ParamValue,
+    used: bool,
+}
+
+/// The scene's `[controller.params]` for one controller.
+///
+/// Every getter records the name it was asked for; [`finish`](Self::finish) then rejects the
+/// parameters the controller never asked for, so a typo in the scene is an error, not a default.
+#[derive(Debug, Clone)]
+pub struct Params {
+    controller: String,
+    entries: Vec<Entry>,
+    known: Vec<String>,
+}
+
+impl Params {
+    /// Parameters of the controller named `controller` (used in error messages).
+    pub fn new(
+        controller: impl Into<String>,
+        values: impl IntoIterator<Item = (String, ParamValue)>,
+    ) -> Self {
+        let entries = values
+            .into_iter()
+            .map(|(name, value)| Entry {
+                name,
+                value,
+                used: false,
+            })
+            .collect();
+        Self {
+            controller: controller.into(),
+            entries,
+            known: Vec::new(),
+        }
+    }
+
+    /// The controller these parameters are for.
+    pub fn controller(&self) -> &str {
+        &self.controller
+    }
+
+    /// Records `name` as known and returns its value, if the scene sets it.
+    fn lookup(&mut self, name: &str) -> Option<&ParamValue> {
+        if !self.known.iter().any(|k| k == name) {
+            self.known.push(name.to_owned());
+        }
+        let mut found = None;
+        for (i, entry) in self.entries.iter_mut().enumerate() {
+            if entry.name == name {
+                entry.used = true;
+                found = found.or(Some(i));
+            }
+        }
+        found.map(|i| &self.entries[i].value)
+    }
+
+    /// The error "parameter `name`: expected {expected}, found {value}".
+    fn type_error(name: &str, expected: &str, value: &ParamValue) -> ControllerError {
+        ControllerError::new(format!(
+            "parameter `{name}`: expected {expected}, found {}",
+            value.describe()
+        ))
+    }
+
+    /// A number parameter, `None` if the scene does not set it.
+    pub fn number(&mut self, name: &str) -> Result<Option<f64>, ControllerError> {
+        match self.lookup(name) {
+            None => Ok(None),
+            Some(ParamValue::Number(x)) => Ok(Some(*x)),
+            Some(other) => Err(Self::type_error(name, "a number", other)),
+        }
+    }
+
+    /// A number parameter, `default` if the scene does not set it.
+    pub fn number_or(&mut self, name: &str, default: f64) -> Result<f64, ControllerError> {
+        Ok(self.number(name)?.unwrap_or(default))
+    }
+
+    /// One value per joint: a scalar broadcasts to all `n`, an array must have `n` entries;
+    /// `default` for every joint if the scene does not set it.
+    pub fn per_joint(
+        &mut self,
+        name: &str,
+        n: usize,
+        default: f64,
+    ) -> Result<Vec<f64>, ControllerError> {
+        match self.lookup(name) {
+            None => Ok(vec![default; n]),
+            Some(ParamValue::Number(x)) => Ok(vec![*x; n]),
+            Some(ParamValue::Numbers(v)) if v.len() == n => Ok(v.clone()),
+            Some(other) => {
+                let expected = format!("a number or an array of {n} numbers");
+                Err(Self::type_error(name, &expected, other))
+            }
+        }
+    }
+
+    /// An array-of-numbers parameter, `None` if the scene does not set it.
+    pub fn numbers(&mut self, name: &str) -> Result<Option<Vec<f64>>, ControllerError> {
+        match self.lookup(name) {
+            None => Ok(None),
+            Some(ParamValue::Numbers(v)) => Ok(Some(v.clone())),
+            Some(other) => Err(Self::type_error(name, "an array of numbers", other)),
+        }
+    }
+
+    /// A boolean parameter, `None` if the scene does not set it.
+    pub fn bool(&mut self, name: &str) -> Result<Option<bool>, ControllerError> {
+        match self.lookup(name) {
+            None => Ok(None),
+            Some(ParamValue::Bool(b)) => Ok(Some(*b)),
+            Some(other) => Err(Self::type_error(name, "a boolean", other)),
+        }
+    }
+
+    /// A boolean parameter, `default` if the scene does not set it.
+    pub fn bool_or(&mut self, name: &str, default: bool) -> Result<bool, ControllerError> {
+        Ok(self.bool(name)?.unwrap_or(default))
+    }
+
+    /// A string parameter, `None` if the scene does not set it.
+    pub fn string(&mut self, name: &str) -> Result<Option<String>, ControllerError> {
+        match self.lookup(name) {
+            None => Ok(None),
+            Some(ParamValue::Text(s)) => Ok(Some(s.clone())),
+            Some(other) => Err(Self::type_error(name, "a string", other)),
+        }
+    }
+
+    /// A string parameter, `default` if the scene does not set it.
+    pub fn string_or(&mut self, name: &str, default: &str) -> Result<String, ControllerError> {
+        Ok(self.string(name)?.unwrap_or_else(|| default.to_owned()))
+    }
+
+    /// Rejects every parameter the scene sets but the controller never asked for:
+    /// "unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, kd_nm_s_rad)".
+    pub fn finish(&mut self) -> Result<(), ControllerError> {
+        let unknown: Vec<String> = self
+            .entries
+            .iter()
+            .filter(|e| !e.used)
+            .map(|e| format!("`{}`", e.name))
+            .collect();
+        if unknown.is_empty() {
+            return Ok(());
+        }
+        let noun = if unknown.len() == 1 {
+            "parameter"
+        } else {
+            "parameters"
+        };
+        let known = if self.known.is_empty() {
+            "none".to_owned()
+        } else {
+            self.known.join(", ")
+        };
+        Err(ControllerError::new(format!(
+            "unknown {noun} {} for controller {} (known: {known})",
+            unknown.join(", "),
+            self.controller
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(values: Vec<(&str, ParamValue)>) -> Params {
+        Params::new(
+            "joint_pd",
+            values.into_iter().map(|(k, v)| (k.to_owned(), v)),
+        )
+    }
+
+    #[test]
+    fn per_joint_broadcasts_a_scalar_and_checks_array_length() {
+        let mut p = params(vec![
+            ("kp", ParamValue::Number(3.0)),
+            ("kd", ParamValue::Numbers(vec![1.0, 2.0])),
+            ("s", ParamValue::Text("x".into())),
+        ]);
+        assert_eq!(p.per_joint("kp", 3, 0.0), Ok(vec![3.0; 3]));
+        assert_eq!(p.per_joint("absent", 2, 7.0), Ok(vec![7.0; 2]));
+        assert_eq!(
+            p.per_joint("kd", 3, 0.0).map_err(|e| e.to_string()),
+            Err("parameter `kd`: expected a number or an array of 3 numbers, found an array of 2 numbers".into())
+        );
+        assert_eq!(
+            p.per_joint("s", 6, 0.0).map_err(|e| e.to_string()),
+            Err("parameter `s`: expected a number or an array of 6 numbers, found a string".into())
+        );
+    }
+
+    #[test]
+    fn finish_names_unknown_and_known_parameters() {
+        let mut p = params(vec![
+            ("kp_nm_rad", ParamValue::Number(1.0)),
+            ("kpp", ParamValue::Number(1.0)),
+        ]);
+        assert_eq!(p.number_or("kp_nm_rad", 0.0), Ok(1.0));
+        assert_eq!(p.bool_or("gravity_compensation", true), Ok(true));
+        let err = p.finish().map_err(|e| e.to_string());
+        assert_eq!(
+            err,
+            Err("unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, gravity_compensation)".into())
+        );
+    }
+
+    #[test]
+    fn getters_check_types() {
+        let mut p = params(vec![
+            ("flag", ParamValue::Bool(true)),
+            ("name", ParamValue::Text("zoh".into())),
+        ]);
+        assert_eq!(p.string_or("name", "linear"), Ok("zoh".into()));
+        assert_eq!(p.bool("flag"), Ok(Some(true)));
+        assert!(p.number("flag").is_err());
+        assert!(p.numbers("name").is_err());
+        assert_eq!(p.finish(), Ok(()));
+    }
+}
