@@ -1,3 +1,21 @@
-//! forcelab robot model (under construction).
+//! forcelab robot model: URDF loading, kinematics and rigid-body dynamics on nalgebra.
+//!
+//! - [`robot`]: the data model ([`RobotModel`], [`Link`], [`Joint`], ...).
+//! - [`urdf`]: the loader ([`load_urdf`], [`parse_urdf`]), strict about what the physics needs.
+//! - [`kinematics`]: joint transforms and forward kinematics.
+//! - [`dynamics`]: the allocation-free [`Dynamics`] workspace (Jacobians, CRBA, RNEA, energies).
+//! - [`error`]: [`ModelError`], with file, line and element in every message.
+
+#![warn(missing_docs)]
+
+pub mod dynamics;
+pub mod error;
+pub mod kinematics;
 pub mod robot;
+mod spatial;
+pub mod urdf;
+
+pub use dynamics::Dynamics;
+pub use error::{Location, ModelError};
 pub use robot::*;
+pub use urdf::{load_urdf, parse_urdf, LoadOptions, LoadedModel};

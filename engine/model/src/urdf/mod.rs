@@ -1,0 +1,668 @@
+//! URDF loader: urdf-rs for the values, a raw-text scan for line numbers and for what urdf-rs
+//! silently defaults (a missing `<axis>`, `<inertial>` or `<limit>` attribute).
+//!
+//! Inertias are taken exactly as written; nothing is recomputed from geometry.
+
+mod scan;
+#[cfg(test)]
+mod tests;
+
+use crate::error::{Location, ModelError};
+use crate::robot::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
+use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use scan::RawElement;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// How to resolve file references in a URDF.
+#[derive(Debug, Clone, Default)]
+pub struct LoadOptions {
+    /// Directories searched for `package://pkg/rest`, looked up as `<dir>/pkg/rest` in order.
+    pub package_paths: Vec<PathBuf>,
+}
+
+/// A loaded robot and the non-fatal problems found on the way.
+#[derive(Debug, Clone)]
+pub struct LoadedModel {
+    /// The robot.
+    pub model: RobotModel,
+    /// Human-readable warnings, each naming the file, line and element.
+    pub warnings: Vec<String>,
+}
+
+/// Reads and loads the URDF file at `path`.
+pub fn load_urdf(path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelError> {
+    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    parse_urdf(&text, path, opts)
+}
+
+/// Loads a URDF from `text`; `path` is used in messages and to resolve relative mesh paths.
+pub fn parse_urdf(text: &str, path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelError> {
+    let raw = scan::scan(text);
+    if let Ok(root) = &raw {
+        check_joint_types(path, root)?;
+    }
+    let patched = match &raw {
+        Ok(root) => patch_missing_velocity(text, root),
+        Err(_) => text.to_owned(),
+    };
+    let robot = urdf_rs::read_from_string(&patched).map_err(|e| {
+        let message = e.to_string();
+        match &raw {
+            Err(ours) if line_in_message(&message).is_none() => {
+                xml_error(path, &format!("{message} ({ours})"))
+            }
+            _ => xml_error(path, &message),
+        }
+    })?;
+    let raw = raw.map_err(|message| xml_error(path, &message))?;
+    Builder::new(path, opts, &raw, &robot)?.build()
+}
+
+/// A malformed-XML error, with the line taken from the parser's message when it has one.
+fn xml_error(path: &Path, message: &str) -> ModelError {
+    ModelError::Xml {
+        loc: Location {
+            file: path.to_path_buf(),
+            line: line_in_message(message),
+        },
+        message: message.to_owned(),
+    }
+}
+
+/// Finds "Line: 12" (RustyXML) or "line 12" (our scanner) in a message.
+fn line_in_message(message: &str) -> Option<usize> {
+    let lower = message.to_ascii_lowercase();
+    let at = lower.find("line ").or_else(|| lower.find("line:"))? + 4;
+    let digits: String = lower[at..]
+        .trim_start_matches([':', ' '])
+        .chars()
+        .take_while(char::is_ascii_digit)
+        .collect();
+    digits.parse().ok()
+}
+
+/// Top-level children of `<robot>` called `tag`.
+fn top_level<'a>(root: &'a RawElement, tag: &'a str) -> Vec<&'a RawElement> {
+    root.children_named(tag).collect()
+}
+
+/// Rejects joint types forcelab cannot simulate before urdf-rs turns them into a line-less error.
+fn check_joint_types(path: &Path, root: &RawElement) -> Result<(), ModelError> {
+    for joint in root.children_named("joint") {
+        let kind = joint.attr("type").unwrap_or("");
+        if !matches!(kind, "revolute" | "continuous" | "prismatic" | "fixed") {
+            return Err(ModelError::UnsupportedJoint {
+                loc: Location {
+                    file: path.to_path_buf(),
+                    line: Some(joint.line),
+                },
+                joint: joint.attr("name").unwrap_or("").to_owned(),
+                kind: kind.to_owned(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Adds `velocity="inf"` to every `<limit>` without one: urdf-rs (before URDF 1.2) rejects a
+/// missing velocity, the URDF convention here is "no limit". Inserted on the same line.
+fn patch_missing_velocity(text: &str, root: &RawElement) -> String {
+    let mut offsets: Vec<usize> = root
+        .children_named("joint")
+        .filter_map(|j| j.child("limit"))
+        .filter(|l| l.attr("velocity").is_none())
+        .map(|l| l.after_name)
+        .collect();
+    offsets.sort_unstable();
+    let mut out = String::with_capacity(text.len() + 16 * offsets.len());
+    let mut last = 0;
+    for at in offsets {
+        out.push_str(&text[last..at]);
+        out.push_str(" velocity=\"inf\"");
+        last = at;
+    }
+    out.push_str(&text[last..]);
+    out
+}
+
+/// Rotation from URDF roll-pitch-yaw (fixed axes x, y, z).
+fn rpy(v: &urdf_rs::Vec3) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_euler_angles(v[0], v[1], v[2])
+}
+
+/// Isometry from a URDF `<origin>`.
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(p.xyz[0], p.xyz[1], p.xyz[2]), rpy(&p.rpy))
+}
+
+fn pose_is_finite(p: &urdf_rs::Pose) -> bool {
+    p.xyz.iter().chain(p.rpy.iter()).all(|v| v.is_finite())
+}
+
+/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality.
+fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+    if i.iter().any(|v| !v.is_finite()) {
+        return Err("it has non-finite entries".to_owned());
+    }
+    let mut e: Vec<f64> = i.symmetric_eigen().eigenvalues.iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    let moments = format!(
+        "principal moments {:.4e}, {:.4e}, {:.4e} kg·m²",
+        e[0], e[1], e[2]
+    );
+    if e[0] <= 0.0 {
+        return Err(format!(
+            "{moments} are not all positive (not positive definite)"
+        ));
+    }
+    if e[2] > (e[0] + e[1]) * (1.0 + 1e-9) {
+        return Err(format!(
+            "{moments} violate the triangle inequality (the largest exceeds the sum of the other two)"
+        ));
+    }
+    Ok(())
+}
+
+/// State of one load: the inputs and the warnings collected so far.
+struct Builder<'a> {
+    path: &'a Path,
+    opts: &'a LoadOptions,
+    robot: &'a urdf_rs::Robot,
+    raw_links: Vec<Option<&'a RawElement>>,
+    raw_joints: Vec<Option<&'a RawElement>>,
+    link_index: HashMap<&'a str, usize>,
+    warnings: Vec<String>,
+}
+
+/// The tree in topological order: old link indices and old joint indices.
+struct Order {
+    links: Vec<usize>,
+    joints: Vec<usize>,
+    parent_joint: Vec<Option<usize>>,
+}
+
+impl<'a> Builder<'a> {
+    fn new(
+        path: &'a Path,
+        opts: &'a LoadOptions,
+        raw: &'a RawElement,
+        robot: &'a urdf_rs::Robot,
+    ) -> Result<Self, ModelError> {
+        let align = |raw: Vec<&'a RawElement>, n: usize| -> Vec<Option<&'a RawElement>> {
+            if raw.len() == n {
+                raw.into_iter().map(Some).collect()
+            } else {
+                vec![None; n]
+            }
+        };
+        let mut b = Builder {
+            path,
+            opts,
+            robot,
+            raw_links: align(top_level(raw, "link"), robot.links.len()),
+            raw_joints: align(top_level(raw, "joint"), robot.joints.len()),
+            link_index: HashMap::new(),
+            warnings: Vec::new(),
+        };
+        for (i, link) in robot.links.iter().enumerate() {
+            if b.link_index.insert(link.name.as_str(), i).is_some() {
+                return Err(b.duplicate("link", &link.name, b.link_line(i)));
+            }
+        }
+        let mut joint_names = HashMap::new();
+        for (i, joint) in robot.joints.iter().enumerate() {
+            if joint_names.insert(joint.name.as_str(), i).is_some() {
+                return Err(b.duplicate("joint", &joint.name, b.joint_line(i)));
+            }
+        }
+        Ok(b)
+    }
+
+    fn loc(&self, line: Option<usize>) -> Location {
+        Location {
+            file: self.path.to_path_buf(),
+            line,
+        }
+    }
+
+    fn link_line(&self, i: usize) -> Option<usize> {
+        self.raw_links[i].map(|r| r.line)
+    }
+
+    fn joint_line(&self, i: usize) -> Option<usize> {
+        self.raw_joints[i].map(|r| r.line)
+    }
+
+    fn duplicate(&self, element: &'static str, name: &str, line: Option<usize>) -> ModelError {
+        ModelError::DuplicateName {
+            loc: self.loc(line),
+            element,
+            name: name.to_owned(),
+        }
+    }
+
+    fn warn(&mut self, line: Option<usize>, message: String) {
+        let loc = self.loc(line);
+        self.warnings.push(format!("{loc}: {message}"));
+    }
+
+    fn build(mut self) -> Result<LoadedModel, ModelError> {
+        let order = self.order()?;
+        let mut new_link = vec![0; self.robot.links.len()];
+        for (new, &old) in order.links.iter().enumerate() {
+            new_link[old] = new;
+        }
+        let mut links = Vec::with_capacity(order.links.len());
+        for &old in &order.links {
+            links.push(self.link(old, order.parent_joint[old])?);
+        }
+        let mut joints = Vec::with_capacity(order.joints.len());
+        let mut dof = 0;
+        for (new, &old) in order.joints.iter().enumerate() {
+            let joint = self.joint(old, &new_link, &mut dof)?;
+            links[joint.child].parent_joint = Some(new);
+            joints.push(joint);
+        }
+        let model = RobotModel {
+            name: self.robot.name.clone(),
+            source: self.path.to_path_buf(),
+            links,
+            joints,
+            dof,
+            gravity_m_s2: Vector3::new(0.0, 0.0, -9.81),
+        };
+        Ok(LoadedModel {
+            model,
+            warnings: self.warnings,
+        })
+    }
+
+    /// Checks the tree (known links, one parent each, one root, no cycle) and orders it
+    /// depth-first from the root, children in document order.
+    fn order(&self) -> Result<Order, ModelError> {
+        let n = self.robot.links.len();
+        let mut parent_joint: Vec<Option<usize>> = vec![None; n];
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for (j, joint) in self.robot.joints.iter().enumerate() {
+            let parent = self.lookup(j, "parent", &joint.parent.link)?;
+            let child = self.lookup(j, "child", &joint.child.link)?;
+            if let Some(first) = parent_joint[child] {
+                return Err(ModelError::MultipleParents {
+                    loc: self.loc(self.joint_line(j)),
+                    link: joint.child.link.clone(),
+                    first: self.robot.joints[first].name.clone(),
+                    second: joint.name.clone(),
+                });
+            }
+            parent_joint[child] = Some(j);
+            children[parent].push(j);
+        }
+        let root = self.root(&parent_joint)?;
+        let mut order = Order {
+            links: vec![root],
+            joints: Vec::new(),
+            parent_joint,
+        };
+        let mut stack: Vec<usize> = children[root].iter().rev().copied().collect();
+        while let Some(j) = stack.pop() {
+            let child = self.link_index[self.robot.joints[j].child.link.as_str()];
+            order.joints.push(j);
+            order.links.push(child);
+            stack.extend(children[child].iter().rev());
+        }
+        if order.links.len() < n {
+            return Err(self.cycle_error(&order.links));
+        }
+        Ok(order)
+    }
+
+    fn lookup(&self, j: usize, role: &'static str, link: &str) -> Result<usize, ModelError> {
+        self.link_index
+            .get(link)
+            .copied()
+            .ok_or_else(|| ModelError::UnknownLink {
+                loc: self.loc(self.joint_line(j)),
+                joint: self.robot.joints[j].name.clone(),
+                role,
+                link: link.to_owned(),
+            })
+    }
+
+    fn root(&self, parent_joint: &[Option<usize>]) -> Result<usize, ModelError> {
+        let roots: Vec<usize> = (0..parent_joint.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        let names: Vec<String> = roots
+            .iter()
+            .map(|&l| format!("\"{}\"", self.robot.links[l].name))
+            .collect();
+        let detail = match roots.len() {
+            1 => return Ok(roots[0]),
+            0 if parent_joint.is_empty() => "the URDF has no <link>".to_owned(),
+            0 => "no root link: every link is some joint's child, so the joints form a cycle"
+                .to_owned(),
+            _ => format!(
+                "{} links are no joint's child ({}); a URDF needs exactly one root link",
+                roots.len(),
+                names.join(", ")
+            ),
+        };
+        let line = roots.get(1).and_then(|&l| self.link_line(l));
+        Err(ModelError::Tree {
+            loc: self.loc(line),
+            detail,
+        })
+    }
+
+    fn cycle_error(&self, reached: &[usize]) -> ModelError {
+        let first = (0..self.robot.links.len()).find(|l| !reached.contains(l));
+        let name = first.map_or("", |l| self.robot.links[l].name.as_str());
+        ModelError::Tree {
+            loc: self.loc(first.and_then(|l| self.link_line(l))),
+            detail: format!(
+                "link \"{name}\" is not reachable from the root link \"{}\": its joints form a cycle",
+                self.robot.links[reached[0]].name
+            ),
+        }
+    }
+
+    /// Converts link `i`; `moved_by` is its parent joint (old index).
+    fn link(&mut self, i: usize, moved_by: Option<usize>) -> Result<Link, ModelError> {
+        let src = &self.robot.links[i];
+        let line = self.link_line(i);
+        let moving =
+            moved_by.filter(|&j| self.robot.joints[j].joint_type != urdf_rs::JointType::Fixed);
+        let has_inertial = self.raw_links[i].is_none_or(|r| r.child("inertial").is_some());
+        let inertial = match (has_inertial, moving) {
+            (true, _) => self.inertial(i, moving.is_some())?,
+            (false, Some(j)) => {
+                return Err(ModelError::MissingInertial {
+                    loc: self.loc(line),
+                    link: src.name.clone(),
+                    joint: self.robot.joints[j].name.clone(),
+                })
+            }
+            (false, None) => None,
+        };
+        let visuals = src
+            .visual
+            .iter()
+            .map(|v| self.geometry(i, &v.origin, &v.geometry, self.rgba(v.material.as_ref())))
+            .collect::<Result<Vec<_>, _>>()?;
+        let collisions = src
+            .collision
+            .iter()
+            .map(|c| self.geometry(i, &c.origin, &c.geometry, None))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Link {
+            name: src.name.clone(),
+            inertial,
+            visuals: visuals.into_iter().flatten().collect(),
+            collisions: collisions.into_iter().flatten().collect(),
+            parent_joint: None,
+        })
+    }
+
+    /// The `<inertial>` of link `i`, validated; a zero-mass, zero-inertia block on a link that no
+    /// moving joint moves is taken as a massless frame (with a warning).
+    fn inertial(&mut self, i: usize, moving: bool) -> Result<Option<Inertial>, ModelError> {
+        let src = &self.robot.links[i];
+        let (line, name) = (self.link_line(i), src.name.clone());
+        let (m, t) = (src.inertial.mass.value, &src.inertial.inertia);
+        let tensor = Matrix3::new(
+            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+        );
+        if m == 0.0 && tensor == Matrix3::zeros() && !moving {
+            self.warn(
+                line,
+                format!("link \"{name}\" has a zero-mass <inertial>; taken as a massless frame"),
+            );
+            return Ok(None);
+        }
+        if !(m > 0.0 && m.is_finite()) {
+            return Err(ModelError::NonPositiveMass {
+                loc: self.loc(line),
+                link: name,
+                mass_kg: m,
+            });
+        }
+        let origin = &src.inertial.origin;
+        let invalid = |reason: String| ModelError::InvalidInertia {
+            loc: self.loc(line),
+            link: name.clone(),
+            reason,
+        };
+        if !pose_is_finite(origin) {
+            return Err(invalid("the <inertial><origin> is not finite".to_owned()));
+        }
+        check_inertia(&tensor).map_err(invalid)?;
+        let r = rpy(&origin.rpy).to_rotation_matrix();
+        Ok(Some(Inertial {
+            mass_kg: m,
+            com_m: Vector3::new(origin.xyz[0], origin.xyz[1], origin.xyz[2]),
+            inertia_kg_m2: r * tensor * r.transpose(),
+        }))
+    }
+
+    /// The colour of a visual: its own `<color>` or that of the named top-level `<material>`.
+    fn rgba(&self, material: Option<&urdf_rs::Material>) -> Option<[f64; 4]> {
+        let m = material?;
+        let color = m.color.as_ref().or_else(|| {
+            self.robot
+                .materials
+                .iter()
+                .find(|g| g.name == m.name)
+                .and_then(|g| g.color.as_ref())
+        })?;
+        Some(color.rgba.0)
+    }
+
+    /// Converts one shape of link `i`; `None` (with a warning) for shapes forcelab lacks.
+    fn geometry(
+        &mut self,
+        i: usize,
+        origin: &urdf_rs::Pose,
+        geometry: &urdf_rs::Geometry,
+        rgba: Option<[f64; 4]>,
+    ) -> Result<Option<Geometry>, ModelError> {
+        let (line, name) = (self.link_line(i), self.robot.links[i].name.clone());
+        if !pose_is_finite(origin) {
+            return Err(self.invalid("link", &name, line, "a geometry <origin> is not finite"));
+        }
+        let shape = match geometry {
+            urdf_rs::Geometry::Box { size } => Shape::Box {
+                size_m: Vector3::new(size[0], size[1], size[2]),
+            },
+            urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                radius_m: *radius,
+                length_m: *length,
+            },
+            urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
+            urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
+                path: self.resolve_mesh(i, filename)?,
+                scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::new(s[0], s[1], s[2])),
+            },
+            urdf_rs::Geometry::Capsule { .. } => {
+                self.warn(
+                    line,
+                    format!("link \"{name}\": capsule geometry is not supported; skipped"),
+                );
+                return Ok(None);
+            }
+        };
+        Ok(Some(Geometry {
+            origin: pose(origin),
+            shape,
+            rgba,
+        }))
+    }
+
+    fn invalid(
+        &self,
+        element: &'static str,
+        name: &str,
+        line: Option<usize>,
+        what: &str,
+    ) -> ModelError {
+        ModelError::InvalidValue {
+            loc: self.loc(line),
+            element,
+            name: name.to_owned(),
+            what: what.to_owned(),
+        }
+    }
+
+    /// Resolves a mesh filename: `package://` through the package paths, `file://` as absolute,
+    /// anything else relative to the URDF's directory. Never asks ROS.
+    fn resolve_mesh(&self, i: usize, filename: &str) -> Result<PathBuf, ModelError> {
+        let dir = self.path.parent().unwrap_or(Path::new(""));
+        let tried: Vec<PathBuf> = if let Some(rest) = filename.strip_prefix("package://") {
+            self.opts
+                .package_paths
+                .iter()
+                .map(|d| d.join(rest))
+                .collect()
+        } else if let Some(abs) = filename.strip_prefix("file://") {
+            vec![PathBuf::from(abs)]
+        } else if filename.contains("://") {
+            Vec::new()
+        } else {
+            vec![dir.join(filename)]
+        };
+        tried
+            .iter()
+            .find(|p| p.is_file())
+            .cloned()
+            .ok_or_else(|| ModelError::MissingMesh {
+                loc: self.loc(self.link_line(i)),
+                link: self.robot.links[i].name.clone(),
+                filename: filename.to_owned(),
+                tried,
+            })
+    }
+
+    /// Converts joint `j` (old index), renumbering links with `new_link` and assigning the next
+    /// dof index from `dof` to a moving joint.
+    fn joint(
+        &mut self,
+        j: usize,
+        new_link: &[usize],
+        dof: &mut usize,
+    ) -> Result<Joint, ModelError> {
+        let src = &self.robot.joints[j];
+        let line = self.joint_line(j);
+        let kind = match src.joint_type {
+            urdf_rs::JointType::Revolute => JointKind::Revolute,
+            urdf_rs::JointType::Continuous => JointKind::Continuous,
+            urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+            urdf_rs::JointType::Fixed => JointKind::Fixed,
+            ref other => {
+                return Err(ModelError::UnsupportedJoint {
+                    loc: self.loc(line),
+                    joint: src.name.clone(),
+                    kind: format!("{other:?}").to_lowercase(),
+                })
+            }
+        };
+        if !pose_is_finite(&src.origin) {
+            return Err(self.invalid("joint", &src.name, line, "its <origin> is not finite"));
+        }
+        let moving = kind != JointKind::Fixed;
+        let axis = self.axis(j, moving)?;
+        let (lower, upper, effort_limit, velocity_limit) = self.limits(j, kind)?;
+        let dynamics = src.dynamics.clone().unwrap_or_default();
+        let index = moving.then(|| {
+            *dof += 1;
+            *dof - 1
+        });
+        Ok(Joint {
+            name: src.name.clone(),
+            kind,
+            parent: new_link[self.link_index[src.parent.link.as_str()]],
+            child: new_link[self.link_index[src.child.link.as_str()]],
+            origin: pose(&src.origin),
+            axis,
+            lower,
+            upper,
+            effort_limit,
+            velocity_limit,
+            damping: dynamics.damping,
+            friction: dynamics.friction,
+            dof: index,
+        })
+    }
+
+    /// The unit axis of joint `j`; warns when a moving joint has no `<axis>` (urdf-rs silently
+    /// uses (1,0,0)), errors when the axis cannot be normalised.
+    fn axis(&mut self, j: usize, moving: bool) -> Result<Unit<Vector3<f64>>, ModelError> {
+        let src = &self.robot.joints[j];
+        let line = self.joint_line(j);
+        let missing = self.raw_joints[j].is_some_and(|r| r.child("axis").is_none());
+        if missing && moving {
+            let msg = format!(
+                "joint \"{}\" has no <axis>; the URDF default (1, 0, 0) is used",
+                src.name
+            );
+            self.warn(line, msg);
+        }
+        let a = Vector3::new(src.axis.xyz[0], src.axis.xyz[1], src.axis.xyz[2]);
+        match Unit::try_new(a, 1e-12) {
+            Some(u) if a.iter().all(|v| v.is_finite()) => Ok(u),
+            _ if !moving => Ok(Vector3::x_axis()),
+            _ => Err(ModelError::BadAxis {
+                loc: self.loc(line),
+                joint: src.name.clone(),
+                axis: src.axis.xyz.0,
+            }),
+        }
+    }
+
+    /// (lower, upper, effort, velocity) of joint `j`: continuous and fixed joints are unlimited,
+    /// absent effort/velocity attributes are +∞, a moving joint without `<limit>` is unlimited
+    /// (with a warning).
+    fn limits(&mut self, j: usize, kind: JointKind) -> Result<(f64, f64, f64, f64), ModelError> {
+        let src = &self.robot.joints[j];
+        let (name, line) = (src.name.clone(), self.joint_line(j));
+        let raw_limit = self.raw_joints[j].and_then(|r| r.child("limit"));
+        let Some(raw) = raw_limit else {
+            if matches!(kind, JointKind::Revolute | JointKind::Prismatic) {
+                self.warn(
+                    line,
+                    format!("joint \"{name}\" has no <limit>; taken as unlimited"),
+                );
+            }
+            return Ok((
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+            ));
+        };
+        let l = &src.limit;
+        let given = |attr: &str, value: f64| raw.attr(attr).map_or(f64::INFINITY, |_| value);
+        let (effort, velocity) = (given("effort", l.effort), given("velocity", l.velocity));
+        let (lower, upper) = match kind {
+            JointKind::Continuous | JointKind::Fixed => (f64::NEG_INFINITY, f64::INFINITY),
+            _ => (l.lower, l.upper),
+        };
+        let ordered = lower.partial_cmp(&upper).is_some_and(|o| o.is_le());
+        let non_negative = |v: f64| v.partial_cmp(&0.0).is_some_and(|o| o.is_ge());
+        if !ordered || !non_negative(effort) || !non_negative(velocity) {
+            let what = format!(
+                "invalid <limit>: lower {lower}, upper {upper}, effort {effort}, velocity {velocity}"
+            );
+            return Err(self.invalid("joint", &name, line, &what));
+        }
+        if lower == upper {
+            self.warn(
+                line,
+                format!("joint \"{name}\" has lower == upper = {lower}: it cannot move"),
+            );
+        }
+        Ok((lower, upper, effort, velocity))
+    }
+}

@@ -1,0 +1,222 @@
+//! A small, lenient XML scanner over the raw URDF text.
+//!
+//! urdf-rs gives neither line numbers nor "was this element present" (a missing `<axis>` becomes
+//! (1,0,0), a missing `<inertial>` mass 0), so the loader reads both from here.
+
+/// One XML element of the raw text.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RawElement {
+    /// Tag name.
+    pub name: String,
+    /// 1-based line of the `<`.
+    pub line: usize,
+    /// Byte offset just after the tag name (where attributes may be inserted).
+    pub after_name: usize,
+    /// Attributes in document order.
+    pub attrs: Vec<(String, String)>,
+    /// Child elements.
+    pub children: Vec<RawElement>,
+}
+
+impl RawElement {
+    /// Value of attribute `key`.
+    pub fn attr(&self, key: &str) -> Option<&str> {
+        self.attrs
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
+    }
+
+    /// First child element called `name`.
+    pub fn child(&self, name: &str) -> Option<&RawElement> {
+        self.children.iter().find(|c| c.name == name)
+    }
+
+    /// Child elements called `name`.
+    pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a RawElement> {
+        self.children.iter().filter(move |c| c.name == name)
+    }
+}
+
+/// Scans `text` and returns its root element, or a message with the line of the problem.
+pub(crate) fn scan(text: &str) -> Result<RawElement, String> {
+    let mut s = Scanner {
+        text,
+        pos: 0,
+        line: 1,
+        counted: 0,
+    };
+    let mut stack: Vec<RawElement> = Vec::new();
+    let mut root: Option<RawElement> = None;
+    while let Some(rel) = text[s.pos..].find('<') {
+        s.pos += rel;
+        if let Some(skip) = markup_end(&text[s.pos..]) {
+            s.pos += skip.ok_or_else(|| format!("line {}: unterminated markup", s.line_now()))?;
+            continue;
+        }
+        if text[s.pos..].starts_with("</") {
+            let end = text[s.pos..]
+                .find('>')
+                .ok_or_else(|| s.err("unterminated end tag"))?;
+            let name = text[s.pos + 2..s.pos + end].trim().to_owned();
+            let done = stack
+                .pop()
+                .ok_or_else(|| s.err("end tag without start tag"))?;
+            if done.name != name {
+                let opened = format!("<{}> opened on line {}", done.name, done.line);
+                return Err(s.err(&format!("</{name}> closes {opened}")));
+            }
+            s.pos += end + 1;
+            attach(&mut stack, &mut root, done);
+            continue;
+        }
+        let (element, self_closing) = s.start_tag()?;
+        if self_closing {
+            attach(&mut stack, &mut root, element);
+        } else {
+            stack.push(element);
+        }
+    }
+    if let Some(open) = stack.last() {
+        return Err(format!(
+            "line {}: <{}> is never closed",
+            open.line, open.name
+        ));
+    }
+    root.ok_or_else(|| "no XML element found".to_owned())
+}
+
+/// For comments, processing instructions, CDATA and DOCTYPE: `Some(Some(len))` to skip,
+/// `Some(None)` if unterminated; `None` for ordinary tags.
+fn markup_end(rest: &str) -> Option<Option<usize>> {
+    let closer = [
+        ("<!--", "-->"),
+        ("<![CDATA[", "]]>"),
+        ("<?", "?>"),
+        ("<!", ">"),
+    ]
+    .into_iter()
+    .find(|(open, _)| rest.starts_with(open))
+    .map(|(_, close)| close)?;
+    Some(rest.find(closer).map(|i| i + closer.len()))
+}
+
+fn attach(stack: &mut [RawElement], root: &mut Option<RawElement>, done: RawElement) {
+    match stack.last_mut() {
+        Some(parent) => parent.children.push(done),
+        None => {
+            if root.is_none() {
+                *root = Some(done);
+            }
+        }
+    }
+}
+
+struct Scanner<'a> {
+    text: &'a str,
+    pos: usize,
+    line: usize,
+    counted: usize,
+}
+
+impl Scanner<'_> {
+    fn line_now(&mut self) -> usize {
+        self.line += self.text[self.counted..self.pos].matches('\n').count();
+        self.counted = self.pos;
+        self.line
+    }
+
+    fn err(&mut self, what: &str) -> String {
+        format!("line {}: {what}", self.line_now())
+    }
+
+    /// Parses `<name attr="v" ...>` or `.../>` at `pos`.
+    fn start_tag(&mut self) -> Result<(RawElement, bool), String> {
+        let line = self.line_now();
+        let bytes = self.text.as_bytes();
+        let mut i = self.pos + 1;
+        while i < bytes.len() && !is_tag_delim(bytes[i]) {
+            i += 1;
+        }
+        let mut element = RawElement {
+            name: self.text[self.pos + 1..i].to_owned(),
+            line,
+            after_name: i,
+            ..RawElement::default()
+        };
+        loop {
+            while i < bytes.len() && bytes[i].is_ascii_whitespace() {
+                i += 1;
+            }
+            match bytes.get(i) {
+                None => return Err(format!("line {line}: unterminated <{}>", element.name)),
+                Some(b'>') => {
+                    self.pos = i + 1;
+                    return Ok((element, false));
+                }
+                Some(b'/') if bytes.get(i + 1) == Some(&b'>') => {
+                    self.pos = i + 2;
+                    return Ok((element, true));
+                }
+                Some(_) => {
+                    let (key, value, next) = attribute(self.text, i).ok_or_else(|| {
+                        format!("line {line}: bad attribute in <{}>", element.name)
+                    })?;
+                    element.attrs.push((key, value));
+                    i = next;
+                }
+            }
+        }
+    }
+}
+
+fn is_tag_delim(b: u8) -> bool {
+    b.is_ascii_whitespace() || b == b'>' || b == b'/'
+}
+
+/// Parses `key = "value"` starting at `start`; returns the key, the value and the next offset.
+fn attribute(text: &str, start: usize) -> Option<(String, String, usize)> {
+    let eq = start + text[start..].find('=')?;
+    let key = text[start..eq].trim();
+    let after = eq + 1 + (text[eq + 1..].len() - text[eq + 1..].trim_start().len());
+    let quote = *text.as_bytes().get(after)?;
+    if quote != b'"' && quote != b'\'' {
+        return None;
+    }
+    let close = after + 1 + text[after + 1..].find(quote as char)?;
+    if key.is_empty() || key.contains(['<', '>', '/']) {
+        return None;
+    }
+    Some((key.to_owned(), unescape(&text[after + 1..close]), close + 1))
+}
+
+fn unescape(v: &str) -> String {
+    v.replace("&quot;", "\"")
+        .replace("&apos;", "'")
+        .replace("&lt;", "<")
+        .replace("&gt;", ">")
+        .replace("&amp;", "&")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scans_lines_attributes_and_children() {
+        let text = "<?xml version=\"1.0\"?>\n<robot name='r'>\n  <!-- <link name=\"no\"/> -->\n  <link name=\"a\">\n    <inertial/>\n  </link>\n</robot>\n";
+        let root = scan(text).unwrap();
+        assert_eq!(root.name, "robot");
+        assert_eq!(root.attr("name"), Some("r"));
+        assert_eq!(root.children.len(), 1);
+        let link = &root.children[0];
+        assert_eq!((link.attr("name"), link.line), (Some("a"), 4));
+        assert_eq!(link.child("inertial").map(|e| e.line), Some(5));
+    }
+
+    #[test]
+    fn reports_unclosed_element() {
+        let err = scan("<robot>\n<link name=\"a\">\n</robot>").unwrap_err();
+        assert!(err.contains("line"), "{err}");
+    }
+}
