@@ -1,1 +1,21 @@
-//! forcelab runtime (under construction).
+//! The forcelab runtime: runs a validated scene.
+//!
+//! - [`setup`]: scene + URDF → true and nominal models, plant configuration, robot description.
+//! - [`host`]: the controller plugin host (the only `unsafe` in the engine).
+//! - [`run`]: the multi-rate loop (physics steps, control ticks, events).
+//! - [`layout`], [`recorder`]: the columns of `log.csv` and the CSV writer.
+//! - [`truth`]: ground truth at physics-step resolution (contacts, bounces, peaks).
+//! - [`outputs`]: `summary.json` and `manifest.json`.
+
+pub mod error;
+pub mod host;
+pub mod layout;
+pub mod outputs;
+pub mod recorder;
+pub mod run;
+pub mod setup;
+pub mod truth;
+
+pub use error::RunError;
+pub use outputs::{Manifest, Summary};
+pub use run::{output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport};

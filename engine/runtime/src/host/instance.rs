@@ -1,0 +1,268 @@
+//! One controller instance: create, step, reset and destroy through the checked descriptor.
+
+use super::library::PluginLibrary;
+use super::model_services::ModelServices;
+pub use super::storage::RobotDescription;
+use super::storage::CreateStorage;
+use super::{status_name, HostError};
+use forcelab_model::RobotModel;
+use forcelab_scene::ParamValue;
+use forcelab_sdk::abi::*;
+use std::collections::BTreeMap;
+use std::ffi::{c_char, c_void, CStr};
+
+/// What a run gives the host to create its controller.
+pub struct InstanceSetup<'a> {
+    /// The robot as the controller may know it.
+    pub robot: &'a RobotDescription,
+    /// The controller's nominal model (for the model services).
+    pub nominal_model: RobotModel,
+    /// The scene's controller parameters.
+    pub params: &'a BTreeMap<String, ParamValue>,
+    /// Reference channel names, in input order.
+    pub references: &'a [String],
+    /// Control period, s.
+    pub control_period_s: f64,
+    /// The scene's seed.
+    pub seed: u64,
+}
+
+/// A declared log channel of the plugin.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PluginChannel {
+    /// Channel name.
+    pub name: String,
+    /// Unit.
+    pub unit: String,
+}
+
+/// How a successful step went.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepOutcome {
+    /// Commands are fresh.
+    Ok,
+    /// Commands are fresh; the plugin had something to say.
+    Warning(String),
+    /// The plugin discarded this tick: the previous commands are held.
+    Discard(String),
+}
+
+/// A live controller. Dropping it destroys the instance (unless it reported Fatal).
+pub struct ControllerInstance {
+    instance: *mut c_void,
+    channels: Vec<PluginChannel>,
+    commands: Vec<f64>,
+    held: Vec<f64>,
+    channel_values: Vec<f64>,
+    fatal: bool,
+    plugin: String,
+    // Kept alive for the plugin: the model table, its context and the create storage. The
+    // library is declared last so its code is unmapped after the instance is destroyed.
+    _model_table: Box<FlModel>,
+    _services: Box<ModelServices>,
+    _storage: Box<CreateStorage>,
+    library: PluginLibrary,
+}
+
+impl ControllerInstance {
+    /// Calls the plugin's `create` and reads the channels it declares.
+    pub fn create(library: PluginLibrary, setup: InstanceSetup<'_>) -> Result<Self, HostError> {
+        let plugin = library.name_and_version().0;
+        let storage = CreateStorage::new(setup.robot, setup.params, setup.references)?;
+        let services = ModelServices::new(setup.nominal_model);
+        let model_table = Box::new(services.table());
+        let (params, n_params) = storage.params();
+        let (reference_names, n_references) = storage.reference_names();
+        let args = FlCreateArgs {
+            struct_size: std::mem::size_of::<FlCreateArgs>() as u32,
+            abi_major: ABI_MAJOR,
+            abi_minor: ABI_MINOR,
+            control_period_s: setup.control_period_s,
+            seed: setup.seed,
+            robot: storage.robot(),
+            params,
+            n_params,
+            reference_names,
+            n_references,
+            model: &*model_table,
+        };
+        let mut info = FlInstanceInfo {
+            struct_size: std::mem::size_of::<FlInstanceInfo>() as u32,
+            channels: std::ptr::null(),
+            n_channels: 0,
+        };
+        let mut instance = std::ptr::null_mut();
+        let mut message = [0 as c_char; 1024];
+        let create = library.descriptor().create;
+        // SAFETY: every pointer in args points into storage/services/model_table, which live
+        // until the instance is destroyed; message is a writable buffer of the stated size.
+        let status = unsafe {
+            create(&args, &mut instance, &mut info, message.as_mut_ptr(), message.len())
+        };
+        if status != FL_OK && status != FL_WARNING || instance.is_null() {
+            return Err(HostError::CreateFailed {
+                plugin,
+                status: status_name(status),
+                message: buffer_text(&message),
+            });
+        }
+        // SAFETY: on success the plugin hands back n_channels declarations that stay valid
+        // until destroy.
+        let channels = unsafe { read_channels(&info) };
+        let n = setup.robot.joint_names.len();
+        Ok(Self {
+            instance,
+            channel_values: vec![0.0; channels.len()],
+            channels,
+            commands: vec![0.0; n],
+            held: vec![0.0; n],
+            fatal: false,
+            plugin,
+            _model_table: model_table,
+            _services: services,
+            _storage: storage,
+            library,
+        })
+    }
+
+    /// The channels the plugin declared.
+    pub fn channels(&self) -> &[PluginChannel] {
+        &self.channels
+    }
+
+    /// The commands of the last step (held ones after a Discard).
+    pub fn commands(&self) -> &[f64] {
+        &self.commands
+    }
+
+    /// The channel values of the last step.
+    pub fn channel_values(&self) -> &[f64] {
+        &self.channel_values
+    }
+
+    /// Runs one control tick. `wrench` is `None` when the robot has no sensor.
+    pub fn step(
+        &mut self,
+        tick: u64,
+        time_s: f64,
+        q: &[f64],
+        wrench: Option<[f64; 6]>,
+        references: &[f64],
+    ) -> Result<StepOutcome, HostError> {
+        self.held.copy_from_slice(&self.commands);
+        let inputs = FlInputs {
+            struct_size: std::mem::size_of::<FlInputs>() as u32,
+            wrench_valid: u32::from(wrench.is_some()),
+            tick,
+            time_s,
+            q: q.as_ptr(),
+            n_joints: q.len(),
+            wrench: wrench.unwrap_or([0.0; 6]),
+            references: references.as_ptr(),
+            n_references: references.len(),
+        };
+        let mut outputs = FlOutputs {
+            commands: self.commands.as_mut_ptr(),
+            n_commands: self.commands.len(),
+            channels: self.channel_values.as_mut_ptr(),
+            n_channels: self.channel_values.len(),
+        };
+        let step = self.library.descriptor().step;
+        // SAFETY: inputs point at live host buffers of the stated lengths for this call;
+        // outputs at host-owned buffers of the stated lengths; instance came from create.
+        let status = unsafe { step(self.instance, &inputs, &mut outputs) };
+        match status {
+            FL_OK => Ok(StepOutcome::Ok),
+            FL_WARNING => Ok(StepOutcome::Warning(self.message())),
+            FL_DISCARD => {
+                self.commands.copy_from_slice(&self.held);
+                Ok(StepOutcome::Discard(self.message()))
+            }
+            other => Err(self.failure(other, "step", tick, time_s)),
+        }
+    }
+
+    /// Returns the instance to its just-created state.
+    pub fn reset(&mut self, tick: u64, time_s: f64) -> Result<(), HostError> {
+        let reset = self.library.descriptor().reset;
+        // SAFETY: instance came from create and has not been destroyed.
+        let status = unsafe { reset(self.instance) };
+        if status == FL_OK || status == FL_WARNING {
+            self.commands.fill(0.0);
+            Ok(())
+        } else {
+            Err(self.failure(status, "reset", tick, time_s))
+        }
+    }
+
+    fn failure(&mut self, status: FlStatus, call: &'static str, tick: u64, time_s: f64) -> HostError {
+        self.fatal |= status == FL_FATAL;
+        let message = if self.fatal { String::new() } else { self.message() };
+        HostError::CallFailed {
+            plugin: self.plugin.clone(),
+            call,
+            status: status_name(status),
+            tick,
+            time_s,
+            message,
+        }
+    }
+
+    /// The plugin's last message.
+    fn message(&self) -> String {
+        let message = self.library.descriptor().message;
+        // SAFETY: instance is live; the returned string is valid until the next call on it.
+        let ptr = unsafe { message(self.instance) };
+        if ptr.is_null() {
+            return String::new();
+        }
+        // SAFETY: the plugin returns a NUL-terminated string (checked non-null above).
+        unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned()
+    }
+}
+
+impl Drop for ControllerInstance {
+    fn drop(&mut self) {
+        if !self.fatal {
+            let destroy = self.library.descriptor().destroy;
+            // SAFETY: instance came from create; after Fatal the plugin is not called again.
+            unsafe { destroy(self.instance) };
+        }
+    }
+}
+
+fn buffer_text(buffer: &[c_char]) -> String {
+    let bytes: Vec<u8> = buffer
+        .iter()
+        .take_while(|c| **c != 0)
+        .map(|c| *c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// Copies the plugin's channel declarations.
+///
+/// # Safety
+/// `info.channels` must point at `info.n_channels` declarations with NUL-terminated strings.
+unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
+    if info.channels.is_null() {
+        return Vec::new();
+    }
+    // SAFETY: caller contract.
+    let decls = unsafe { std::slice::from_raw_parts(info.channels, info.n_channels) };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            // SAFETY: caller contract: NUL-terminated strings owned by the instance.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    decls
+        .iter()
+        .map(|d| PluginChannel {
+            name: text(d.name),
+            unit: text(d.unit),
+        })
+        .collect()
+}

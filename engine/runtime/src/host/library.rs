@@ -1,0 +1,180 @@
+//! Finding and opening a plugin library, and checking its descriptor before anything else.
+
+use super::HostError;
+use forcelab_sdk::abi::{FlDescriptor, FlDescriptorFn, ABI_MAJOR, ABI_MINOR, DESCRIPTOR_SYMBOL};
+use std::path::{Path, PathBuf};
+
+/// Where plugin names are looked up, in order.
+#[derive(Debug, Clone, Default)]
+pub struct PluginSearch {
+    /// Directories searched for `lib<name>.so` (or the platform's equivalent).
+    pub dirs: Vec<PathBuf>,
+}
+
+impl PluginSearch {
+    /// The default search: `FORCELAB_PLUGIN_PATH` (':'-separated), the scene's directory, the
+    /// running executable's directory and its parent (so `target/<profile>/` is found from
+    /// both the `forcelab` binary and test executables in `target/<profile>/deps/`).
+    pub fn standard(scene_dir: &Path) -> Self {
+        let mut dirs: Vec<PathBuf> = std::env::var_os("FORCELAB_PLUGIN_PATH")
+            .map(|v| std::env::split_paths(&v).collect())
+            .unwrap_or_default();
+        dirs.push(scene_dir.to_path_buf());
+        if let Ok(exe) = std::env::current_exe() {
+            if let Some(dir) = exe.parent() {
+                dirs.push(dir.to_path_buf());
+                if let Some(up) = dir.parent() {
+                    dirs.push(up.to_path_buf());
+                }
+            }
+        }
+        Self { dirs }
+    }
+
+    /// Resolves a scene's `plugin` value: a path is used as is, a name is searched for.
+    pub fn resolve(&self, plugin: &str) -> Result<PathBuf, HostError> {
+        if looks_like_path(plugin) {
+            let path = PathBuf::from(plugin);
+            return if path.is_file() {
+                Ok(path)
+            } else {
+                Err(HostError::NotFound {
+                    name: plugin.to_string(),
+                    searched: vec![path],
+                })
+            };
+        }
+        let file = libloading::library_filename(plugin);
+        let searched: Vec<PathBuf> = self.dirs.iter().map(|d| d.join(&file)).collect();
+        searched
+            .iter()
+            .find(|p| p.is_file())
+            .cloned()
+            .ok_or(HostError::NotFound {
+                name: plugin.to_string(),
+                searched,
+            })
+    }
+}
+
+fn looks_like_path(plugin: &str) -> bool {
+    plugin.contains('/')
+        || plugin.contains('\\')
+        || [".so", ".dylib", ".dll"].iter().any(|e| plugin.ends_with(e))
+}
+
+/// An opened plugin library whose descriptor passed the ABI checks.
+pub struct PluginLibrary {
+    path: PathBuf,
+    descriptor: FlDescriptor,
+    // Keeps the code behind `descriptor`'s function pointers mapped. Declared last so it is
+    // dropped after everything that could call into it.
+    _library: libloading::Library,
+}
+
+impl std::fmt::Debug for PluginLibrary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PluginLibrary")
+            .field("path", &self.path)
+            .finish()
+    }
+}
+
+impl PluginLibrary {
+    /// Opens the library, finds the descriptor symbol and checks `struct_size` and the ABI
+    /// version before reading any other field.
+    pub fn open(path: &Path) -> Result<Self, HostError> {
+        // SAFETY: loading a library runs its initialisers; forcelab plugins are trusted code
+        // named by the user's scene, exactly like any dynamically linked dependency.
+        let library = unsafe { libloading::Library::new(path) }.map_err(|e| {
+            HostError::LoadFailed {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            }
+        })?;
+        // SAFETY: the symbol's type is fixed by the ABI header (`fl_descriptor_fn`).
+        let entry: FlDescriptorFn = unsafe { library.get::<FlDescriptorFn>(DESCRIPTOR_SYMBOL) }
+            .map(|s| *s)
+            .map_err(|_| HostError::MissingSymbol {
+                path: path.to_path_buf(),
+                symbol: DESCRIPTOR_SYMBOL.to_string(),
+            })?;
+        // SAFETY: the entry point takes no arguments and returns a pointer to a static
+        // descriptor (or null), per the ABI.
+        let raw = unsafe { entry() };
+        let descriptor = read_descriptor(path, raw)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            descriptor,
+            _library: library,
+        })
+    }
+
+    /// The library's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The checked descriptor.
+    pub fn descriptor(&self) -> &FlDescriptor {
+        &self.descriptor
+    }
+
+    /// The plugin's own name and version from its descriptor.
+    pub fn name_and_version(&self) -> (String, String) {
+        let read = |p: *const std::ffi::c_char| {
+            if p.is_null() {
+                String::new()
+            } else {
+                // SAFETY: descriptor strings are NUL-terminated statics of the plugin, which
+                // stays loaded as long as `self`.
+                unsafe { std::ffi::CStr::from_ptr(p) }
+                    .to_string_lossy()
+                    .into_owned()
+            }
+        };
+        (read(self.descriptor.name), read(self.descriptor.version))
+    }
+}
+
+/// Validates the descriptor header, then copies the whole descriptor.
+fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor, HostError> {
+    let min = std::mem::size_of::<FlDescriptor>() as u32;
+    if raw.is_null() {
+        return Err(HostError::BadDescriptor {
+            path: path.to_path_buf(),
+            found: 0,
+            expected: min,
+        });
+    }
+    // SAFETY: the first three fields (u32, u16, u16) are common to every ABI version; they are
+    // read before anything else, through a pointer the plugin returned as its descriptor.
+    let (size, major, minor) = unsafe {
+        let header = raw.cast::<u32>();
+        let versions = raw.cast::<u8>().add(4).cast::<u16>();
+        (
+            header.read_unaligned(),
+            versions.read_unaligned(),
+            versions.add(1).read_unaligned(),
+        )
+    };
+    if major != ABI_MAJOR || minor > ABI_MINOR {
+        return Err(HostError::AbiMismatch {
+            path: path.to_path_buf(),
+            found_major: major,
+            found_minor: minor,
+            host_major: ABI_MAJOR,
+            host_minor: ABI_MINOR,
+        });
+    }
+    if size < min {
+        return Err(HostError::BadDescriptor {
+            path: path.to_path_buf(),
+            found: size,
+            expected: min,
+        });
+    }
+    // SAFETY: the version and size checks above guarantee an ABI 1.x descriptor at least as
+    // large as ours.
+    Ok(unsafe { raw.read_unaligned() })
+}

@@ -1,0 +1,123 @@
+//! The controller host: loads a plugin library, checks its ABI, and drives one instance.
+//!
+//! This module is the plugin boundary: the only place in the engine with `unsafe` code.
+
+pub mod instance;
+pub mod library;
+pub mod model_services;
+mod storage;
+
+pub use instance::{ControllerInstance, InstanceSetup, StepOutcome};
+pub use library::{PluginLibrary, PluginSearch};
+pub use model_services::ModelServices;
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// What can go wrong at the plugin boundary.
+#[derive(Debug, Error)]
+pub enum HostError {
+    /// No file for the plugin name was found.
+    #[error("plugin `{name}` not found; searched:\n{}", list(.searched))]
+    NotFound {
+        /// The name the scene gave.
+        name: String,
+        /// Every path tried, in order.
+        searched: Vec<PathBuf>,
+    },
+    /// The dynamic loader refused the file.
+    #[error("cannot load plugin {}: {message}", .path.display())]
+    LoadFailed {
+        /// The library path.
+        path: PathBuf,
+        /// The loader's message.
+        message: String,
+    },
+    /// The library lacks the descriptor symbol.
+    #[error("plugin {} does not export `{symbol}` (is it a forcelab controller built with export_controller!?)", .path.display())]
+    MissingSymbol {
+        /// The library path.
+        path: PathBuf,
+        /// The symbol looked for.
+        symbol: String,
+    },
+    /// The plugin was built for another ABI version.
+    #[error("plugin {} was built for controller ABI {found_major}.{found_minor}; this forcelab provides ABI {host_major}.{host_minor} (same major, minor ≤ {host_minor} needed)", .path.display())]
+    AbiMismatch {
+        /// The library path.
+        path: PathBuf,
+        /// Major version in the descriptor.
+        found_major: u16,
+        /// Minor version in the descriptor.
+        found_minor: u16,
+        /// The host's major version.
+        host_major: u16,
+        /// The host's minor version.
+        host_minor: u16,
+    },
+    /// The descriptor is smaller than ABI 1.0's.
+    #[error("plugin {}: descriptor struct_size {found} is smaller than ABI 1.0's {expected}", .path.display())]
+    BadDescriptor {
+        /// The library path.
+        path: PathBuf,
+        /// The size found.
+        found: u32,
+        /// The minimum size.
+        expected: u32,
+    },
+    /// A string handed to the plugin contains a NUL byte.
+    #[error("{what} `{value}` contains a NUL byte")]
+    NulInString {
+        /// What the string is.
+        what: &'static str,
+        /// The offending value (lossy).
+        value: String,
+    },
+    /// create failed.
+    #[error("controller `{plugin}` failed to create ({status}): {message}")]
+    CreateFailed {
+        /// Plugin name.
+        plugin: String,
+        /// Status name.
+        status: &'static str,
+        /// The plugin's message.
+        message: String,
+    },
+    /// A call returned Error or Fatal.
+    #[error("controller `{plugin}` returned {status} in {call} at tick {tick} (t = {time_s:.6} s): {message}")]
+    CallFailed {
+        /// Plugin name.
+        plugin: String,
+        /// Which entry point.
+        call: &'static str,
+        /// Status name.
+        status: &'static str,
+        /// Tick of the call.
+        tick: u64,
+        /// Simulated time of the call, s.
+        time_s: f64,
+        /// The plugin's message.
+        message: String,
+    },
+}
+
+fn list(paths: &[PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| format!("  {}", p.display()))
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// Human name of a status code.
+pub fn status_name(status: i32) -> &'static str {
+    use forcelab_sdk::abi::*;
+    match status {
+        FL_OK => "OK",
+        FL_WARNING => "Warning",
+        FL_DISCARD => "Discard",
+        FL_ERROR => "Error",
+        FL_FATAL => "Fatal",
+        _ => "an unknown status",
+    }
+}

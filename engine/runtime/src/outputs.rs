@@ -1,0 +1,103 @@
+//! `summary.json` and `manifest.json`: their schemas (documented in `engine/runtime/SCHEMA.md`)
+//! and writing them.
+
+use crate::error::RunError;
+use crate::recorder::Channel;
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// `summary.json`: how the run went and what came out. A stable schema; later versions only
+/// add keys.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct Summary {
+    /// `"ok"` or `"error"`.
+    pub status: String,
+    /// The error message when `status` is `"error"`, else null.
+    pub error: Option<String>,
+    /// Simulated time reached, s.
+    pub sim_time_s: f64,
+    /// Physics steps taken.
+    pub physics_steps: u64,
+    /// Control ticks run.
+    pub control_ticks: u64,
+    /// Wall-clock time of the run loop, s.
+    pub wall_time_s: f64,
+    /// Simulated time per wall-clock time.
+    pub real_time_factor: f64,
+    /// Joint-ticks at which the commanded effort exceeded the URDF effort limit.
+    pub torque_saturations: u64,
+    /// Largest true normal contact force, N.
+    pub peak_contact_force_n: f64,
+    /// Contact losses (bounces) after first contact, from the true contact state.
+    pub contact_losses: u32,
+    /// Time of the first true contact, s (null if none).
+    pub first_contact_time_s: Option<f64>,
+    /// Mean of (reference `force_n` − measured normal force) over the last 20 % of the run, N
+    /// (null without a `force_n` reference).
+    pub final_force_error_n: Option<f64>,
+    /// Steps the plugin answered with Warning.
+    pub controller_warnings: u64,
+    /// Steps the plugin answered with Discard.
+    pub controller_discards: u64,
+    /// The first plugin messages (at most 20), with their tick.
+    pub controller_messages: Vec<String>,
+    /// URDF loader warnings.
+    pub model_warnings: Vec<String>,
+}
+
+/// `manifest.json`: what exactly was run.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Manifest {
+    /// forcelab version.
+    pub forcelab_version: String,
+    /// Controller ABI version of this host.
+    pub controller_abi: String,
+    /// The scene file.
+    pub scene_path: PathBuf,
+    /// SHA-256 of the scene file's bytes.
+    pub scene_sha256: String,
+    /// The scene's seed.
+    pub seed: u64,
+    /// The URDF.
+    pub urdf_path: PathBuf,
+    /// SHA-256 of the URDF's bytes.
+    pub urdf_sha256: String,
+    /// The plugin library.
+    pub plugin_path: PathBuf,
+    /// SHA-256 of the plugin library.
+    pub plugin_sha256: String,
+    /// The plugin's name and version from its descriptor.
+    pub plugin_name: String,
+    /// The plugin's version.
+    pub plugin_version: String,
+    /// Control rate, Hz.
+    pub control_rate_hz: f64,
+    /// Physics step, s.
+    pub physics_dt_s: f64,
+    /// Physics steps per control tick.
+    pub steps_per_tick: u32,
+    /// The columns of `log.csv` with their units.
+    pub channels: Vec<Channel>,
+}
+
+/// Hex SHA-256 of a file.
+pub fn sha256_file(path: &Path) -> Result<String, RunError> {
+    let bytes = std::fs::read(path).map_err(|e| RunError::io(path, e))?;
+    Ok(sha256_bytes(&bytes))
+}
+
+/// Hex SHA-256 of bytes.
+pub fn sha256_bytes(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Writes `value` as pretty JSON to `path`.
+pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), RunError> {
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| RunError::io(path, std::io::Error::other(e)))?;
+    std::fs::write(path, text + "\n").map_err(|e| RunError::io(path, e))
+}

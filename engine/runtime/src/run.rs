@@ -1,0 +1,400 @@
+//! One run: scene → plant + controller → multi-rate loop → recorder → outputs.
+//!
+//! Clock: the control period T is an exact multiple of the physics step (`steps_per_tick`);
+//! tick k happens at t = k·T, right before the physics steps of its period. The command of
+//! tick k is held (zero-order hold) over those steps. Scene events take effect at the first
+//! physics step at or after their time.
+
+use crate::error::RunError;
+use crate::host::{ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome};
+use crate::layout::Layout;
+use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, Summary};
+use crate::recorder::CsvRecorder;
+use crate::setup::{prepare, Prepared};
+use crate::truth::TruthTracker;
+use forcelab_plant::Plant;
+use forcelab_scene::{EventAction, Profile, Scene};
+use forcelab_sdk::abi::{ABI_MAJOR, ABI_MINOR};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Options of a run that do not come from the scene.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output directory; overrides the scene's `output.dir`.
+    pub out_dir: Option<PathBuf>,
+    /// Where plugin names are looked up; default [`PluginSearch::standard`].
+    pub search: Option<PluginSearch>,
+}
+
+/// Receives progress while a run goes (a progress bar, for instance).
+pub trait RunObserver {
+    /// Simulated time reached, s, out of the scene's duration.
+    fn progress(&mut self, _sim_time_s: f64, _duration_s: f64) {}
+}
+
+/// An observer that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Quiet;
+
+impl RunObserver for Quiet {}
+
+/// What a finished run reports.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// Where the outputs are.
+    pub out_dir: PathBuf,
+    /// The summary as written to `summary.json`.
+    pub summary: Summary,
+}
+
+/// The output directory of a run: the option, else the scene's `output.dir`, else
+/// `out/<scene name>`.
+pub fn output_dir(scene: &Scene, options: &RunOptions) -> PathBuf {
+    options
+        .out_dir
+        .clone()
+        .or_else(|| scene.output.dir.clone())
+        .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
+}
+
+/// Runs a scene to the end or to its first error. Whatever happens after the output directory
+/// exists, `summary.json` is written, and a run that started keeps the log it wrote so far.
+pub fn run_scene(
+    scene: &Scene,
+    options: &RunOptions,
+    observer: &mut dyn RunObserver,
+) -> Result<RunReport, RunError> {
+    let out_dir = output_dir(scene, options);
+    std::fs::create_dir_all(&out_dir).map_err(|e| RunError::io(&out_dir, e))?;
+    let mut summary = Summary::default();
+    let result = Simulation::start(scene, options, &out_dir).and_then(|mut sim| {
+        let outcome = sim.run(observer);
+        sim.finish(&mut summary);
+        outcome
+    });
+    summary.status = if result.is_ok() { "ok" } else { "error" }.into();
+    summary.error = result.as_ref().err().map(|e| e.to_string());
+    write_json(&out_dir.join("summary.json"), &summary)?;
+    result.map(|()| RunReport { out_dir, summary })
+}
+
+/// The state of a run in progress.
+struct Simulation<'a> {
+    scene: &'a Scene,
+    prepared: Prepared,
+    plant: Plant,
+    controller: ControllerInstance,
+    layout: Layout,
+    recorder: CsvRecorder,
+    log_path: PathBuf,
+    row: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    refs: Vec<f64>,
+    applied: Vec<f64>,
+    profiles: Vec<Profile>,
+    next_event: usize,
+    truth: TruthTracker,
+    ticks: u64,
+    saturations: u64,
+    warnings: u64,
+    discards: u64,
+    messages: Vec<String>,
+    force_ref: Option<usize>,
+    force_series: Vec<(f64, f64)>,
+    wall: Instant,
+    wall_time_s: f64,
+}
+
+impl<'a> Simulation<'a> {
+    fn start(scene: &'a Scene, options: &RunOptions, out_dir: &Path) -> Result<Self, RunError> {
+        let prepared = prepare(scene)?;
+        let plant = Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
+            file: scene.path.clone(),
+            source,
+        })?;
+        let search = options
+            .search
+            .clone()
+            .unwrap_or_else(|| PluginSearch::standard(&scene.dir));
+        let plugin_path = search.resolve(&scene.controller.plugin)?;
+        let library = PluginLibrary::open(&plugin_path)?;
+        let (plugin_name, plugin_version) = library.name_and_version();
+        let controller = ControllerInstance::create(
+            library,
+            InstanceSetup {
+                robot: &prepared.robot,
+                nominal_model: prepared.nominal.clone(),
+                params: &scene.controller.params,
+                references: &prepared.references,
+                control_period_s: scene.timing.control_period_s,
+                seed: scene.seed,
+            },
+        )?;
+        let layout = Layout::new(&prepared.model, &prepared.references, controller.channels());
+        let manifest = Manifest {
+            forcelab_version: env!("CARGO_PKG_VERSION").into(),
+            controller_abi: format!("{ABI_MAJOR}.{ABI_MINOR}"),
+            scene_path: scene.path.clone(),
+            scene_sha256: sha256_bytes(scene.text.as_bytes()),
+            seed: scene.seed,
+            urdf_path: scene.robot.urdf.clone(),
+            urdf_sha256: sha256_file(&scene.robot.urdf)?,
+            plugin_sha256: sha256_file(&plugin_path)?,
+            plugin_path,
+            plugin_name,
+            plugin_version,
+            control_rate_hz: scene.timing.control_rate_hz,
+            physics_dt_s: scene.timing.physics_dt_s,
+            steps_per_tick: scene.timing.steps_per_tick,
+            channels: layout.channels.clone(),
+        };
+        write_json(&out_dir.join("manifest.json"), &manifest)?;
+        let log_path = out_dir.join("log.csv");
+        let recorder =
+            CsvRecorder::create(&log_path, &layout.channels).map_err(|e| RunError::io(&log_path, e))?;
+        let n = layout.n;
+        let n_ticks = tick_count(scene);
+        Ok(Self {
+            row: vec![0.0; layout.width()],
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            refs: vec![0.0; prepared.references.len()],
+            applied: vec![0.0; n],
+            profiles: scene.references.iter().map(|r| r.profile.clone()).collect(),
+            force_ref: prepared.references.iter().position(|r| r == "force_n"),
+            force_series: Vec::with_capacity(n_ticks as usize),
+            next_event: 0,
+            truth: TruthTracker::default(),
+            ticks: 0,
+            saturations: 0,
+            warnings: 0,
+            discards: 0,
+            messages: Vec::new(),
+            wall: Instant::now(),
+            wall_time_s: 0.0,
+            scene,
+            prepared,
+            plant,
+            controller,
+            layout,
+            recorder,
+            log_path,
+        })
+    }
+
+    /// The loop over control ticks; on error the log written so far is flushed.
+    fn run(&mut self, observer: &mut dyn RunObserver) -> Result<(), RunError> {
+        self.wall = Instant::now();
+        let n_ticks = tick_count(self.scene);
+        let mut result = Ok(());
+        for tick in 0..n_ticks {
+            result = self.tick(tick);
+            if result.is_err() {
+                break;
+            }
+            observer.progress(self.plant.steps() as f64 * self.plant.dt_s(), self.scene.duration_s);
+        }
+        self.wall_time_s = self.wall.elapsed().as_secs_f64();
+        let flushed = self.recorder.flush().map_err(|e| RunError::io(&self.log_path, e));
+        result.and(flushed)
+    }
+
+    fn tick(&mut self, tick: u64) -> Result<(), RunError> {
+        let time_s = tick as f64 * self.scene.timing.control_period_s;
+        self.plant.joint_positions(&mut self.q);
+        let wrench = self.plant.sensor_wrench();
+        for (value, profile) in self.refs.iter_mut().zip(&self.profiles) {
+            *value = profile.value_at(time_s);
+        }
+        let outcome = self.controller.step(tick, time_s, &self.q, wrench, &self.refs);
+        self.note(tick, outcome?);
+        self.check_commands(tick, time_s)?;
+        self.actuate();
+        self.record(time_s, wrench)?;
+        self.ticks += 1;
+        self.truth.begin_tick();
+        for _ in 0..self.scene.timing.steps_per_tick {
+            self.apply_due_events();
+            self.plant.step();
+            let t = self.plant.steps() as f64 * self.plant.dt_s();
+            self.truth.update(&self.plant.contact(), t);
+            self.check_blow_up(t)?;
+        }
+        Ok(())
+    }
+
+    fn note(&mut self, tick: u64, outcome: StepOutcome) {
+        let message = match outcome {
+            StepOutcome::Ok => return,
+            StepOutcome::Warning(m) => {
+                self.warnings += 1;
+                m
+            }
+            StepOutcome::Discard(m) => {
+                self.discards += 1;
+                m
+            }
+        };
+        if self.messages.len() < 20 {
+            self.messages.push(format!("tick {tick}: {message}"));
+        }
+    }
+
+    fn check_commands(&self, tick: u64, time_s: f64) -> Result<(), RunError> {
+        match self.controller.commands().iter().position(|c| !c.is_finite()) {
+            None => Ok(()),
+            Some(i) => Err(RunError::NonFiniteCommand {
+                channel: self.layout.command_name(i).to_string(),
+                value: self.controller.commands()[i],
+                tick,
+                time_s,
+            }),
+        }
+    }
+
+    /// Saturates each command at the joint's URDF effort limit (`to320s` in Volpe & Khosla).
+    fn actuate(&mut self) {
+        let joints = self.prepared.model.moving_joints();
+        for ((out, cmd), joint) in self.applied.iter_mut().zip(self.controller.commands()).zip(joints) {
+            let limit = joint.effort_limit;
+            *out = cmd.clamp(-limit, limit);
+            if cmd.abs() > limit {
+                self.saturations += 1;
+            }
+        }
+        self.plant.set_joint_efforts(&self.applied);
+    }
+
+    fn record(&mut self, time_s: f64, wrench: Option<[f64; 6]>) -> Result<(), RunError> {
+        let l = &self.layout;
+        let n = l.n;
+        self.row[0] = time_s;
+        self.row[l.q..l.q + n].copy_from_slice(&self.q);
+        self.row[l.tau_cmd..l.tau_cmd + n].copy_from_slice(self.controller.commands());
+        self.row[l.tau_applied..l.tau_applied + n].copy_from_slice(&self.applied);
+        let w = wrench.unwrap_or([f64::NAN; 6]);
+        self.row[l.wrench..l.wrench + 6].copy_from_slice(&w);
+        let measured = self.measured_normal_force(wrench);
+        self.row[l.force_measured] = measured;
+        self.row[l.refs..l.refs + self.refs.len()].copy_from_slice(&self.refs);
+        let values = self.controller.channel_values();
+        self.row[l.plugin..l.plugin + values.len()].copy_from_slice(values);
+        self.plant.joint_velocities(&mut self.qd);
+        self.row[l.truth..l.truth + n].copy_from_slice(&self.qd);
+        let contact = self.plant.contact();
+        let tail = l.truth + n;
+        self.row[tail] = contact.normal_force_n;
+        self.row[tail + 1] = contact.env_deflection_m;
+        self.row[tail + 2] = f64::from(u8::from(self.truth.contact_in_tick));
+        self.row[tail + 3] = self.plant.kinetic_energy_j();
+        if let Some(r) = self.force_ref {
+            self.force_series.push((self.refs[r], measured));
+        }
+        self.recorder
+            .write_row(&self.row)
+            .map_err(|e| RunError::io(&self.log_path, e))
+    }
+
+    /// The measured force along the surface's inward normal (the force the robot applies to
+    /// the environment, as the sensor sees it); without an environment, the sensor's x axis.
+    fn measured_normal_force(&self, wrench: Option<[f64; 6]>) -> f64 {
+        let Some(w) = wrench else { return f64::NAN };
+        let force = nalgebra::Vector3::new(w[0], w[1], w[2]);
+        let frame = self.prepared.sensor_link.and_then(|l| self.plant.link_pose(l));
+        match (self.plant.environment(), frame) {
+            (Some(env), Some(pose)) => -(pose.rotation * force).dot(&env.surface_normal),
+            _ => w[0],
+        }
+    }
+
+    fn apply_due_events(&mut self) {
+        let t = self.plant.steps() as f64 * self.plant.dt_s();
+        while let Some(event) = self.scene.events.get(self.next_event) {
+            if event.at_s > t + 1e-12 {
+                break;
+            }
+            self.next_event += 1;
+            match &event.action {
+                EventAction::MoveSurface { delta_m } => self.plant.move_surface(*delta_m),
+                EventAction::SetEnvironment {
+                    preset,
+                    stiffness_n_m,
+                    damping_n_s_m,
+                } => {
+                    let base = preset.map(|p| p.material());
+                    let current = self.plant.environment().map(|e| (e.stiffness_n_m, e.damping_n_s_m));
+                    if let Some((k0, c0)) = current {
+                        let k = stiffness_n_m.or(base.map(|m| m.stiffness_n_m)).unwrap_or(k0);
+                        let c = damping_n_s_m.or(base.map(|m| m.damping_n_s_m)).unwrap_or(c0);
+                        self.plant.set_surface_material(k, c);
+                    }
+                }
+                EventAction::SetReference { name, profile } => {
+                    if let Some(i) = self.prepared.references.iter().position(|r| r == name) {
+                        self.profiles[i] = profile.clone();
+                    }
+                }
+            }
+        }
+    }
+
+    fn check_blow_up(&mut self, time_s: f64) -> Result<(), RunError> {
+        self.plant.joint_velocities(&mut self.qd);
+        let limit = self.scene.safety.max_joint_speed_rad_s;
+        if let Some(i) = self.qd.iter().position(|v| !v.is_finite() || v.abs() > limit) {
+            return Err(RunError::BlowUp {
+                time_s,
+                what: format!(
+                    "joint `{}` velocity {} exceeds safety.max_joint_speed_rad_s = {limit}",
+                    self.prepared.robot.joint_names[i], self.qd[i]
+                ),
+            });
+        }
+        let energy = self.plant.kinetic_energy_j();
+        let max = self.scene.safety.max_kinetic_energy_j;
+        if !energy.is_finite() || energy > max {
+            return Err(RunError::BlowUp {
+                time_s,
+                what: format!("kinetic energy {energy} J exceeds safety.max_kinetic_energy_j = {max} J"),
+            });
+        }
+        Ok(())
+    }
+
+    fn finish(&self, summary: &mut Summary) {
+        let sim_time_s = self.plant.steps() as f64 * self.plant.dt_s();
+        *summary = Summary {
+            sim_time_s,
+            physics_steps: self.plant.steps(),
+            control_ticks: self.ticks,
+            wall_time_s: self.wall_time_s,
+            real_time_factor: if self.wall_time_s > 0.0 { sim_time_s / self.wall_time_s } else { 0.0 },
+            torque_saturations: self.saturations,
+            peak_contact_force_n: self.truth.peak_contact_force_n,
+            contact_losses: self.truth.contact_losses,
+            first_contact_time_s: self.truth.first_contact_s,
+            final_force_error_n: final_error(&self.force_series),
+            controller_warnings: self.warnings,
+            controller_discards: self.discards,
+            controller_messages: self.messages.clone(),
+            model_warnings: self.prepared.warnings.clone(),
+            ..Summary::default()
+        };
+    }
+}
+
+/// Number of control ticks covering the scene's duration.
+fn tick_count(scene: &Scene) -> u64 {
+    let ratio = scene.duration_s / scene.timing.control_period_s;
+    (ratio - 1e-9).ceil().max(0.0) as u64
+}
+
+/// Mean of (reference − measured) over the last 20 % of the samples.
+fn final_error(series: &[(f64, f64)]) -> Option<f64> {
+    let start = series.len() - series.len() / 5;
+    let tail = &series[start.min(series.len())..];
+    let tail: Vec<f64> = tail.iter().filter(|(_, m)| m.is_finite()).map(|(r, m)| r - m).collect();
+    (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
+}

@@ -1,0 +1,241 @@
+//! From a validated scene to what the run needs: the true and nominal robot models, the plant
+//! configuration and the controller's view of the robot. Checks everything the scene names
+//! against the robot, reporting the scene key and line.
+
+use crate::error::RunError;
+use crate::host::instance::RobotDescription;
+use forcelab_model::{load_urdf, JointKind, LoadOptions, RobotModel};
+use forcelab_plant::{EnvironmentConfig, PlantConfig, SensorJointConfig};
+use forcelab_scene::{CommandKind, Scene};
+use forcelab_sdk::abi::{FL_COMMAND_JOINT_RATE, FL_COMMAND_JOINT_TORQUE};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+
+/// Everything derived from the scene before the run starts.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The robot as simulated.
+    pub model: RobotModel,
+    /// The robot as the controller's model services know it.
+    pub nominal: RobotModel,
+    /// Warnings from the URDF loader.
+    pub warnings: Vec<String>,
+    /// The plant's configuration.
+    pub plant: PlantConfig,
+    /// The controller's view of the robot.
+    pub robot: RobotDescription,
+    /// Reference channel names, in input order.
+    pub references: Vec<String>,
+    /// Index of the sensor joint's child link (the sensor frame), if any.
+    pub sensor_link: Option<usize>,
+}
+
+/// Loads the URDF and checks and converts the scene.
+pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
+    if scene.controller.command == CommandKind::JointRate {
+        return Err(RunError::Unsupported(format!(
+            "{}: `controller.command = \"rate\"` needs a rate-servo actuator model, which this version does not have yet",
+            scene.path.display()
+        )));
+    }
+    let opts = LoadOptions {
+        package_paths: scene.robot.package_paths.clone(),
+    };
+    let loaded = load_urdf(&scene.robot.urdf, &opts)?;
+    let mut model = loaded.model;
+    model.gravity_m_s2 = Vector3::from(scene.robot.gravity_m_s2);
+    let plant = plant_config(scene, &model)?;
+    let sensor_link = scene
+        .robot
+        .sensor
+        .as_ref()
+        .and_then(|s| model.joint_index(&s.joint))
+        .map(|j| model.joints[j].child);
+    let tool_link = tool_link(scene, &model)?;
+    let robot = describe(&model, tool_link, sensor_link);
+    Ok(Prepared {
+        nominal: model.clone(),
+        references: scene.references.iter().map(|r| r.name.clone()).collect(),
+        warnings: loaded.warnings,
+        model,
+        plant,
+        robot,
+        sensor_link,
+    })
+}
+
+/// 1-based line of the first `key =` inside `[table]` (or anywhere, if the table is not found).
+pub fn key_line(text: &str, table: &str, key: &str) -> usize {
+    let header = format!("[{table}]");
+    let start = text
+        .lines()
+        .position(|l| l.trim() == header)
+        .unwrap_or(0);
+    text.lines()
+        .enumerate()
+        .skip(start)
+        .find(|(_, l)| {
+            let t = l.trim_start();
+            t.strip_prefix(key)
+                .is_some_and(|rest| rest.trim_start().starts_with('='))
+        })
+        .map_or(0, |(i, _)| i + 1)
+}
+
+fn mismatch(scene: &Scene, table: &str, key: &str, message: String) -> RunError {
+    RunError::SceneMismatch {
+        file: scene.path.clone(),
+        line: key_line(&scene.text, table, key),
+        key_path: if table.is_empty() {
+            key.to_string()
+        } else {
+            format!("{table}.{key}")
+        },
+        message,
+    }
+}
+
+fn joint_list(model: &RobotModel) -> String {
+    model
+        .moving_joints()
+        .map(|j| j.name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Per-dof vector from a joint-name map; unknown names are errors.
+fn per_dof(
+    scene: &Scene,
+    model: &RobotModel,
+    table: &str,
+    values: &BTreeMap<String, f64>,
+) -> Result<Vec<f64>, RunError> {
+    let mut out = vec![0.0; model.dof];
+    for (name, value) in values {
+        let dof = model
+            .joint_index(name)
+            .and_then(|j| model.joints[j].dof)
+            .ok_or_else(|| {
+                mismatch(
+                    scene,
+                    table,
+                    name,
+                    format!("the robot has no moving joint `{name}` (moving joints: {})", joint_list(model)),
+                )
+            })?;
+        out[dof] = *value;
+    }
+    Ok(out)
+}
+
+fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunError> {
+    let robot = &scene.robot;
+    for link in &robot.contact_links {
+        if model.link_index(link).is_none() {
+            return Err(mismatch(scene, "robot", "contact_links", format!("the robot has no link `{link}`")));
+        }
+    }
+    let sensor = robot
+        .sensor
+        .as_ref()
+        .map(|s| sensor_config(scene, model, s))
+        .transpose()?;
+    Ok(PlantConfig {
+        dt_s: scene.timing.physics_dt_s,
+        gravity_m_s2: Vector3::from(robot.gravity_m_s2),
+        initial_q: per_dof(scene, model, "robot.initial_q", &robot.initial_q)?,
+        initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,
+        joint_dynamics: robot.joint_dynamics,
+        sensor,
+        contact_links: robot.contact_links.clone(),
+        environment: scene.environment.as_ref().map(|e| EnvironmentConfig {
+            surface_point_m: Vector3::from(e.surface_point_m),
+            surface_normal: Vector3::from(e.surface_normal),
+            size_m: Vector3::from(e.size_m),
+            d0_m: e.d0_m,
+            stiffness_n_m: e.material.stiffness_n_m,
+            damping_n_s_m: e.material.damping_n_s_m,
+            mass_kg: e.material.mass_kg,
+            friction: e.friction,
+        }),
+    })
+}
+
+fn sensor_config(
+    scene: &Scene,
+    model: &RobotModel,
+    s: &forcelab_scene::SensorSpec,
+) -> Result<SensorJointConfig, RunError> {
+    match model.joint_index(&s.joint).map(|j| model.joints[j].kind) {
+        Some(JointKind::Fixed) => {}
+        Some(kind) => {
+            return Err(mismatch(
+                scene,
+                "robot.sensor",
+                "joint",
+                format!("`{}` is a {kind:?} joint; the sensor must be a fixed joint of the URDF", s.joint),
+            ))
+        }
+        None => {
+            return Err(mismatch(
+                scene,
+                "robot.sensor",
+                "joint",
+                format!("the robot has no joint `{}`", s.joint),
+            ))
+        }
+    }
+    let join = |a: [f64; 3], b: [f64; 3]| [a[0], a[1], a[2], b[0], b[1], b[2]];
+    Ok(SensorJointConfig {
+        joint: s.joint.clone(),
+        stiffness: join(s.stiffness_n_m, s.stiffness_nm_rad),
+        damping: join(s.damping_n_s_m, s.damping_nm_s_rad),
+    })
+}
+
+fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunError> {
+    match &scene.robot.tool_link {
+        None => Ok(None),
+        Some(name) => model
+            .link_index(name)
+            .map(Some)
+            .ok_or_else(|| mismatch(scene, "robot", "tool_link", format!("the robot has no link `{name}`"))),
+    }
+}
+
+fn describe(model: &RobotModel, tool_link: Option<usize>, sensor_link: Option<usize>) -> RobotDescription {
+    let joints: Vec<_> = model.moving_joints().collect();
+    RobotDescription {
+        joint_names: joints.iter().map(|j| j.name.clone()).collect(),
+        q_min: joints.iter().map(|j| j.lower).collect(),
+        q_max: joints.iter().map(|j| j.upper).collect(),
+        effort_max: joints.iter().map(|j| j.effort_limit).collect(),
+        velocity_max: joints.iter().map(|j| j.velocity_limit).collect(),
+        link_names: model.links.iter().map(|l| l.name.clone()).collect(),
+        tool_link,
+        sensor_link,
+        urdf_path: model.source.display().to_string(),
+        command_kind: FL_COMMAND_JOINT_TORQUE,
+    }
+}
+
+/// The `fl_robot.command_kind` for a scene's command setting.
+pub fn command_kind(kind: CommandKind) -> u32 {
+    match kind {
+        CommandKind::JointTorque => FL_COMMAND_JOINT_TORQUE,
+        CommandKind::JointRate => FL_COMMAND_JOINT_RATE,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::key_line;
+
+    #[test]
+    fn finds_keys_inside_their_table() {
+        let text = "name = \"x\"\n[robot.initial_q]\nj2 = 0.3\nj7 = 1\n[other]\nj7 = 2\n";
+        assert_eq!(key_line(text, "robot.initial_q", "j7"), 4);
+        assert_eq!(key_line(text, "", "name"), 1);
+        assert_eq!(key_line(text, "nope", "zzz"), 0);
+    }
+}
