@@ -18,4 +18,4 @@ pub mod truth;
 
 pub use error::RunError;
 pub use outputs::{Manifest, Summary};
-pub use run::{output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport};
+pub use run::{check_scene, output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport, StepView};

@@ -27,10 +27,25 @@ pub struct RunOptions {
     pub search: Option<PluginSearch>,
 }
 
-/// Receives progress while a run goes (a progress bar, for instance).
+/// What an observer sees after each physics step: read-only ground truth, for outputs such as
+/// video frames. Nothing of it reaches the controller.
+pub struct StepView<'p> {
+    /// Simulated time at the end of the step, s.
+    pub time_s: f64,
+    /// The plant after the step.
+    pub plant: &'p Plant,
+    /// The robot model (link names, visual geometry).
+    pub model: &'p forcelab_model::RobotModel,
+    /// The measured normal force of the last control tick, N (NaN without a sensor).
+    pub force_measured_n: f64,
+}
+
+/// Receives progress while a run goes (a progress bar, a frame sampler...).
 pub trait RunObserver {
-    /// Simulated time reached, s, out of the scene's duration.
+    /// Simulated time reached, s, out of the scene's duration (once per control tick).
     fn progress(&mut self, _sim_time_s: f64, _duration_s: f64) {}
+    /// Called after every physics step; keep it cheap.
+    fn after_step(&mut self, _view: &StepView<'_>) {}
 }
 
 /// An observer that ignores everything.
@@ -190,7 +205,7 @@ impl<'a> Simulation<'a> {
         let n_ticks = tick_count(self.scene);
         let mut result = Ok(());
         for tick in 0..n_ticks {
-            result = self.tick(tick);
+            result = self.tick(tick, observer);
             if result.is_err() {
                 break;
             }
@@ -201,7 +216,7 @@ impl<'a> Simulation<'a> {
         result.and(flushed)
     }
 
-    fn tick(&mut self, tick: u64) -> Result<(), RunError> {
+    fn tick(&mut self, tick: u64, observer: &mut dyn RunObserver) -> Result<(), RunError> {
         let time_s = tick as f64 * self.scene.timing.control_period_s;
         self.plant.joint_positions(&mut self.q);
         let wrench = self.plant.sensor_wrench();
@@ -212,7 +227,7 @@ impl<'a> Simulation<'a> {
         self.note(tick, outcome?);
         self.check_commands(tick, time_s)?;
         self.actuate();
-        self.record(time_s, wrench)?;
+        let force_measured_n = self.record(time_s, wrench)?;
         self.ticks += 1;
         self.truth.begin_tick();
         for _ in 0..self.scene.timing.steps_per_tick {
@@ -221,6 +236,12 @@ impl<'a> Simulation<'a> {
             let t = self.plant.steps() as f64 * self.plant.dt_s();
             self.truth.update(&self.plant.contact(), t);
             self.check_blow_up(t)?;
+            observer.after_step(&StepView {
+                time_s: t,
+                plant: &self.plant,
+                model: &self.prepared.model,
+                force_measured_n,
+            });
         }
         Ok(())
     }
@@ -267,7 +288,8 @@ impl<'a> Simulation<'a> {
         self.plant.set_joint_efforts(&self.applied);
     }
 
-    fn record(&mut self, time_s: f64, wrench: Option<[f64; 6]>) -> Result<(), RunError> {
+    /// Writes the row of this tick; returns the measured normal force.
+    fn record(&mut self, time_s: f64, wrench: Option<[f64; 6]>) -> Result<f64, RunError> {
         let l = &self.layout;
         let n = l.n;
         self.row[0] = time_s;
@@ -294,7 +316,8 @@ impl<'a> Simulation<'a> {
         }
         self.recorder
             .write_row(&self.row)
-            .map_err(|e| RunError::io(&self.log_path, e))
+            .map_err(|e| RunError::io(&self.log_path, e))?;
+        Ok(measured)
     }
 
     /// The measured force along the surface's inward normal (the force the robot applies to
@@ -397,4 +420,39 @@ fn final_error(series: &[(f64, f64)]) -> Option<f64> {
     let tail = &series[start.min(series.len())..];
     let tail: Vec<f64> = tail.iter().filter(|(_, m)| m.is_finite()).map(|(r, m)| r - m).collect();
     (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
+}
+
+/// Validates everything a run needs without running it: the scene against the robot, the
+/// plant, the plugin (found, ABI checked) and its parameters (the instance is created and
+/// destroyed). Returns a one-line description.
+pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
+    let prepared = prepare(scene)?;
+    Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
+        file: scene.path.clone(),
+        source,
+    })?;
+    let search = PluginSearch::standard(&scene.dir);
+    let path = search.resolve(&scene.controller.plugin)?;
+    let library = PluginLibrary::open(&path)?;
+    let (name, version) = library.name_and_version();
+    let instance = ControllerInstance::create(
+        library,
+        InstanceSetup {
+            robot: &prepared.robot,
+            nominal_model: prepared.nominal.clone(),
+            params: &scene.controller.params,
+            references: &prepared.references,
+            control_period_s: scene.timing.control_period_s,
+            seed: scene.seed,
+        },
+    )?;
+    Ok(format!(
+        "robot `{}` with {} joints, controller {name} {version} from {} declaring {} channels, {} ticks of {} physics steps",
+        prepared.model.name,
+        prepared.model.dof,
+        path.display(),
+        instance.channels().len(),
+        tick_count(scene),
+        scene.timing.steps_per_tick
+    ))
 }
