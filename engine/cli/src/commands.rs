@@ -16,8 +16,10 @@ impl Progress {
         let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
             let bar = ProgressBar::new((duration_s * 1000.0).round() as u64);
             bar.set_style(
-                ProgressStyle::with_template("{bar:40} {pos}/{len} ms simulated  {elapsed} [{eta} left]")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} ms simulated  {elapsed} [{eta} left]",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
             bar
         });
@@ -47,7 +49,11 @@ pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<()> {
         bar.finish_and_clear();
     }
     let report = result.with_context(|| {
-        format!("run of {} failed; what was written so far is in {}", scene_path.display(), dir.display())
+        format!(
+            "run of {} failed; what was written so far is in {}",
+            scene_path.display(),
+            dir.display()
+        )
     })?;
     let s = &report.summary;
     println!(

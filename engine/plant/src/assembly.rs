@@ -136,7 +136,9 @@ mod tests {
         assert_eq!(m.mass_kg, 2.0);
         assert!(m.com_m.norm() < 1e-15);
         // Two unit masses at ±1 on x: Iyy = Izz = 2, Ixx = 0.
-        assert!((m.inertia_kg_m2 - Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0))).norm() < 1e-12);
+        assert!(
+            (m.inertia_kg_m2 - Matrix3::from_diagonal(&Vector3::new(0.0, 2.0, 2.0))).norm() < 1e-12
+        );
     }
 
     #[test]

@@ -42,7 +42,11 @@ mod tests {
 
     #[test]
     fn x_axis_maps_to_normal() {
-        for n in [Vector3::z(), -Vector3::x(), Vector3::new(1.0, 1.0, 0.0).normalize()] {
+        for n in [
+            Vector3::z(),
+            -Vector3::x(),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+        ] {
             let r = frame_with_x_along(&n);
             assert!((r * Vector3::x() - n).norm() < 1e-12, "{n:?}");
         }

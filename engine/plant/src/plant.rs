@@ -166,7 +166,11 @@ impl Plant {
         };
         for (act, q) in self.actuated.iter().zip(out.iter_mut()) {
             if let Some(link) = mb.link(act.link_id) {
-                let axis = if act.kind == JointKind::Prismatic { 0 } else { 3 };
+                let axis = if act.kind == JointKind::Prismatic {
+                    0
+                } else {
+                    3
+                };
                 *q = link.joint().coords()[axis];
             }
         }
@@ -391,11 +395,10 @@ impl Plant {
                     .collision_groups(groups)
                     .build();
                 let body = self.bodies[self.assembly.link_body[l]];
-                let h = self.world.colliders.insert_with_parent(
-                    collider,
-                    body,
-                    &mut self.world.bodies,
-                );
+                let h =
+                    self.world
+                        .colliders
+                        .insert_with_parent(collider, body, &mut self.world.bodies);
                 self.tool_colliders.push(h);
             }
         }
@@ -427,10 +430,10 @@ impl Plant {
                 InteractionTestMode::And,
             ))
             .build();
-        let collider = self
-            .world
-            .colliders
-            .insert_with_parent(collider, surface, &mut self.world.bodies);
+        let collider =
+            self.world
+                .colliders
+                .insert_with_parent(collider, surface, &mut self.world.bodies);
         let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
             .local_frame1(Pose::IDENTITY)
             .local_frame2(Pose::IDENTITY)

@@ -6,7 +6,13 @@ use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 const G: f64 = 9.81;
 
-fn link(name: &str, mass_kg: f64, com_m: Vector3<f64>, inertia: f64, parent: Option<usize>) -> Link {
+fn link(
+    name: &str,
+    mass_kg: f64,
+    com_m: Vector3<f64>,
+    inertia: f64,
+    parent: Option<usize>,
+) -> Link {
     Link {
         name: name.into(),
         inertial: (mass_kg > 0.0).then(|| Inertial {
@@ -20,7 +26,15 @@ fn link(name: &str, mass_kg: f64, com_m: Vector3<f64>, inertia: f64, parent: Opt
     }
 }
 
-fn joint(name: &str, kind: JointKind, parent: usize, child: usize, origin: Vector3<f64>, axis: Vector3<f64>, dof: Option<usize>) -> Joint {
+fn joint(
+    name: &str,
+    kind: JointKind,
+    parent: usize,
+    child: usize,
+    origin: Vector3<f64>,
+    axis: Vector3<f64>,
+    dof: Option<usize>,
+) -> Joint {
     Joint {
         name: name.into(),
         kind,
@@ -45,9 +59,23 @@ fn pendulum(mass_kg: f64, length_m: f64, inertia: f64) -> RobotModel {
         source: "inline".into(),
         links: vec![
             link("base", 0.0, Vector3::zeros(), 0.0, None),
-            link("arm", mass_kg, Vector3::new(length_m, 0.0, 0.0), inertia, Some(0)),
+            link(
+                "arm",
+                mass_kg,
+                Vector3::new(length_m, 0.0, 0.0),
+                inertia,
+                Some(0),
+            ),
         ],
-        joints: vec![joint("j", JointKind::Continuous, 0, 1, Vector3::zeros(), Vector3::y(), Some(0))],
+        joints: vec![joint(
+            "j",
+            JointKind::Continuous,
+            0,
+            1,
+            Vector3::zeros(),
+            Vector3::y(),
+            Some(0),
+        )],
         dof: 1,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
     }
@@ -83,7 +111,11 @@ fn pendulum_conserves_energy_in_free_motion() {
     assert!(worst < 5e-3 * swing, "energy drift {worst} J of {swing} J");
     let mut q = [0.0];
     plant.joint_positions(&mut q);
-    assert!(q[0].abs() > 0.1, "the pendulum must have moved: q = {}", q[0]);
+    assert!(
+        q[0].abs() > 0.1,
+        "the pendulum must have moved: q = {}",
+        q[0]
+    );
 }
 
 #[test]
@@ -99,7 +131,12 @@ fn joint_torque_is_applied_exactly() {
     let mut qd = [0.0];
     plant.joint_velocities(&mut qd);
     let expected = tau / (i + m * l * l) * dt;
-    assert!((qd[0] - expected).abs() < 1e-9 * expected.abs(), "qd {} vs {}", qd[0], expected);
+    assert!(
+        (qd[0] - expected).abs() < 1e-9 * expected.abs(),
+        "qd {} vs {}",
+        qd[0],
+        expected
+    );
 }
 
 #[test]
@@ -110,7 +147,10 @@ fn positive_joint_coordinate_turns_about_the_urdf_axis() {
     let plant = Plant::new(&model, &cfg).expect("plant");
     let pose = plant.link_pose(1).expect("pose");
     let expected = Isometry3::rotation(Vector3::y() * 0.3);
-    assert!(pose.rotation.angle_to(&expected.rotation) < 1e-9, "{pose:?}");
+    assert!(
+        pose.rotation.angle_to(&expected.rotation) < 1e-9,
+        "{pose:?}"
+    );
     let mut q = [0.0];
     plant.joint_positions(&mut q);
     assert!((q[0] - 0.3).abs() < 1e-12);
@@ -118,7 +158,13 @@ fn positive_joint_coordinate_turns_about_the_urdf_axis() {
 
 /// base → (fixed, made compliant) sensor → tool of mass m hanging below.
 fn hanging_tool(tool_kg: f64) -> RobotModel {
-    let mut tool = link("tool", tool_kg, Vector3::new(0.0, 0.0, -0.02), 1e-4, Some(0));
+    let mut tool = link(
+        "tool",
+        tool_kg,
+        Vector3::new(0.0, 0.0, -0.02),
+        1e-4,
+        Some(0),
+    );
     tool.collisions.push(Geometry {
         origin: Isometry3::translation(0.0, 0.0, -0.05),
         shape: Shape::Sphere { radius_m: 0.01 },
@@ -128,7 +174,15 @@ fn hanging_tool(tool_kg: f64) -> RobotModel {
         name: "hanging".into(),
         source: "inline".into(),
         links: vec![link("base", 0.0, Vector3::zeros(), 0.0, None), tool],
-        joints: vec![joint("gauge", JointKind::Fixed, 0, 1, Vector3::zeros(), Vector3::x(), None)],
+        joints: vec![joint(
+            "gauge",
+            JointKind::Fixed,
+            0,
+            1,
+            Vector3::zeros(),
+            Vector3::x(),
+            None,
+        )],
         dof: 0,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
     }
@@ -153,7 +207,12 @@ fn sensor_reads_the_weight_of_a_hanging_tool() {
     }
     let w = plant.sensor_wrench().expect("sensor");
     // The base holds the tool up: +z force m g, 4 significant digits.
-    assert!((w[2] - m * G).abs() < 1e-4 * m * G, "fz = {} vs {}", w[2], m * G);
+    assert!(
+        (w[2] - m * G).abs() < 1e-4 * m * G,
+        "fz = {} vs {}",
+        w[2],
+        m * G
+    );
     assert!(w[0].abs() < 1e-6 && w[1].abs() < 1e-6, "{w:?}");
 }
 
@@ -169,8 +228,24 @@ fn static_press_sensor_force_equals_environment_spring_force() {
         source: "inline".into(),
         links: vec![link("base", 0.0, Vector3::zeros(), 0.0, None), slider, tool],
         joints: vec![
-            joint("z", JointKind::Prismatic, 0, 1, Vector3::zeros(), Vector3::z(), Some(0)),
-            joint("gauge", JointKind::Fixed, 1, 2, Vector3::zeros(), Vector3::x(), None),
+            joint(
+                "z",
+                JointKind::Prismatic,
+                0,
+                1,
+                Vector3::zeros(),
+                Vector3::z(),
+                Some(0),
+            ),
+            joint(
+                "gauge",
+                JointKind::Fixed,
+                1,
+                2,
+                Vector3::zeros(),
+                Vector3::x(),
+                None,
+            ),
         ],
         dof: 1,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
@@ -205,7 +280,16 @@ fn static_press_sensor_force_equals_environment_spring_force() {
     // Tolerances: the robot side balances to 0.2 %; Rapier's contact solver (4 substeps) leaves
     // the environment side with a residual of about 1.5 % (measured), so the spring gets 2.5 %.
     let load = 20.0 + 1.57 * G;
-    assert!((contact.normal_force_n - load).abs() < 2e-3 * load, "contact {contact:?}");
-    assert!((sensor_push - load).abs() < 2e-3 * load, "sensor {sensor_push} vs {load}");
-    assert!((spring - load).abs() < 2.5e-2 * load, "spring {spring} vs {load}");
+    assert!(
+        (contact.normal_force_n - load).abs() < 2e-3 * load,
+        "contact {contact:?}"
+    );
+    assert!(
+        (sensor_push - load).abs() < 2e-3 * load,
+        "sensor {sensor_push} vs {load}"
+    );
+    assert!(
+        (spring - load).abs() < 2.5e-2 * load,
+        "spring {spring} vs {load}"
+    );
 }

@@ -46,12 +46,13 @@ impl Layout {
             .collect();
         let n = joints.len();
         let mut channels = vec![Channel::new("time_s", "s")];
-        let per_joint = |channels: &mut Vec<Channel>, prefix: &str, rot: (&str, &str), lin: (&str, &str)| {
-            for (name, prismatic) in &joints {
-                let (suffix, unit) = if *prismatic { lin } else { rot };
-                channels.push(Channel::new(format!("{prefix}_{name}_{suffix}"), unit));
-            }
-        };
+        let per_joint =
+            |channels: &mut Vec<Channel>, prefix: &str, rot: (&str, &str), lin: (&str, &str)| {
+                for (name, prismatic) in &joints {
+                    let (suffix, unit) = if *prismatic { lin } else { rot };
+                    channels.push(Channel::new(format!("{prefix}_{name}_{suffix}"), unit));
+                }
+            };
         let q = channels.len();
         per_joint(&mut channels, "q", ("rad", "rad"), ("m", "m"));
         let tau_cmd = channels.len();
@@ -68,13 +69,18 @@ impl Layout {
         let force_measured = channels.len();
         channels.push(Channel::new("force_measured_n", "N"));
         let refs = channels.len();
-        channels.extend(references.iter().map(|r| Channel::new(format!("ref_{r}"), "")));
-        let plugin_start = channels.len();
         channels.extend(
-            plugin
+            references
                 .iter()
-                .map(|c| Channel::new(format!("ctl_{}{}", c.name, unit_suffix(&c.unit)), c.unit.clone())),
+                .map(|r| Channel::new(format!("ref_{r}"), "")),
         );
+        let plugin_start = channels.len();
+        channels.extend(plugin.iter().map(|c| {
+            Channel::new(
+                format!("ctl_{}{}", c.name, unit_suffix(&c.unit)),
+                c.unit.clone(),
+            )
+        }));
         let truth = channels.len();
         per_joint(&mut channels, "true_qd", ("rad_s", "rad/s"), ("m_s", "m/s"));
         channels.extend(TRUTH_TAIL.iter().map(|(n, u)| Channel::new(*n, *u)));

@@ -18,4 +18,6 @@ pub mod truth;
 
 pub use error::RunError;
 pub use outputs::{Manifest, Summary};
-pub use run::{check_scene, output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport, StepView};
+pub use run::{
+    check_scene, output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport, StepView,
+};

@@ -36,7 +36,13 @@ pub fn unit_suffix(unit: &str) -> String {
         other => {
             let clean: String = other
                 .chars()
-                .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() {
+                        c.to_ascii_lowercase()
+                    } else {
+                        '_'
+                    }
+                })
                 .collect();
             format!("_{clean}")
         }
@@ -96,8 +102,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("forcelab-rec-{}", std::process::id()));
         std::fs::create_dir_all(&dir).expect("tmp dir");
         let path = dir.join("log.csv");
-        let mut rec = CsvRecorder::create(&path, &[Channel::new("time_s", "s"), Channel::new("x_m", "m")])
-            .expect("create");
+        let mut rec = CsvRecorder::create(
+            &path,
+            &[Channel::new("time_s", "s"), Channel::new("x_m", "m")],
+        )
+        .expect("create");
         rec.write_row(&[0.0, 0.1]).expect("row");
         rec.write_row(&[1.0 / 3.0, -2.5e-7]).expect("row");
         rec.flush().expect("flush");

@@ -125,10 +125,11 @@ struct Simulation<'a> {
 impl<'a> Simulation<'a> {
     fn start(scene: &'a Scene, options: &RunOptions, out_dir: &Path) -> Result<Self, RunError> {
         let prepared = prepare(scene)?;
-        let plant = Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
-            file: scene.path.clone(),
-            source,
-        })?;
+        let plant =
+            Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
+                file: scene.path.clone(),
+                source,
+            })?;
         let search = options
             .search
             .clone()
@@ -167,8 +168,8 @@ impl<'a> Simulation<'a> {
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log_path = out_dir.join("log.csv");
-        let recorder =
-            CsvRecorder::create(&log_path, &layout.channels).map_err(|e| RunError::io(&log_path, e))?;
+        let recorder = CsvRecorder::create(&log_path, &layout.channels)
+            .map_err(|e| RunError::io(&log_path, e))?;
         let n = layout.n;
         let n_ticks = tick_count(scene);
         Ok(Self {
@@ -209,10 +210,16 @@ impl<'a> Simulation<'a> {
             if result.is_err() {
                 break;
             }
-            observer.progress(self.plant.steps() as f64 * self.plant.dt_s(), self.scene.duration_s);
+            observer.progress(
+                self.plant.steps() as f64 * self.plant.dt_s(),
+                self.scene.duration_s,
+            );
         }
         self.wall_time_s = self.wall.elapsed().as_secs_f64();
-        let flushed = self.recorder.flush().map_err(|e| RunError::io(&self.log_path, e));
+        let flushed = self
+            .recorder
+            .flush()
+            .map_err(|e| RunError::io(&self.log_path, e));
         result.and(flushed)
     }
 
@@ -223,7 +230,9 @@ impl<'a> Simulation<'a> {
         for (value, profile) in self.refs.iter_mut().zip(&self.profiles) {
             *value = profile.value_at(time_s);
         }
-        let outcome = self.controller.step(tick, time_s, &self.q, wrench, &self.refs);
+        let outcome = self
+            .controller
+            .step(tick, time_s, &self.q, wrench, &self.refs);
         self.note(tick, outcome?);
         self.check_commands(tick, time_s)?;
         self.actuate();
@@ -264,7 +273,12 @@ impl<'a> Simulation<'a> {
     }
 
     fn check_commands(&self, tick: u64, time_s: f64) -> Result<(), RunError> {
-        match self.controller.commands().iter().position(|c| !c.is_finite()) {
+        match self
+            .controller
+            .commands()
+            .iter()
+            .position(|c| !c.is_finite())
+        {
             None => Ok(()),
             Some(i) => Err(RunError::NonFiniteCommand {
                 channel: self.layout.command_name(i).to_string(),
@@ -278,7 +292,12 @@ impl<'a> Simulation<'a> {
     /// Saturates each command at the joint's URDF effort limit (`to320s` in Volpe & Khosla).
     fn actuate(&mut self) {
         let joints = self.prepared.model.moving_joints();
-        for ((out, cmd), joint) in self.applied.iter_mut().zip(self.controller.commands()).zip(joints) {
+        for ((out, cmd), joint) in self
+            .applied
+            .iter_mut()
+            .zip(self.controller.commands())
+            .zip(joints)
+        {
             let limit = joint.effort_limit;
             *out = cmd.clamp(-limit, limit);
             if cmd.abs() > limit {
@@ -325,7 +344,10 @@ impl<'a> Simulation<'a> {
     fn measured_normal_force(&self, wrench: Option<[f64; 6]>) -> f64 {
         let Some(w) = wrench else { return f64::NAN };
         let force = nalgebra::Vector3::new(w[0], w[1], w[2]);
-        let frame = self.prepared.sensor_link.and_then(|l| self.plant.link_pose(l));
+        let frame = self
+            .prepared
+            .sensor_link
+            .and_then(|l| self.plant.link_pose(l));
         match (self.plant.environment(), frame) {
             (Some(env), Some(pose)) => -(pose.rotation * force).dot(&env.surface_normal),
             _ => w[0],
@@ -347,10 +369,17 @@ impl<'a> Simulation<'a> {
                     damping_n_s_m,
                 } => {
                     let base = preset.map(|p| p.material());
-                    let current = self.plant.environment().map(|e| (e.stiffness_n_m, e.damping_n_s_m));
+                    let current = self
+                        .plant
+                        .environment()
+                        .map(|e| (e.stiffness_n_m, e.damping_n_s_m));
                     if let Some((k0, c0)) = current {
-                        let k = stiffness_n_m.or(base.map(|m| m.stiffness_n_m)).unwrap_or(k0);
-                        let c = damping_n_s_m.or(base.map(|m| m.damping_n_s_m)).unwrap_or(c0);
+                        let k = stiffness_n_m
+                            .or(base.map(|m| m.stiffness_n_m))
+                            .unwrap_or(k0);
+                        let c = damping_n_s_m
+                            .or(base.map(|m| m.damping_n_s_m))
+                            .unwrap_or(c0);
                         self.plant.set_surface_material(k, c);
                     }
                 }
@@ -366,7 +395,11 @@ impl<'a> Simulation<'a> {
     fn check_blow_up(&mut self, time_s: f64) -> Result<(), RunError> {
         self.plant.joint_velocities(&mut self.qd);
         let limit = self.scene.safety.max_joint_speed_rad_s;
-        if let Some(i) = self.qd.iter().position(|v| !v.is_finite() || v.abs() > limit) {
+        if let Some(i) = self
+            .qd
+            .iter()
+            .position(|v| !v.is_finite() || v.abs() > limit)
+        {
             return Err(RunError::BlowUp {
                 time_s,
                 what: format!(
@@ -380,7 +413,9 @@ impl<'a> Simulation<'a> {
         if !energy.is_finite() || energy > max {
             return Err(RunError::BlowUp {
                 time_s,
-                what: format!("kinetic energy {energy} J exceeds safety.max_kinetic_energy_j = {max} J"),
+                what: format!(
+                    "kinetic energy {energy} J exceeds safety.max_kinetic_energy_j = {max} J"
+                ),
             });
         }
         Ok(())
@@ -393,7 +428,11 @@ impl<'a> Simulation<'a> {
             physics_steps: self.plant.steps(),
             control_ticks: self.ticks,
             wall_time_s: self.wall_time_s,
-            real_time_factor: if self.wall_time_s > 0.0 { sim_time_s / self.wall_time_s } else { 0.0 },
+            real_time_factor: if self.wall_time_s > 0.0 {
+                sim_time_s / self.wall_time_s
+            } else {
+                0.0
+            },
             torque_saturations: self.saturations,
             peak_contact_force_n: self.truth.peak_contact_force_n,
             contact_losses: self.truth.contact_losses,
@@ -418,7 +457,11 @@ fn tick_count(scene: &Scene) -> u64 {
 fn final_error(series: &[(f64, f64)]) -> Option<f64> {
     let start = series.len() - series.len() / 5;
     let tail = &series[start.min(series.len())..];
-    let tail: Vec<f64> = tail.iter().filter(|(_, m)| m.is_finite()).map(|(r, m)| r - m).collect();
+    let tail: Vec<f64> = tail
+        .iter()
+        .filter(|(_, m)| m.is_finite())
+        .map(|(r, m)| r - m)
+        .collect();
     (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
 }
 

@@ -67,10 +67,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
 /// 1-based line of the first `key =` inside `[table]` (or anywhere, if the table is not found).
 pub fn key_line(text: &str, table: &str, key: &str) -> usize {
     let header = format!("[{table}]");
-    let start = text
-        .lines()
-        .position(|l| l.trim() == header)
-        .unwrap_or(0);
+    let start = text.lines().position(|l| l.trim() == header).unwrap_or(0);
     text.lines()
         .enumerate()
         .skip(start)
@@ -120,7 +117,10 @@ fn per_dof(
                     scene,
                     table,
                     name,
-                    format!("the robot has no moving joint `{name}` (moving joints: {})", joint_list(model)),
+                    format!(
+                        "the robot has no moving joint `{name}` (moving joints: {})",
+                        joint_list(model)
+                    ),
                 )
             })?;
         out[dof] = *value;
@@ -132,7 +132,12 @@ fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunErr
     let robot = &scene.robot;
     for link in &robot.contact_links {
         if model.link_index(link).is_none() {
-            return Err(mismatch(scene, "robot", "contact_links", format!("the robot has no link `{link}`")));
+            return Err(mismatch(
+                scene,
+                "robot",
+                "contact_links",
+                format!("the robot has no link `{link}`"),
+            ));
         }
     }
     let sensor = robot
@@ -173,7 +178,10 @@ fn sensor_config(
                 scene,
                 "robot.sensor",
                 "joint",
-                format!("`{}` is a {kind:?} joint; the sensor must be a fixed joint of the URDF", s.joint),
+                format!(
+                    "`{}` is a {kind:?} joint; the sensor must be a fixed joint of the URDF",
+                    s.joint
+                ),
             ))
         }
         None => {
@@ -196,14 +204,22 @@ fn sensor_config(
 fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunError> {
     match &scene.robot.tool_link {
         None => Ok(None),
-        Some(name) => model
-            .link_index(name)
-            .map(Some)
-            .ok_or_else(|| mismatch(scene, "robot", "tool_link", format!("the robot has no link `{name}`"))),
+        Some(name) => model.link_index(name).map(Some).ok_or_else(|| {
+            mismatch(
+                scene,
+                "robot",
+                "tool_link",
+                format!("the robot has no link `{name}`"),
+            )
+        }),
     }
 }
 
-fn describe(model: &RobotModel, tool_link: Option<usize>, sensor_link: Option<usize>) -> RobotDescription {
+fn describe(
+    model: &RobotModel,
+    tool_link: Option<usize>,
+    sensor_link: Option<usize>,
+) -> RobotDescription {
     let joints: Vec<_> = model.moving_joints().collect();
     RobotDescription {
         joint_names: joints.iter().map(|j| j.name.clone()).collect(),

@@ -2,8 +2,8 @@
 
 use super::library::PluginLibrary;
 use super::model_services::ModelServices;
-pub use super::storage::RobotDescription;
 use super::storage::CreateStorage;
+pub use super::storage::RobotDescription;
 use super::{status_name, HostError};
 use forcelab_model::RobotModel;
 use forcelab_scene::ParamValue;
@@ -97,7 +97,13 @@ impl ControllerInstance {
         // SAFETY: every pointer in args points into storage/services/model_table, which live
         // until the instance is destroyed; message is a writable buffer of the stated size.
         let status = unsafe {
-            create(&args, &mut instance, &mut info, message.as_mut_ptr(), message.len())
+            create(
+                &args,
+                &mut instance,
+                &mut info,
+                message.as_mut_ptr(),
+                message.len(),
+            )
         };
         if status != FL_OK && status != FL_WARNING || instance.is_null() {
             return Err(HostError::CreateFailed {
@@ -195,9 +201,19 @@ impl ControllerInstance {
         }
     }
 
-    fn failure(&mut self, status: FlStatus, call: &'static str, tick: u64, time_s: f64) -> HostError {
+    fn failure(
+        &mut self,
+        status: FlStatus,
+        call: &'static str,
+        tick: u64,
+        time_s: f64,
+    ) -> HostError {
         self.fatal |= status == FL_FATAL;
-        let message = if self.fatal { String::new() } else { self.message() };
+        let message = if self.fatal {
+            String::new()
+        } else {
+            self.message()
+        };
         HostError::CallFailed {
             plugin: self.plugin.clone(),
             call,
@@ -217,7 +233,9 @@ impl ControllerInstance {
             return String::new();
         }
         // SAFETY: the plugin returns a NUL-terminated string (checked non-null above).
-        unsafe { CStr::from_ptr(ptr) }.to_string_lossy().into_owned()
+        unsafe { CStr::from_ptr(ptr) }
+            .to_string_lossy()
+            .into_owned()
     }
 }
 

@@ -60,7 +60,9 @@ impl PluginSearch {
 fn looks_like_path(plugin: &str) -> bool {
     plugin.contains('/')
         || plugin.contains('\\')
-        || [".so", ".dylib", ".dll"].iter().any(|e| plugin.ends_with(e))
+        || [".so", ".dylib", ".dll"]
+            .iter()
+            .any(|e| plugin.ends_with(e))
 }
 
 /// An opened plugin library whose descriptor passed the ABI checks.
@@ -86,12 +88,11 @@ impl PluginLibrary {
     pub fn open(path: &Path) -> Result<Self, HostError> {
         // SAFETY: loading a library runs its initialisers; forcelab plugins are trusted code
         // named by the user's scene, exactly like any dynamically linked dependency.
-        let library = unsafe { libloading::Library::new(path) }.map_err(|e| {
-            HostError::LoadFailed {
+        let library =
+            unsafe { libloading::Library::new(path) }.map_err(|e| HostError::LoadFailed {
                 path: path.to_path_buf(),
                 message: e.to_string(),
-            }
-        })?;
+            })?;
         // SAFETY: the symbol's type is fixed by the ABI header (`fl_descriptor_fn`).
         let entry: FlDescriptorFn = unsafe { library.get::<FlDescriptorFn>(DESCRIPTOR_SYMBOL) }
             .map(|s| *s)
@@ -137,15 +138,32 @@ impl PluginLibrary {
     }
 }
 
-/// Validates the descriptor header, then copies the whole descriptor.
+/// The descriptor as raw, nullable pointers: the same layout as [`FlDescriptor`], so a plugin
+/// that leaves an entry point null is reported instead of being undefined behaviour.
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct RawDescriptor {
+    struct_size: u32,
+    abi_major: u16,
+    abi_minor: u16,
+    name: *const std::ffi::c_char,
+    version: *const std::ffi::c_char,
+    entries: [*const std::ffi::c_void; 5],
+}
+
+const ENTRY_NAMES: [&str; 5] = ["create", "step", "reset", "destroy", "message"];
+
+/// Validates the descriptor header, then the entry points, then converts it.
 fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor, HostError> {
     let min = std::mem::size_of::<FlDescriptor>() as u32;
+    let bad = |found| HostError::BadDescriptor {
+        path: path.to_path_buf(),
+        found,
+        expected: min,
+        missing: None,
+    };
     if raw.is_null() {
-        return Err(HostError::BadDescriptor {
-            path: path.to_path_buf(),
-            found: 0,
-            expected: min,
-        });
+        return Err(bad(0));
     }
     // SAFETY: the first three fields (u32, u16, u16) are common to every ABI version; they are
     // read before anything else, through a pointer the plugin returned as its descriptor.
@@ -168,13 +186,85 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
         });
     }
     if size < min {
+        return Err(bad(size));
+    }
+    // SAFETY: the checks above guarantee an ABI 1.x descriptor at least as large as ours;
+    // RawDescriptor has FlDescriptor's layout with nullable fields only.
+    let d = unsafe { raw.cast::<RawDescriptor>().read_unaligned() };
+    if let Some(i) = d.entries.iter().position(|p| p.is_null()) {
         return Err(HostError::BadDescriptor {
             path: path.to_path_buf(),
             found: size,
             expected: min,
+            missing: Some(ENTRY_NAMES[i]),
         });
     }
-    // SAFETY: the version and size checks above guarantee an ABI 1.x descriptor at least as
-    // large as ours.
-    Ok(unsafe { raw.read_unaligned() })
+    // SAFETY: every entry point is non-null and, per the ABI, has the signature of its field;
+    // function and data pointers have the same size on every platform forcelab supports.
+    Ok(unsafe {
+        FlDescriptor {
+            struct_size: d.struct_size,
+            abi_major: d.abi_major,
+            abi_minor: d.abi_minor,
+            name: d.name,
+            version: d.version,
+            create: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlCreateFn>(
+                d.entries[0],
+            ),
+            step: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlStepFn>(
+                d.entries[1],
+            ),
+            reset: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlResetFn>(
+                d.entries[2],
+            ),
+            destroy: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlDestroyFn>(
+                d.entries[3],
+            ),
+            message: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlMessageFn>(
+                d.entries[4],
+            ),
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::mem::{offset_of, size_of};
+
+    #[test]
+    fn raw_descriptor_has_the_abi_layout() {
+        assert_eq!(size_of::<RawDescriptor>(), size_of::<FlDescriptor>());
+        assert_eq!(
+            offset_of!(RawDescriptor, name),
+            offset_of!(FlDescriptor, name)
+        );
+        assert_eq!(
+            offset_of!(RawDescriptor, entries),
+            offset_of!(FlDescriptor, create)
+        );
+        assert_eq!(
+            offset_of!(RawDescriptor, entries) + 4 * size_of::<usize>(),
+            offset_of!(FlDescriptor, message)
+        );
+    }
+
+    #[test]
+    fn names_are_searched_in_order_and_reported() {
+        let search = PluginSearch {
+            dirs: vec![
+                PathBuf::from("/nonexistent/a"),
+                PathBuf::from("/nonexistent/b"),
+            ],
+        };
+        let err = search
+            .resolve("nothing_here")
+            .expect_err("must not be found");
+        let text = err.to_string();
+        assert!(
+            text.contains("/nonexistent/a/") && text.contains("/nonexistent/b/"),
+            "{text}"
+        );
+        assert!(search.resolve("/nonexistent/x.so").is_err());
+    }
 }

@@ -55,15 +55,17 @@ pub enum HostError {
         /// The host's minor version.
         host_minor: u16,
     },
-    /// The descriptor is smaller than ABI 1.0's.
-    #[error("plugin {}: descriptor struct_size {found} is smaller than ABI 1.0's {expected}", .path.display())]
+    /// The descriptor is null, smaller than ABI 1.0's, or lacks an entry point.
+    #[error("plugin {}: bad descriptor (struct_size {found}, ABI 1.0 needs {expected}{})", .path.display(), .missing.map(|m| format!("; entry point `{m}` is null")).unwrap_or_default())]
     BadDescriptor {
         /// The library path.
         path: PathBuf,
-        /// The size found.
+        /// The size found (0 for a null descriptor).
         found: u32,
         /// The minimum size.
         expected: u32,
+        /// The first null entry point, if that is the problem.
+        missing: Option<&'static str>,
     },
     /// A string handed to the plugin contains a NUL byte.
     #[error("{what} `{value}` contains a NUL byte")]

@@ -92,7 +92,12 @@ unsafe fn output<'a>(ptr: *mut f64, n: usize) -> Option<&'a mut [f64]> {
     (!ptr.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
 
-unsafe extern "C" fn link_pose(ctx: *mut c_void, q: *const f64, link: usize, out: *mut f64) -> FlStatus {
+unsafe extern "C" fn link_pose(
+    ctx: *mut c_void,
+    q: *const f64,
+    link: usize,
+    out: *mut f64,
+) -> FlStatus {
     // SAFETY: the ABI contract: q has n entries, out has 16; ctx comes from our table.
     unsafe {
         with_services(ctx, |m, s| {
@@ -108,7 +113,12 @@ unsafe extern "C" fn link_pose(ctx: *mut c_void, q: *const f64, link: usize, out
     }
 }
 
-unsafe extern "C" fn jacobian(ctx: *mut c_void, q: *const f64, link: usize, out: *mut f64) -> FlStatus {
+unsafe extern "C" fn jacobian(
+    ctx: *mut c_void,
+    q: *const f64,
+    link: usize,
+    out: *mut f64,
+) -> FlStatus {
     // SAFETY: the ABI contract: q has n entries, out has 6·n; ctx comes from our table.
     unsafe {
         with_services(ctx, |m, s| {
@@ -135,7 +145,8 @@ unsafe extern "C" fn jdot_qdot(
     // SAFETY: the ABI contract: q, qd have n entries, out has 6; ctx comes from our table.
     unsafe {
         with_services(ctx, |m, s| {
-            let (Some(q), Some(qd), Some(out)) = (input(q, m.dof), input(qd, m.dof), output(out, 6))
+            let (Some(q), Some(qd), Some(out)) =
+                (input(q, m.dof), input(qd, m.dof), output(out, 6))
             else {
                 return false;
             };
@@ -175,11 +186,17 @@ unsafe extern "C" fn gravity(ctx: *mut c_void, q: *const f64, out: *mut f64) -> 
     }
 }
 
-unsafe extern "C" fn coriolis(ctx: *mut c_void, q: *const f64, qd: *const f64, out: *mut f64) -> FlStatus {
+unsafe extern "C" fn coriolis(
+    ctx: *mut c_void,
+    q: *const f64,
+    qd: *const f64,
+    out: *mut f64,
+) -> FlStatus {
     // SAFETY: the ABI contract: q, qd and out have n entries; ctx comes from our table.
     unsafe {
         with_services(ctx, |m, s| {
-            let (Some(q), Some(qd), Some(out)) = (input(q, m.dof), input(qd, m.dof), output(out, m.dof))
+            let (Some(q), Some(qd), Some(out)) =
+                (input(q, m.dof), input(qd, m.dof), output(out, m.dof))
             else {
                 return false;
             };

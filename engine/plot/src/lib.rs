@@ -1,0 +1,55 @@
+//! Figures of a forcelab run from its `log.csv` alone (this crate knows nothing of the simulator).
+//!
+//! * [`paper_figure`]: stacked force / position / velocity panels on one time axis, in the style of
+//!   Volpe & Khosla's force-control figures; contact shaded from `true_in_contact`, controller
+//!   regimes from a `ctl_*regime*` column as coloured strips along the top of each panel.
+//! * [`channels_figure`]: any columns, **one panel per unit** (columns sharing a unit share a panel,
+//!   panels in order of first appearance).
+//!
+//! Units come from the column-name suffix (`_n` N, `_nm` N·m, `_rad` rad, `_rad_s` rad/s, `_m` m, …);
+//! a unitless reference `ref_X` takes the unit of its measured column `X_<unit>`. Output is PNG or
+//! SVG by the output file's extension, drawn with plotters and a bundled DejaVu Sans font (no system
+//! fonts or libraries). `NaN` cells are gaps in the lines.
+
+mod error;
+mod figure;
+mod font;
+mod log;
+mod select;
+mod units;
+
+#[cfg(test)]
+mod tests;
+
+pub use error::PlotError;
+pub use log::{Log, TIME};
+pub use units::{suffix_unit, unit_of};
+
+use std::path::Path;
+
+/// Size and title of a figure.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PlotOptions {
+    /// Image width in pixels (200..=8000).
+    pub width_px: u32,
+    /// Image height in pixels (200..=8000).
+    pub height_px: u32,
+    /// Title above the panels; `None` or empty for none.
+    pub title: Option<String>,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions { width_px: 1200, height_px: 800, title: None }
+    }
+}
+
+/// Draws the paper-style figure of a run to `out` (`.png` or `.svg`).
+pub fn paper_figure(log: &Log, out: &Path, opts: &PlotOptions) -> Result<(), PlotError> {
+    figure::render(&select::paper(log)?, out, opts).map(drop)
+}
+
+/// Draws the named columns, one panel per unit, to `out` (`.png` or `.svg`).
+pub fn channels_figure(log: &Log, channels: &[String], out: &Path, opts: &PlotOptions) -> Result<(), PlotError> {
+    figure::render(&select::channels(log, channels)?, out, opts).map(drop)
+}

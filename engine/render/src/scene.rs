@@ -1,0 +1,193 @@
+//! [`SceneGeometry`]: the meshes and their placement, built once from a [`RobotModel`].
+
+use crate::mesh::MeshData;
+use crate::RenderError;
+use forcelab_model::{Geometry, RobotModel, Shape};
+use nalgebra::{Isometry3, Matrix4, Vector3};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// The environment block drawn at [`crate::FrameState::block_pose`].
+///
+/// Its body frame has x along the outward surface normal, the surface at x = 0 and the block at
+/// x < 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlockSpec {
+    /// Size, m: x = thickness along the outward normal, y and z tangent.
+    pub size_m: [f64; 3],
+    /// Colour, RGBA 0..1.
+    pub rgba: [f32; 4],
+}
+
+/// What a [`Part`] moves with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Attach {
+    /// A model link (index into the link poses).
+    Link(usize),
+    /// The environment block.
+    Block,
+}
+
+/// One drawable: a mesh, where it hangs, its local transform (scale included) and colour.
+#[derive(Debug, Clone)]
+pub(crate) struct Part {
+    /// What it moves with.
+    pub attach: Attach,
+    /// Index into [`SceneGeometry::meshes`].
+    pub mesh: usize,
+    /// Mesh → attachment frame transform, with the shape's size as a scale.
+    pub local: Matrix4<f32>,
+    /// Colour.
+    pub rgba: [f32; 4],
+}
+
+/// Indices of the built-in unit primitives in [`SceneGeometry::meshes`].
+pub(crate) mod prim {
+    /// Unit cube.
+    pub const BOX: usize = 0;
+    /// Unit cylinder along z.
+    pub const CYLINDER: usize = 1;
+    /// Unit sphere.
+    pub const SPHERE: usize = 2;
+    /// Unit cone along z.
+    pub const CONE: usize = 3;
+    /// Unit quad in xy.
+    pub const QUAD: usize = 4;
+}
+
+/// Default colour of visuals without a URDF material.
+const DEFAULT_RGBA: [f32; 4] = [0.6, 0.6, 0.62, 1.0];
+
+/// Everything static in the scene: meshes, parts, and the ground height.
+#[derive(Debug, Clone)]
+pub struct SceneGeometry {
+    /// Meshes: the unit primitives (see `prim`) then the loaded mesh files.
+    pub(crate) meshes: Vec<MeshData>,
+    /// Drawables.
+    pub(crate) parts: Vec<Part>,
+    /// Number of model links (= expected length of `FrameState::link_poses`).
+    pub(crate) link_count: usize,
+    /// Height of the ground plane, m: the lowest point of the root link's visuals (root at the
+    /// origin), or 0 without any; may be overridden.
+    pub ground_z_m: f64,
+}
+
+impl SceneGeometry {
+    /// Builds the scene from the model's visuals (loading mesh files) and an optional block.
+    pub fn from_model(
+        model: &RobotModel,
+        environment: Option<BlockSpec>,
+    ) -> Result<Self, RenderError> {
+        let mut scene = Self {
+            meshes: vec![
+                MeshData::unit_box(),
+                MeshData::unit_cylinder(),
+                MeshData::unit_sphere(),
+                MeshData::unit_cone(),
+                MeshData::unit_quad(),
+            ],
+            parts: Vec::new(),
+            link_count: model.links.len(),
+            ground_z_m: 0.0,
+        };
+        let mut loaded = HashMap::new();
+        for (index, link) in model.links.iter().enumerate() {
+            for visual in &link.visuals {
+                let part = scene.part_for(visual, Attach::Link(index), &mut loaded)?;
+                scene.parts.push(part);
+            }
+        }
+        scene.ground_z_m = scene.lowest_root_point().unwrap_or(0.0);
+        if let Some(block) = environment {
+            scene.parts.push(block_part(&block));
+        }
+        Ok(scene)
+    }
+
+    /// Number of drawables (visuals plus the block).
+    pub fn part_count(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// Whether an environment block was given.
+    pub fn has_block(&self) -> bool {
+        self.parts.iter().any(|p| p.attach == Attach::Block)
+    }
+
+    /// A part for one URDF visual, loading its mesh file once.
+    fn part_for(
+        &mut self,
+        visual: &Geometry,
+        attach: Attach,
+        loaded: &mut HashMap<PathBuf, usize>,
+    ) -> Result<Part, RenderError> {
+        let (mesh, scale) = match &visual.shape {
+            Shape::Box { size_m } => (prim::BOX, *size_m),
+            Shape::Cylinder { radius_m, length_m } => (
+                prim::CYLINDER,
+                Vector3::new(*radius_m, *radius_m, *length_m),
+            ),
+            Shape::Sphere { radius_m } => (prim::SPHERE, Vector3::repeat(*radius_m)),
+            Shape::Mesh { path, scale } => (self.mesh_index(path, loaded)?, *scale),
+        };
+        let rgba = visual
+            .rgba
+            .map(|c| c.map(|v| v as f32))
+            .unwrap_or(DEFAULT_RGBA);
+        Ok(Part {
+            attach,
+            mesh,
+            local: scaled(&visual.origin, scale),
+            rgba,
+        })
+    }
+
+    /// Index of the mesh loaded from `path`, loading it on first use.
+    fn mesh_index(
+        &mut self,
+        path: &PathBuf,
+        loaded: &mut HashMap<PathBuf, usize>,
+    ) -> Result<usize, RenderError> {
+        if let Some(&i) = loaded.get(path) {
+            return Ok(i);
+        }
+        self.meshes.push(MeshData::load(path)?);
+        let i = self.meshes.len() - 1;
+        loaded.insert(path.clone(), i);
+        Ok(i)
+    }
+
+    /// Lowest z of the root link's parts' bounding boxes, with the root at the origin.
+    fn lowest_root_point(&self) -> Option<f64> {
+        self.parts
+            .iter()
+            .filter(|p| p.attach == Attach::Link(0))
+            .flat_map(|p| {
+                let (lo, hi) = self.meshes[p.mesh].bounds();
+                (0..8).map(move |c| {
+                    let pick = |k: usize| if c >> k & 1 == 0 { lo[k] } else { hi[k] };
+                    let corner = p.local * nalgebra::Vector4::new(pick(0), pick(1), pick(2), 1.0);
+                    f64::from(corner.z)
+                })
+            })
+            .reduce(f64::min)
+    }
+}
+
+/// The block as a scaled unit box occupying x ∈ [−thickness, 0].
+fn block_part(block: &BlockSpec) -> Part {
+    let [t, y, z] = block.size_m;
+    let origin = Isometry3::translation(-t / 2.0, 0.0, 0.0);
+    Part {
+        attach: Attach::Block,
+        mesh: prim::BOX,
+        local: scaled(&origin, Vector3::new(t, y, z)),
+        rgba: block.rgba,
+    }
+}
+
+/// `origin · diag(scale)` as an f32 matrix.
+pub(crate) fn scaled(origin: &Isometry3<f64>, scale: Vector3<f64>) -> Matrix4<f32> {
+    let m = origin.to_homogeneous() * Matrix4::new_nonuniform_scaling(&scale);
+    m.cast::<f32>()
+}
