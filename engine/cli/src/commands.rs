@@ -48,6 +48,12 @@ pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<()> {
     if let Some(bar) = &progress.bar {
         bar.finish_and_clear();
     }
+    // A failed run keeps its partial log: plot that too.
+    if dir.join("log.csv").is_file() {
+        if let Err(e) = crate::plot_cmd::plot_run(&dir) {
+            eprintln!("warning: no plot.png: {e:#}");
+        }
+    }
     let report = result.with_context(|| {
         format!(
             "run of {} failed; what was written so far is in {}",

@@ -1,6 +1,7 @@
 //! `forcelab`: run, check and inspect force-control co-simulation scenes.
 
 mod commands;
+mod plot_cmd;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -32,6 +33,17 @@ enum Command {
         /// The scene file (TOML).
         scene: PathBuf,
     },
+    /// Plot columns of a finished run's log.csv (PNG or SVG by the extension of --out).
+    Plot {
+        /// The log file.
+        log: PathBuf,
+        /// Columns to plot, comma-separated (default: the paper-style figure).
+        #[arg(long, value_delimiter = ',')]
+        channels: Option<Vec<String>>,
+        /// Output file (default: plot.png, or channels.png with --channels, beside the log).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -39,6 +51,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scene, out, quiet } => commands::run(&scene, out, quiet),
         Command::Check { scene } => commands::check(&scene),
+        Command::Plot { log, channels, out } => plot_cmd::plot(&log, channels, out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

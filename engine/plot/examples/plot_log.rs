@@ -10,9 +10,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let log = Log::read(&log)?;
     let out = PathBuf::from(out);
-    let opts = PlotOptions { title: Some(log.path().display().to_string()), ..PlotOptions::default() };
+    let opts = PlotOptions {
+        title: Some(log.path().display().to_string()),
+        ..PlotOptions::default()
+    };
     match args.next() {
-        Some(list) => channels_figure(&log, &list.split(',').map(String::from).collect::<Vec<_>>(), &out, &opts)?,
+        Some(list) => channels_figure(
+            &log,
+            &list.split(',').map(String::from).collect::<Vec<_>>(),
+            &out,
+            &opts,
+        )?,
         None => paper_figure(&log, &out, &opts)?,
     }
     Ok(())

@@ -3,6 +3,7 @@
 use crate::{font, PlotError, PlotOptions};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
 
@@ -14,8 +15,8 @@ pub(crate) const SIZE_LIMITS: (u32, u32) = (200, 8000);
 pub(crate) struct Series<'a> {
     /// Legend label (the column name).
     pub label: String,
-    /// One value per row, `NaN` for gaps.
-    pub values: &'a [f64],
+    /// One value per row, `NaN` for gaps (borrowed from the log, or offset copies).
+    pub values: Cow<'a, [f64]>,
     /// Line colour.
     pub color: RGBColor,
     /// Dashed (references) or solid.
@@ -83,7 +84,9 @@ struct Style {
 
 impl Style {
     fn new(opts: &PlotOptions, legend_text_w: u32) -> Self {
-        let scale = (opts.width_px as f64 / 1200.0).min(opts.height_px as f64 / 800.0).max(0.4);
+        let scale = (opts.width_px as f64 / 1200.0)
+            .min(opts.height_px as f64 / 800.0)
+            .max(0.4);
         let font_px = ((15.0 * scale) as u32).max(9);
         Style {
             font_px,
@@ -101,16 +104,32 @@ impl Style {
 }
 
 /// Draws `fig` to `out` (PNG or SVG by extension) and returns where each panel landed.
-pub(crate) fn render(fig: &Figure, out: &Path, opts: &PlotOptions) -> Result<Vec<Geometry>, PlotError> {
+pub(crate) fn render(
+    fig: &Figure,
+    out: &Path,
+    opts: &PlotOptions,
+) -> Result<Vec<Geometry>, PlotError> {
     check_size(opts)?;
     font::register();
-    let draw_err = |e: String| PlotError::Draw { path: out.to_path_buf(), message: e };
-    let ext = out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let draw_err = |e: String| PlotError::Draw {
+        path: out.to_path_buf(),
+        message: e,
+    };
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     let size = (opts.width_px, opts.height_px);
     match ext.as_deref() {
-        Some("png") => finish(BitMapBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err),
-        Some("svg") => finish(SVGBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err),
-        _ => Err(PlotError::UnsupportedFormat { path: out.to_path_buf() }),
+        Some("png") => {
+            finish(BitMapBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err)
+        }
+        Some("svg") => {
+            finish(SVGBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err)
+        }
+        _ => Err(PlotError::UnsupportedFormat {
+            path: out.to_path_buf(),
+        }),
     }
 }
 
@@ -120,7 +139,12 @@ fn check_size(opts: &PlotOptions) -> Result<(), PlotError> {
     if ok(opts.width_px) && ok(opts.height_px) {
         return Ok(());
     }
-    Err(PlotError::BadSize { width_px: opts.width_px, height_px: opts.height_px, min, max })
+    Err(PlotError::BadSize {
+        width_px: opts.width_px,
+        height_px: opts.height_px,
+        min,
+        max,
+    })
 }
 
 fn finish<DB: DrawingBackend>(
@@ -150,7 +174,8 @@ fn draw_figure<DB: DrawingBackend>(
     let rows = split_rows(&body, fig.panels.len(), &style);
     let mut geometry = Vec::with_capacity(fig.panels.len());
     for (i, (panel, area)) in fig.panels.iter().zip(&rows).enumerate() {
-        let (chart_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(style.legend_w));
+        let (chart_area, legend_area) =
+            area.split_horizontally(area.dim_in_pixel().0.saturating_sub(style.legend_w));
         let last = i + 1 == fig.panels.len();
         let g = draw_panel(&chart_area, fig, panel, t.clone(), last, &style)?;
         let shadings = if i == 0 { fig.shadings.as_slice() } else { &[] };
@@ -162,16 +187,29 @@ fn draw_figure<DB: DrawingBackend>(
 }
 
 /// Splits the body into one row per panel; the bottom row also holds the time axis labels.
-fn split_rows<DB: DrawingBackend>(body: &DrawingArea<DB, Shift>, n: usize, style: &Style) -> Vec<DrawingArea<DB, Shift>> {
+fn split_rows<DB: DrawingBackend>(
+    body: &DrawingArea<DB, Shift>,
+    n: usize,
+    style: &Style,
+) -> Vec<DrawingArea<DB, Shift>> {
     let height = body.dim_in_pixel().1 as f64;
     let per_panel = (height - style.x_label_area as f64).max(n as f64) / n as f64;
-    let breaks: Vec<i32> = (1..n).map(|i| (per_panel * i as f64).round() as i32).collect();
+    let breaks: Vec<i32> = (1..n)
+        .map(|i| (per_panel * i as f64).round() as i32)
+        .collect();
     body.split_by_breakpoints::<i32, i32, _, _>([], breaks)
 }
 
-fn legend_text_width<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, opts: &PlotOptions) -> DrawResult<u32, DB> {
+fn legend_text_width<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    opts: &PlotOptions,
+) -> DrawResult<u32, DB> {
     let font = Style::new(opts, 0).font();
-    let labels = fig.panels.iter().flat_map(|p| p.series.iter().map(|s| s.label.as_str()));
+    let labels = fig
+        .panels
+        .iter()
+        .flat_map(|p| p.series.iter().map(|s| s.label.as_str()));
     let mut widest = 0;
     for label in labels.chain(fig.shadings.iter().map(|s| s.label.as_str())) {
         widest = widest.max(root.estimate_text_size(label, &font)?.0);
@@ -221,10 +259,22 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(Geometry { x, y: y_px, t })
 }
 
-type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
-fn draw_shading<DB: DrawingBackend>(chart: &mut Chart<DB>, shading: &Shading, y: &Range<f64>) -> DrawResult<(), DB> {
-    let bottom = if shading.strip { y.end - STRIP_FRACTION * (y.end - y.start) } else { y.start };
+fn draw_shading<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    shading: &Shading,
+    y: &Range<f64>,
+) -> DrawResult<(), DB> {
+    let bottom = if shading.strip {
+        y.end - STRIP_FRACTION * (y.end - y.start)
+    } else {
+        y.start
+    };
     let rects = shading
         .spans
         .iter()
@@ -233,9 +283,14 @@ fn draw_shading<DB: DrawingBackend>(chart: &mut Chart<DB>, shading: &Shading, y:
     Ok(())
 }
 
-fn draw_series<DB: DrawingBackend>(chart: &mut Chart<DB>, time: &[f64], series: &Series, max_points: usize) -> DrawResult<(), DB> {
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    time: &[f64],
+    series: &Series,
+    max_points: usize,
+) -> DrawResult<(), DB> {
     let style = series.color.stroke_width(2);
-    for segment in segments(time, series.values) {
+    for segment in segments(time, &series.values) {
         let points = decimate(&segment, max_points);
         if series.dashed {
             chart.draw_series(DashedLineSeries::new(points, 8, 5, style))?;
@@ -263,10 +318,19 @@ fn draw_legend<DB: DrawingBackend>(
     for series in &panel.series {
         let line = [(x0, y), (x0 + sample, y)];
         if series.dashed {
-            area.draw(&PathElement::new(vec![line[0], (x0 + sample / 2 - 2, y)], series.color.stroke_width(2)))?;
-            area.draw(&PathElement::new(vec![(x0 + sample / 2 + 3, y), line[1]], series.color.stroke_width(2)))?;
+            area.draw(&PathElement::new(
+                vec![line[0], (x0 + sample / 2 - 2, y)],
+                series.color.stroke_width(2),
+            ))?;
+            area.draw(&PathElement::new(
+                vec![(x0 + sample / 2 + 3, y), line[1]],
+                series.color.stroke_width(2),
+            ))?;
         } else {
-            area.draw(&PathElement::new(line.to_vec(), series.color.stroke_width(2)))?;
+            area.draw(&PathElement::new(
+                line.to_vec(),
+                series.color.stroke_width(2),
+            ))?;
         }
         legend_text(area, &series.label, (x0 + sample + 6, y), style)?;
         y += step;
@@ -274,14 +338,22 @@ fn draw_legend<DB: DrawingBackend>(
     let room = ((rows - y) / step).max(0) as usize;
     for shading in shadings.iter().take(room) {
         let h = step / 3;
-        area.draw(&Rectangle::new([(x0, y - h), (x0 + sample, y + h)], shading.color.filled()))?;
+        area.draw(&Rectangle::new(
+            [(x0, y - h), (x0 + sample, y + h)],
+            shading.color.filled(),
+        ))?;
         legend_text(area, &shading.label, (x0 + sample + 6, y), style)?;
         y += step;
     }
     Ok(())
 }
 
-fn legend_text<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, at: (i32, i32), style: &Style) -> DrawResult<(), DB> {
+fn legend_text<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    at: (i32, i32),
+    style: &Style,
+) -> DrawResult<(), DB> {
     let font = style.font().pos(plotters::style::text_anchor::Pos::new(
         plotters::style::text_anchor::HPos::Left,
         plotters::style::text_anchor::VPos::Center,
@@ -294,7 +366,9 @@ pub(crate) fn segments(time: &[f64], values: &[f64]) -> Vec<Vec<(f64, f64)>> {
     let mut out = vec![Vec::new()];
     for (&t, &v) in time.iter().zip(values) {
         if t.is_finite() && v.is_finite() {
-            out.last_mut().map(|s| s.push((t, v)));
+            if let Some(s) = out.last_mut() {
+                s.push((t, v));
+            }
         } else if out.last().is_some_and(|s| !s.is_empty()) {
             out.push(Vec::new());
         }
@@ -331,8 +405,16 @@ pub(crate) fn decimate(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f6
     let per_bucket = points.len().div_ceil(buckets);
     let mut out = Vec::with_capacity(2 * buckets);
     for chunk in points.chunks(per_bucket) {
-        let lo = chunk.iter().enumerate().min_by(|a, b| a.1 .1.total_cmp(&b.1 .1)).map_or(0, |(i, _)| i);
-        let hi = chunk.iter().enumerate().max_by(|a, b| a.1 .1.total_cmp(&b.1 .1)).map_or(0, |(i, _)| i);
+        let lo = chunk
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map_or(0, |(i, _)| i);
+        let hi = chunk
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map_or(0, |(i, _)| i);
         out.push(chunk[lo.min(hi)]);
         if lo != hi {
             out.push(chunk[lo.max(hi)]);
@@ -364,14 +446,18 @@ pub(crate) fn y_range(panel: &Panel) -> Range<f64> {
         return lo - half..hi + half;
     }
     let pad = 0.06 * span;
-    let lo = if panel.include_zero && lo == 0.0 { lo - 0.02 * span } else { lo - pad };
+    let lo = if panel.include_zero && lo == 0.0 {
+        lo - 0.02 * span
+    } else {
+        lo - pad
+    };
     lo..hi + pad + STRIP_FRACTION * span
 }
 
 fn finite_bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    values
-        .filter(|v| v.is_finite())
-        .fold(None, |acc, v| Some(acc.map_or((v, v), |(lo, hi): (f64, f64)| (lo.min(v), hi.max(v)))))
+    values.filter(|v| v.is_finite()).fold(None, |acc, v| {
+        Some(acc.map_or((v, v), |(lo, hi): (f64, f64)| (lo.min(v), hi.max(v))))
+    })
 }
 
 /// Tick labels with as many decimals as the tick spacing needs; scientific notation for extreme scales.
@@ -398,13 +484,23 @@ mod tests {
     fn segments_skip_nan_gaps() {
         let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         let v = [1.0, f64::NAN, 2.0, 3.0, f64::NAN, f64::NAN];
-        assert_eq!(segments(&t, &v), vec![vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]);
+        assert_eq!(
+            segments(&t, &v),
+            vec![vec![(0.0, 1.0)], vec![(2.0, 2.0), (3.0, 3.0)]]
+        );
         assert!(segments(&t, &[f64::NAN; 6]).is_empty());
     }
 
     #[test]
     fn runs_break_at_extrema() {
-        let p = [(0.0, 0.0), (1.0, 1.0), (2.0, 1.0), (3.0, 2.0), (4.0, -1.0), (5.0, 3.0)];
+        let p = [
+            (0.0, 0.0),
+            (1.0, 1.0),
+            (2.0, 1.0),
+            (3.0, 2.0),
+            (4.0, -1.0),
+            (5.0, 3.0),
+        ];
         let runs = monotone_runs(&p);
         assert_eq!(runs, [&p[0..4], &p[3..5], &p[4..6]]);
         assert_eq!(monotone_runs(&p[..1]), [&p[..1]]);
@@ -412,7 +508,9 @@ mod tests {
 
     #[test]
     fn decimation_keeps_spikes() {
-        let points: Vec<(f64, f64)> = (0..10_000).map(|i| (i as f64, if i == 4321 { 50.0 } else { 0.0 })).collect();
+        let points: Vec<(f64, f64)> = (0..10_000)
+            .map(|i| (i as f64, if i == 4321 { 50.0 } else { 0.0 }))
+            .collect();
         let kept = decimate(&points, 400);
         assert!(kept.len() <= 400);
         assert!(kept.contains(&(4321.0, 50.0)));
@@ -424,7 +522,12 @@ mod tests {
         let flat = [2.0; 4];
         let panel = |values, include_zero| Panel {
             y_label: String::new(),
-            series: vec![Series { label: "a".into(), values, color: BLACK, dashed: false }],
+            series: vec![Series {
+                label: "a".into(),
+                values: Cow::Borrowed(values),
+                color: BLACK,
+                dashed: false,
+            }],
             include_zero,
         };
         let r = y_range(&panel(&flat, false));

@@ -13,7 +13,12 @@ static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 pub(crate) fn register() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
-        for style in [FontStyle::Normal, FontStyle::Bold, FontStyle::Italic, FontStyle::Oblique] {
+        for style in [
+            FontStyle::Normal,
+            FontStyle::Bold,
+            FontStyle::Italic,
+            FontStyle::Oblique,
+        ] {
             // The bytes are a valid TTF checked by the tests: a failure here cannot happen at run time.
             let _ = register_font(FAMILY, style, DEJAVU_SANS);
         }
@@ -24,8 +29,7 @@ pub(crate) fn register() {
 mod tests {
     #[test]
     fn bundled_font_parses() {
-        for style in [plotters::style::FontStyle::Normal] {
-            assert!(plotters::style::register_font(super::FAMILY, style, super::DEJAVU_SANS).is_ok());
-        }
+        let normal = plotters::style::FontStyle::Normal;
+        assert!(plotters::style::register_font(super::FAMILY, normal, super::DEJAVU_SANS).is_ok());
     }
 }

@@ -11,6 +11,9 @@
 //! SVG by the output file's extension, drawn with plotters and a bundled DejaVu Sans font (no system
 //! fonts or libraries). `NaN` cells are gaps in the lines.
 
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
 mod error;
 mod figure;
 mod font;
@@ -40,7 +43,11 @@ pub struct PlotOptions {
 
 impl Default for PlotOptions {
     fn default() -> Self {
-        PlotOptions { width_px: 1200, height_px: 800, title: None }
+        PlotOptions {
+            width_px: 1200,
+            height_px: 800,
+            title: None,
+        }
     }
 }
 
@@ -50,6 +57,11 @@ pub fn paper_figure(log: &Log, out: &Path, opts: &PlotOptions) -> Result<(), Plo
 }
 
 /// Draws the named columns, one panel per unit, to `out` (`.png` or `.svg`).
-pub fn channels_figure(log: &Log, channels: &[String], out: &Path, opts: &PlotOptions) -> Result<(), PlotError> {
+pub fn channels_figure(
+    log: &Log,
+    channels: &[String],
+    out: &Path,
+    opts: &PlotOptions,
+) -> Result<(), PlotError> {
     figure::render(&select::channels(log, channels)?, out, opts).map(drop)
 }

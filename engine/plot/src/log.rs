@@ -33,14 +33,23 @@ impl Log {
             line,
             message,
         };
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or_else(|| malformed(1, "empty file, no header line".into()))?;
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| malformed(1, "empty file, no header line".into()))?;
         let names = parse_header(header).map_err(|m| malformed(1, m))?;
         let mut columns = vec![Vec::new(); names.len()];
         for (index, line) in lines {
             parse_row(line, &names, &mut columns).map_err(|m| malformed(index + 1, m))?;
         }
-        Ok(Log { path, names, columns })
+        Ok(Log {
+            path,
+            names,
+            columns,
+        })
     }
 
     /// The file this log came from.
@@ -66,11 +75,13 @@ impl Log {
 
     /// The log's own copy of a column name, or a [`PlotError::MissingColumn`].
     pub(crate) fn name(&self, name: &str) -> Result<&str, PlotError> {
-        self.names().find(|n| *n == name).ok_or_else(|| PlotError::MissingColumn {
-            path: self.path.clone(),
-            column: name.to_string(),
-            available: self.names.join(", "),
-        })
+        self.names()
+            .find(|n| *n == name)
+            .ok_or_else(|| PlotError::MissingColumn {
+                path: self.path.clone(),
+                column: name.to_string(),
+                available: self.names.join(", "),
+            })
     }
 
     /// Number of rows.
@@ -86,7 +97,10 @@ fn parse_header(header: &str) -> Result<Vec<String>, String> {
     }
     for (i, name) in names.iter().enumerate() {
         if name.parse::<f64>().is_ok() {
-            return Err(format!("header looks like data (`{name}` in column {})", i + 1));
+            return Err(format!(
+                "header looks like data (`{name}` in column {})",
+                i + 1
+            ));
         }
         if names[..i].contains(name) {
             return Err(format!("column `{name}` appears twice"));
@@ -98,10 +112,17 @@ fn parse_header(header: &str) -> Result<Vec<String>, String> {
 fn parse_row(line: &str, names: &[String], columns: &mut [Vec<f64>]) -> Result<(), String> {
     let cells: Vec<&str> = line.split(',').collect();
     if cells.len() != names.len() {
-        return Err(format!("{} fields, the header has {}", cells.len(), names.len()));
+        return Err(format!(
+            "{} fields, the header has {}",
+            cells.len(),
+            names.len()
+        ));
     }
     for ((cell, name), column) in cells.iter().zip(names).zip(columns.iter_mut()) {
-        column.push(parse_cell(cell.trim()).ok_or_else(|| format!("`{cell}` in column `{name}` is not a number"))?);
+        column.push(
+            parse_cell(cell.trim())
+                .ok_or_else(|| format!("`{cell}` in column `{name}` is not a number"))?,
+        );
     }
     Ok(())
 }
@@ -139,9 +160,14 @@ mod tests {
     fn missing_column_names_file_and_column() {
         let log = Log::parse("time_s,a\n0,1\n", "run/log.csv").unwrap();
         let err = log.require("force_measured_n").unwrap_err();
-        assert!(matches!(err, PlotError::MissingColumn { ref column, .. } if column == "force_measured_n"));
+        assert!(
+            matches!(err, PlotError::MissingColumn { ref column, .. } if column == "force_measured_n")
+        );
         let text = err.to_string();
-        assert!(text.contains("run/log.csv") && text.contains("force_measured_n"), "{text}");
+        assert!(
+            text.contains("run/log.csv") && text.contains("force_measured_n"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ use crate::log::TIME;
 use crate::units::{axis_label, partner, quantity, unit_of};
 use crate::{Log, PlotError};
 use plotters::style::{Color, RGBAColor, RGBColor, BLACK};
+use std::borrow::Cow;
 
 /// Line colours (matplotlib's tab10), in assignment order.
 const PALETTE: [RGBColor; 8] = [
@@ -34,6 +35,9 @@ const REGIMES: [RGBColor; 6] = [
 /// Column flagging rows in contact.
 const IN_CONTACT: &str = "true_in_contact";
 
+/// Lines are drawn relative to their start when the panel's span exceeds this many times the widest line's.
+const OFFSET_RATIO: f64 = 5.0;
+
 /// Most joints drawn in one paper-figure panel.
 const MAX_JOINTS: usize = 6;
 
@@ -44,12 +48,23 @@ const STILL_SHARE: f64 = 0.05;
 pub(crate) fn paper(log: &Log) -> Result<Figure<'_>, PlotError> {
     let time = timeline(log)?;
     let joints = moving_joints(log);
-    let groups = [force_group(log), position_group(log, &joints), velocity_group(log, &joints)];
-    let panels: Vec<Panel> = groups.into_iter().filter_map(|g| g.map(|g| g.panel(log))).collect();
+    let groups = [
+        force_group(log),
+        position_group(log, &joints),
+        velocity_group(log, &joints),
+    ];
+    let panels: Vec<Panel> = groups
+        .into_iter()
+        .filter_map(|g| g.map(|g| g.panel(log)))
+        .collect();
     if panels.is_empty() {
         return Err(no_data(log, "no force, position or velocity column"));
     }
-    Ok(Figure { time, panels, shadings: shadings(log, time) })
+    Ok(Figure {
+        time,
+        panels,
+        shadings: shadings(log, time),
+    })
 }
 
 /// Any columns, one panel per unit (in order of first appearance), with contact and regime shading.
@@ -64,30 +79,72 @@ pub(crate) fn channels<'a>(log: &'a Log, channels: &[String]) -> Result<Figure<'
         let unit = unit_of(log, name);
         match groups.iter_mut().find(|g| g.unit == unit) {
             Some(g) => g.columns.push(name),
-            None => groups.push(Group { label: axis_label(quantity(unit), unit), unit, columns: vec![name] }),
+            None => groups.push(Group {
+                quantity: quantity(unit).to_string(),
+                unit,
+                columns: vec![name],
+                relative: false,
+            }),
         }
     }
     let panels = groups.into_iter().map(|g| g.panel(log)).collect();
-    Ok(Figure { time, panels, shadings: shadings(log, time) })
+    Ok(Figure {
+        time,
+        panels,
+        shadings: shadings(log, time),
+    })
 }
 
 /// Columns sharing a panel.
 struct Group<'a> {
-    label: String,
+    quantity: String,
     unit: &'static str,
     columns: Vec<&'a str>,
+    /// Whether to draw each line relative to its start when the offsets would flatten the motion.
+    relative: bool,
 }
 
 impl<'a> Group<'a> {
     /// A group named `quantity [unit]` from the columns that have the first column's unit.
     fn of(log: &Log, quantity: &str, columns: Vec<&'a str>) -> Option<Self> {
         let unit = unit_of(log, columns.first()?);
-        let columns = columns.into_iter().filter(|c| unit_of(log, c) == unit).collect();
-        Some(Group { label: axis_label(quantity, unit), unit, columns })
+        let columns = columns
+            .into_iter()
+            .filter(|c| unit_of(log, c) == unit)
+            .collect();
+        Some(Group {
+            quantity: quantity.to_string(),
+            unit,
+            columns,
+            relative: false,
+        })
+    }
+
+    /// The start value to subtract from each column, when the lines' offsets dwarf their motion.
+    fn offsets(&self, log: &Log) -> Option<Vec<f64>> {
+        let start = |c: &str| {
+            log.column(partner(log, c).unwrap_or(c))
+                .and_then(first_finite)
+                .unwrap_or(0.0)
+        };
+        let offsets: Vec<f64> = self.columns.iter().map(|c| start(c)).collect();
+        let spans: Vec<f64> = self
+            .columns
+            .iter()
+            .map(|c| span(log.column(c).unwrap_or(&[])))
+            .collect();
+        let all: Vec<f64> = self
+            .columns
+            .iter()
+            .flat_map(|c| log.column(c).unwrap_or(&[]).iter().copied())
+            .collect();
+        let widest = spans.iter().copied().fold(0.0, f64::max);
+        (self.relative && widest > 0.0 && span(&all) > OFFSET_RATIO * widest).then_some(offsets)
     }
 
     /// The panel: references dashed, in their measured partner's colour (black when it has none here).
     fn panel(self, log: &'a Log) -> Panel<'a> {
+        let offsets = self.offsets(log);
         let mut next = PALETTE.iter().cycle();
         let mut colors: Vec<(&str, RGBColor)> = Vec::new();
         for &c in self.columns.iter().filter(|c| !is_reference(c)) {
@@ -96,19 +153,53 @@ impl<'a> Group<'a> {
         let series = self
             .columns
             .iter()
-            .map(|&c| {
+            .enumerate()
+            .map(|(i, &c)| {
                 let own = colors.iter().find(|(n, _)| *n == c).map(|(_, col)| *col);
-                let paired = partner(log, c).and_then(|p| colors.iter().find(|(n, _)| *n == p)).map(|(_, col)| *col);
+                let paired = partner(log, c)
+                    .and_then(|p| colors.iter().find(|(n, _)| *n == p))
+                    .map(|(_, col)| *col);
+                let (label, values) = shifted(
+                    c,
+                    log.column(c).unwrap_or(&[]),
+                    offsets.as_ref().map(|o| o[i]),
+                );
                 Series {
-                    label: c.to_string(),
-                    values: log.column(c).unwrap_or(&[]),
+                    label,
+                    values,
                     color: own.or(paired).unwrap_or(BLACK),
                     dashed: is_reference(c),
                 }
             })
             .collect();
-        Panel { y_label: self.label, series, include_zero: self.unit == "N" }
+        let quantity = match offsets {
+            Some(_) => format!("Δ {}", self.quantity),
+            None => self.quantity,
+        };
+        Panel {
+            y_label: axis_label(&quantity, self.unit),
+            series,
+            include_zero: self.unit == "N",
+        }
     }
+}
+
+/// The label and values of a column, minus `offset` when there is one (`q_j2_rad − 0.350`).
+fn shifted<'a>(name: &str, values: &'a [f64], offset: Option<f64>) -> (String, Cow<'a, [f64]>) {
+    match offset {
+        Some(o) if o != 0.0 => {
+            let sign = if o > 0.0 { '−' } else { '+' };
+            (
+                format!("{name} {sign} {:.3}", o.abs()),
+                values.iter().map(|v| v - o).collect(),
+            )
+        }
+        _ => (name.to_string(), Cow::Borrowed(values)),
+    }
+}
+
+fn first_finite(values: &[f64]) -> Option<f64> {
+    values.iter().copied().find(|v| v.is_finite())
 }
 
 fn is_reference(name: &str) -> bool {
@@ -124,13 +215,17 @@ fn timeline(log: &Log) -> Result<&[f64], PlotError> {
 }
 
 fn no_data(log: &Log, reason: &str) -> PlotError {
-    PlotError::NoData { path: log.path().to_path_buf(), reason: reason.to_string() }
+    PlotError::NoData {
+        path: log.path().to_path_buf(),
+        reason: reason.to_string(),
+    }
 }
 
 /// Measured, true and filtered forces, then the force references (drawn last, on top).
 fn force_group(log: &Log) -> Option<Group<'_>> {
     let names: Vec<&str> = log.names().collect();
-    let pick = |f: &dyn Fn(&str) -> bool| names.iter().copied().filter(|n| f(n)).collect::<Vec<_>>();
+    let pick =
+        |f: &dyn Fn(&str) -> bool| names.iter().copied().filter(|n| f(n)).collect::<Vec<_>>();
     let mut columns = pick(&|n| n == "force_measured_n" || n == "true_contact_force_n");
     columns.extend(pick(&|n| n.starts_with("ctl_") && n.contains("filt")));
     if columns.is_empty() {
@@ -142,26 +237,47 @@ fn force_group(log: &Log) -> Option<Group<'_>> {
 
 /// Tool positions when the log has them, else the moving joints' positions; with their references.
 fn position_group<'a>(log: &'a Log, joints: &[&'a str]) -> Option<Group<'a>> {
-    let tool: Vec<&str> = log.names().filter(|n| n.contains("tool") && unit_of(log, n) == "m").collect();
+    let tool: Vec<&str> = log
+        .names()
+        .filter(|n| n.contains("tool") && unit_of(log, n) == "m")
+        .collect();
     let (quantity, mut columns) = match tool.is_empty() {
         false => ("tool position", tool),
-        true if joints.iter().any(|j| unit_of(log, j) == "m") => ("joint position", joints.to_vec()),
+        true if joints.iter().any(|j| unit_of(log, j) == "m") => {
+            ("joint position", joints.to_vec())
+        }
         true => ("joint angle", joints.to_vec()),
     };
-    let refs: Vec<&str> = log.names().filter(|n| partner(log, n).is_some_and(|p| columns.contains(&p))).collect();
+    let refs: Vec<&str> = log
+        .names()
+        .filter(|n| partner(log, n).is_some_and(|p| columns.contains(&p)))
+        .collect();
     columns.extend(refs);
-    Group::of(log, quantity, columns)
+    Group::of(log, quantity, columns).map(|g| Group {
+        relative: true,
+        ..g
+    })
 }
 
 /// Tool velocities when the log has them, else the moving joints' true velocities; plus `ctl_*vel*`.
 fn velocity_group<'a>(log: &'a Log, joints: &[&'a str]) -> Option<Group<'a>> {
-    let tool: Vec<&str> = log.names().filter(|n| n.contains("tool") && unit_of(log, n) == "m/s").collect();
-    let quantity = if tool.is_empty() { "joint velocity" } else { "tool velocity" };
+    let tool: Vec<&str> = log
+        .names()
+        .filter(|n| n.contains("tool") && unit_of(log, n) == "m/s")
+        .collect();
+    let quantity = if tool.is_empty() {
+        "joint velocity"
+    } else {
+        "tool velocity"
+    };
     let mut columns = tool;
     if columns.is_empty() {
         columns = joints.iter().filter_map(|q| velocity_of(log, q)).collect();
     }
-    columns.extend(log.names().filter(|n| n.starts_with("ctl_") && n.contains("vel")));
+    columns.extend(
+        log.names()
+            .filter(|n| n.starts_with("ctl_") && n.contains("vel")),
+    );
     Group::of(log, quantity, columns)
 }
 
@@ -190,7 +306,9 @@ fn moving_joints(log: &Log) -> Vec<&str> {
 
 fn span(values: &[f64]) -> f64 {
     let finite = values.iter().copied().filter(|v| v.is_finite());
-    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
     if hi >= lo {
         hi - lo
     } else {
@@ -203,9 +321,16 @@ fn shadings(log: &Log, time: &[f64]) -> Vec<Shading> {
     let mut out = Vec::new();
     if let Some(flag) = log.column(IN_CONTACT) {
         let spans = spans(time, |i| flag[i] > 0.5);
-        out.push(Shading { label: "in contact".into(), color: CONTACT, spans, strip: false });
+        out.push(Shading {
+            label: "in contact".into(),
+            color: CONTACT,
+            spans,
+            strip: false,
+        });
     }
-    let regime = log.names().find(|n| n.starts_with("ctl_") && n.contains("regime"));
+    let regime = log
+        .names()
+        .find(|n| n.starts_with("ctl_") && n.contains("regime"));
     if let Some(values) = regime.and_then(|r| log.column(r)) {
         out.extend(regime_shadings(time, values));
     }
@@ -230,10 +355,18 @@ fn regime_shadings(time: &[f64], values: &[f64]) -> Vec<Shading> {
 
 /// Merged `[t_i, t_{i+1})` spans of the rows where `on(i)` holds (the last row lasts one typical step).
 pub(crate) fn spans(time: &[f64], on: impl Fn(usize) -> bool) -> Vec<(f64, f64)> {
-    let step = if time.len() > 1 { (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64 } else { 0.0 };
+    let step = if time.len() > 1 {
+        (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64
+    } else {
+        0.0
+    };
     let mut out: Vec<(f64, f64)> = Vec::new();
     for i in (0..time.len()).filter(|&i| on(i) && time[i].is_finite()) {
-        let end = time.get(i + 1).copied().filter(|t| t.is_finite()).unwrap_or(time[i] + step);
+        let end = time
+            .get(i + 1)
+            .copied()
+            .filter(|t| t.is_finite())
+            .unwrap_or(time[i] + step);
         match out.last_mut() {
             Some(last) if last.1 == time[i] => last.1 = end,
             _ => out.push((time[i], end)),
@@ -263,9 +396,19 @@ ctl_force_filtered_n,ctl_regime,true_qd_j1_rad_s,true_qd_j2_rad_s,true_qd_j3_rad
         let log = log();
         let fig = paper(&log).unwrap();
         assert_eq!(fig.panels.len(), 3);
-        let [force, position, velocity] = &fig.panels[..] else { unreachable!() };
+        let [force, position, velocity] = &fig.panels[..] else {
+            unreachable!()
+        };
         assert_eq!(force.y_label, "force [N]");
-        assert_eq!(labels(force), ["force_measured_n", "true_contact_force_n", "ctl_force_filtered_n", "ref_force_n"]);
+        assert_eq!(
+            labels(force),
+            [
+                "force_measured_n",
+                "true_contact_force_n",
+                "ctl_force_filtered_n",
+                "ref_force_n"
+            ]
+        );
         assert_eq!(position.y_label, "joint angle [rad]");
         assert_eq!(labels(position), ["q_j2_rad", "q_j3_rad", "ref_q_j2"]);
         assert_eq!(labels(velocity), ["true_qd_j2_rad_s", "true_qd_j3_rad_s"]);
@@ -282,7 +425,14 @@ ctl_force_filtered_n,ctl_regime,true_qd_j1_rad_s,true_qd_j2_rad_s,true_qd_j3_rad
         let names = ["force_measured_n", "q_j2_rad", "ref_force_n", "ctl_regime"].map(String::from);
         let fig = channels(&log, &names).unwrap();
         let got: Vec<Vec<&str>> = fig.panels.iter().map(labels).collect();
-        assert_eq!(got, [vec!["force_measured_n", "ref_force_n"], vec!["q_j2_rad"], vec!["ctl_regime"]]);
+        assert_eq!(
+            got,
+            [
+                vec!["force_measured_n", "ref_force_n"],
+                vec!["q_j2_rad"],
+                vec!["ctl_regime"]
+            ]
+        );
         let err = channels(&log, &["nope".to_string()]).unwrap_err();
         assert!(matches!(err, PlotError::MissingColumn { column, .. } if column == "nope"));
         assert!(matches!(channels(&log, &[]), Err(PlotError::NoData { .. })));

@@ -16,8 +16,16 @@ fn synthetic_log() -> Log {
     for i in 0..=1000 {
         let t = i as f64 / 1000.0;
         let contact = (0.4..0.6).contains(&t);
-        let f = if contact { 20.0 * (1.0 + (30.0 * t).sin() * 0.2) } else { 0.0 };
-        let measured = if (0.7..0.72).contains(&t) { "NaN".to_string() } else { format!("{}", f + 0.5) };
+        let f = if contact {
+            20.0 * (1.0 + (30.0 * t).sin() * 0.2)
+        } else {
+            0.0
+        };
+        let measured = if (0.7..0.72).contains(&t) {
+            "NaN".to_string()
+        } else {
+            format!("{}", f + 0.5)
+        };
         let row = [
             t,
             t.sin(),
@@ -61,7 +69,12 @@ fn band_on_white() -> [u8; 3] {
 }
 
 /// Share of the pixels of column `x`, rows `ys`, that satisfy `pred`.
-fn column_share(img: &RgbImage, x: u32, ys: std::ops::Range<i32>, pred: impl Fn(Rgb<u8>) -> bool) -> f64 {
+fn column_share(
+    img: &RgbImage,
+    x: u32,
+    ys: std::ops::Range<i32>,
+    pred: impl Fn(Rgb<u8>) -> bool,
+) -> f64 {
     let n = ys.len() as f64;
     ys.filter(|&y| pred(*img.get_pixel(x, y as u32))).count() as f64 / n
 }
@@ -87,7 +100,11 @@ fn png_has_the_size_and_is_not_blank() {
 #[test]
 fn custom_size_and_title() {
     let out = out_path("small.png");
-    let opts = PlotOptions { width_px: 640, height_px: 400, title: Some("beam tap".into()) };
+    let opts = PlotOptions {
+        width_px: 640,
+        height_px: 400,
+        title: Some("beam tap".into()),
+    };
     paper_figure(&synthetic_log(), &out, &opts).unwrap();
     assert_eq!(load_png(&out).dimensions(), (640, 400));
     std::fs::remove_file(out).unwrap();
@@ -103,13 +120,22 @@ fn contact_bands_and_regime_strips_are_drawn_where_flagged() {
     for g in &geometry {
         let strip = ((g.y.end - g.y.start) as f64 * STRIP_FRACTION) as i32;
         let body = g.y.start + strip + 2..g.y.end - 2;
-        let band = column_share(&img, x_of(g, 0.45), body.clone(), |p| close(p, band_on_white()));
-        let outside_band = column_share(&img, x_of(g, 0.2), body.clone(), |p| close(p, band_on_white()));
+        let band = column_share(&img, x_of(g, 0.45), body.clone(), |p| {
+            close(p, band_on_white())
+        });
+        let outside_band = column_share(&img, x_of(g, 0.2), body.clone(), |p| {
+            close(p, band_on_white())
+        });
         let outside_white = column_share(&img, x_of(g, 0.2), body, |p| p == WHITE);
         assert!(band > 0.6, "band share {band} in {g:?}");
-        assert!(outside_band == 0.0 && outside_white > 0.6, "{outside_band} {outside_white}");
+        assert!(
+            outside_band == 0.0 && outside_white > 0.6,
+            "{outside_band} {outside_white}"
+        );
         let top = g.y.start + 1..g.y.start + strip - 1;
-        let regime0 = column_share(&img, x_of(g, 0.25), top.clone(), |p| close(p, [255, 187, 120]));
+        let regime0 = column_share(&img, x_of(g, 0.25), top.clone(), |p| {
+            close(p, [255, 187, 120])
+        });
         let regime1 = column_share(&img, x_of(g, 0.8), top, |p| close(p, [152, 223, 138]));
         assert!(regime0 > 0.8 && regime1 > 0.8, "{regime0} {regime1}");
     }
@@ -121,7 +147,9 @@ fn panels_share_the_time_axis() {
     let log = synthetic_log();
     let out = out_path("axes.png");
     let geometry = render(&select::paper(&log).unwrap(), &out, &PlotOptions::default()).unwrap();
-    assert!(geometry.windows(2).all(|w| w[0].x == w[1].x && w[0].t == w[1].t && w[0].y.end <= w[1].y.start));
+    assert!(geometry
+        .windows(2)
+        .all(|w| w[0].x == w[1].x && w[0].t == w[1].t && w[0].y.end <= w[1].y.start));
     std::fs::remove_file(out).unwrap();
 }
 
@@ -131,9 +159,15 @@ fn svg_has_paths_and_channel_names() {
     let names = ["force_measured_n", "true_qd_j1_rad_s", "ctl_regime"].map(String::from);
     channels_figure(&synthetic_log(), &names, &out, &PlotOptions::default()).unwrap();
     let svg = std::fs::read_to_string(&out).unwrap();
-    assert!(svg.starts_with("<svg") && svg.contains("width=\"1200\"") && svg.contains("height=\"800\""));
+    assert!(
+        svg.starts_with("<svg") && svg.contains("width=\"1200\"") && svg.contains("height=\"800\"")
+    );
     assert!(svg.matches("<polyline").count() >= 3, "no lines in the SVG");
-    for text in names.iter().map(String::as_str).chain(["force [N]", "angular velocity [rad/s]", "time [s]"]) {
+    for text in names.iter().map(String::as_str).chain([
+        "force [N]",
+        "angular velocity [rad/s]",
+        "time [s]",
+    ]) {
         assert!(svg.contains(text), "`{text}` missing from the SVG");
     }
     std::fs::remove_file(out).unwrap();
@@ -142,7 +176,13 @@ fn svg_has_paths_and_channel_names() {
 #[test]
 fn missing_column_is_an_error_naming_it() {
     let out = out_path("missing.png");
-    let err = channels_figure(&synthetic_log(), &["no_such_n".into()], &out, &PlotOptions::default()).unwrap_err();
+    let err = channels_figure(
+        &synthetic_log(),
+        &["no_such_n".into()],
+        &out,
+        &PlotOptions::default(),
+    )
+    .unwrap_err();
     assert!(matches!(&err, PlotError::MissingColumn { column, .. } if column == "no_such_n"));
     assert!(err.to_string().contains("synthetic/log.csv"));
     assert!(!out.exists());
@@ -156,7 +196,10 @@ fn malformed_csv_file_is_an_error_naming_the_file() {
     let path = out_path("bad.csv");
     std::fs::write(&path, "time_s,force_measured_n\n0,1\n0.001,oops\n").unwrap();
     let err = Log::read(&path).unwrap_err();
-    assert!(matches!(err, PlotError::Malformed { line: 3, .. }), "{err:?}");
+    assert!(
+        matches!(err, PlotError::Malformed { line: 3, .. }),
+        "{err:?}"
+    );
     assert!(err.to_string().contains(&*path.to_string_lossy()) && err.to_string().contains("oops"));
     std::fs::remove_file(path).unwrap();
 }
@@ -167,11 +210,20 @@ fn bad_outputs_are_errors_not_panics() {
     let opts = PlotOptions::default();
     let err = paper_figure(&log, &out_path("plot.jpg"), &opts).unwrap_err();
     assert!(matches!(err, PlotError::UnsupportedFormat { .. }));
-    let tiny = PlotOptions { width_px: 10, ..opts.clone() };
-    assert!(matches!(paper_figure(&log, &out_path("t.png"), &tiny), Err(PlotError::BadSize { .. })));
+    let tiny = PlotOptions {
+        width_px: 10,
+        ..opts.clone()
+    };
+    assert!(matches!(
+        paper_figure(&log, &out_path("t.png"), &tiny),
+        Err(PlotError::BadSize { .. })
+    ));
     for ext in ["png", "svg"] {
         let out = PathBuf::from(format!("/nonexistent/forcelab/plot.{ext}"));
-        assert!(matches!(paper_figure(&log, &out, &opts), Err(PlotError::Draw { .. })), "{ext}");
+        assert!(
+            matches!(paper_figure(&log, &out, &opts), Err(PlotError::Draw { .. })),
+            "{ext}"
+        );
     }
 }
 
@@ -180,8 +232,14 @@ fn degenerate_logs_still_render() {
     let opts = PlotOptions::default();
     for (name, text) in [
         ("one_row.png", "time_s,force_measured_n\n0,3\n"),
-        ("all_nan.png", "time_s,force_measured_n,q_a_rad\n0,NaN,NaN\n1,NaN,NaN\n"),
-        ("no_contact.svg", "time_s,force_measured_n,true_in_contact\n0,1,0\n1,2,0\n"),
+        (
+            "all_nan.png",
+            "time_s,force_measured_n,q_a_rad\n0,NaN,NaN\n1,NaN,NaN\n",
+        ),
+        (
+            "no_contact.svg",
+            "time_s,force_measured_n,true_in_contact\n0,1,0\n1,2,0\n",
+        ),
     ] {
         let out = out_path(name);
         paper_figure(&Log::parse(text, name).unwrap(), &out, &opts).unwrap();
@@ -189,7 +247,13 @@ fn degenerate_logs_still_render() {
         std::fs::remove_file(out).unwrap();
     }
     let header_only = Log::parse("time_s,force_measured_n\n", "h.csv").unwrap();
-    assert!(matches!(paper_figure(&header_only, &out_path("h.png"), &opts), Err(PlotError::NoData { .. })));
+    assert!(matches!(
+        paper_figure(&header_only, &out_path("h.png"), &opts),
+        Err(PlotError::NoData { .. })
+    ));
     let nothing = Log::parse("time_s,foo\n0,1\n", "n.csv").unwrap();
-    assert!(matches!(paper_figure(&nothing, &out_path("n.png"), &opts), Err(PlotError::NoData { .. })));
+    assert!(matches!(
+        paper_figure(&nothing, &out_path("n.png"), &opts),
+        Err(PlotError::NoData { .. })
+    ));
 }

@@ -40,7 +40,11 @@ pub fn partner<'a>(log: &'a Log, name: &str) -> Option<&'a str> {
     log.names().find(|n| {
         n.strip_prefix(target)
             .and_then(|rest| rest.strip_prefix('_'))
-            .is_some_and(|rest| SUFFIXES.iter().any(|(suffix, _)| rest.split('_').eq(suffix.iter().copied())))
+            .is_some_and(|rest| {
+                SUFFIXES
+                    .iter()
+                    .any(|(suffix, _)| rest.split('_').eq(suffix.iter().copied()))
+            })
     })
 }
 
@@ -94,6 +98,9 @@ mod tests {
         assert_eq!(unit_of(&log, "ref_q_j2"), "rad");
         assert_eq!(unit_of(&log, "ref_force_n"), "N");
         assert_eq!(unit_of(&log, "ctl_regime"), "");
-        assert_eq!(axis_label(quantity("rad/s"), "rad/s"), "angular velocity [rad/s]");
+        assert_eq!(
+            axis_label(quantity("rad/s"), "rad/s"),
+            "angular velocity [rad/s]"
+        );
     }
 }

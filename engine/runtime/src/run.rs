@@ -134,20 +134,7 @@ impl<'a> Simulation<'a> {
             .search
             .clone()
             .unwrap_or_else(|| PluginSearch::standard(&scene.dir));
-        let plugin_path = search.resolve(&scene.controller.plugin)?;
-        let library = PluginLibrary::open(&plugin_path)?;
-        let (plugin_name, plugin_version) = library.name_and_version();
-        let controller = ControllerInstance::create(
-            library,
-            InstanceSetup {
-                robot: &prepared.robot,
-                nominal_model: prepared.nominal.clone(),
-                params: &scene.controller.params,
-                references: &prepared.references,
-                control_period_s: scene.timing.control_period_s,
-                seed: scene.seed,
-            },
-        )?;
+        let (controller, plugin) = open_controller(scene, &prepared, &search)?;
         let layout = Layout::new(&prepared.model, &prepared.references, controller.channels());
         let manifest = Manifest {
             forcelab_version: env!("CARGO_PKG_VERSION").into(),
@@ -157,10 +144,10 @@ impl<'a> Simulation<'a> {
             seed: scene.seed,
             urdf_path: scene.robot.urdf.clone(),
             urdf_sha256: sha256_file(&scene.robot.urdf)?,
-            plugin_sha256: sha256_file(&plugin_path)?,
-            plugin_path,
-            plugin_name,
-            plugin_version,
+            plugin_sha256: sha256_file(&plugin.path)?,
+            plugin_path: plugin.path,
+            plugin_name: plugin.name,
+            plugin_version: plugin.version,
             control_rate_hz: scene.timing.control_rate_hz,
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
@@ -465,16 +452,19 @@ fn final_error(series: &[(f64, f64)]) -> Option<f64> {
     (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
 }
 
-/// Validates everything a run needs without running it: the scene against the robot, the
-/// plant, the plugin (found, ABI checked) and its parameters (the instance is created and
-/// destroyed). Returns a one-line description.
-pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
-    let prepared = prepare(scene)?;
-    Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
-        file: scene.path.clone(),
-        source,
-    })?;
-    let search = PluginSearch::standard(&scene.dir);
+/// Which plugin a run uses.
+struct PluginIdentity {
+    path: PathBuf,
+    name: String,
+    version: String,
+}
+
+/// Finds, opens and checks the scene's plugin and creates its instance.
+fn open_controller(
+    scene: &Scene,
+    prepared: &Prepared,
+    search: &PluginSearch,
+) -> Result<(ControllerInstance, PluginIdentity), RunError> {
     let path = search.resolve(&scene.controller.plugin)?;
     let library = PluginLibrary::open(&path)?;
     let (name, version) = library.name_and_version();
@@ -489,11 +479,34 @@ pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
             seed: scene.seed,
         },
     )?;
+    Ok((
+        instance,
+        PluginIdentity {
+            path,
+            name,
+            version,
+        },
+    ))
+}
+
+/// Validates everything a run needs without running it: the scene against the robot, the
+/// plant, the plugin (found, ABI checked) and its parameters (the instance is created and
+/// destroyed). Returns a one-line description.
+pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
+    let prepared = prepare(scene)?;
+    Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
+        file: scene.path.clone(),
+        source,
+    })?;
+    let (instance, plugin) =
+        open_controller(scene, &prepared, &PluginSearch::standard(&scene.dir))?;
     Ok(format!(
-        "robot `{}` with {} joints, controller {name} {version} from {} declaring {} channels, {} ticks of {} physics steps",
+        "robot `{}` with {} joints, controller {} {} from {} declaring {} channels, {} ticks of {} physics steps",
         prepared.model.name,
         prepared.model.dof,
-        path.display(),
+        plugin.name,
+        plugin.version,
+        plugin.path.display(),
         instance.channels().len(),
         tick_count(scene),
         scene.timing.steps_per_tick

@@ -3,11 +3,10 @@
 //! against the robot, reporting the scene key and line.
 
 use crate::error::RunError;
-use crate::host::instance::RobotDescription;
 use forcelab_model::{load_urdf, JointKind, LoadOptions, RobotModel};
 use forcelab_plant::{EnvironmentConfig, PlantConfig, SensorJointConfig};
 use forcelab_scene::{CommandKind, Scene};
-use forcelab_sdk::abi::{FL_COMMAND_JOINT_RATE, FL_COMMAND_JOINT_TORQUE};
+use forcelab_sdk::RobotInfo;
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
@@ -23,7 +22,7 @@ pub struct Prepared {
     /// The plant's configuration.
     pub plant: PlantConfig,
     /// The controller's view of the robot.
-    pub robot: RobotDescription,
+    pub robot: RobotInfo,
     /// Reference channel names, in input order.
     pub references: Vec<String>,
     /// Index of the sensor joint's child link (the sensor frame), if any.
@@ -215,13 +214,9 @@ fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunErro
     }
 }
 
-fn describe(
-    model: &RobotModel,
-    tool_link: Option<usize>,
-    sensor_link: Option<usize>,
-) -> RobotDescription {
+fn describe(model: &RobotModel, tool_link: Option<usize>, sensor_link: Option<usize>) -> RobotInfo {
     let joints: Vec<_> = model.moving_joints().collect();
-    RobotDescription {
+    RobotInfo {
         joint_names: joints.iter().map(|j| j.name.clone()).collect(),
         q_min: joints.iter().map(|j| j.lower).collect(),
         q_max: joints.iter().map(|j| j.upper).collect(),
@@ -231,15 +226,7 @@ fn describe(
         tool_link,
         sensor_link,
         urdf_path: model.source.display().to_string(),
-        command_kind: FL_COMMAND_JOINT_TORQUE,
-    }
-}
-
-/// The `fl_robot.command_kind` for a scene's command setting.
-pub fn command_kind(kind: CommandKind) -> u32 {
-    match kind {
-        CommandKind::JointTorque => FL_COMMAND_JOINT_TORQUE,
-        CommandKind::JointRate => FL_COMMAND_JOINT_RATE,
+        command_kind: forcelab_sdk::CommandKind::JointTorque,
     }
 }
 

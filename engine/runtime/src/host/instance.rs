@@ -3,7 +3,6 @@
 use super::library::PluginLibrary;
 use super::model_services::ModelServices;
 use super::storage::CreateStorage;
-pub use super::storage::RobotDescription;
 use super::{status_name, HostError};
 use forcelab_model::RobotModel;
 use forcelab_scene::ParamValue;
@@ -14,7 +13,7 @@ use std::ffi::{c_char, c_void, CStr};
 /// What a run gives the host to create its controller.
 pub struct InstanceSetup<'a> {
     /// The robot as the controller may know it.
-    pub robot: &'a RobotDescription,
+    pub robot: &'a forcelab_sdk::RobotInfo,
     /// The controller's nominal model (for the model services).
     pub nominal_model: RobotModel,
     /// The scene's controller parameters.

@@ -5,33 +5,9 @@
 use super::HostError;
 use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
+use forcelab_sdk::{CommandKind, RobotInfo};
 use std::collections::BTreeMap;
 use std::ffi::{c_char, CString};
-
-/// The robot as the controller may know it (the host's own, safe form of `fl_robot`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct RobotDescription {
-    /// Actuated joint names in command order.
-    pub joint_names: Vec<String>,
-    /// Lower limits, rad or m.
-    pub q_min: Vec<f64>,
-    /// Upper limits, rad or m.
-    pub q_max: Vec<f64>,
-    /// Effort limits, N·m or N.
-    pub effort_max: Vec<f64>,
-    /// Velocity limits, rad/s or m/s.
-    pub velocity_max: Vec<f64>,
-    /// Link names of the nominal model.
-    pub link_names: Vec<String>,
-    /// Index of the tool link.
-    pub tool_link: Option<usize>,
-    /// Index of the sensor link.
-    pub sensor_link: Option<usize>,
-    /// URDF path.
-    pub urdf_path: String,
-    /// `FL_COMMAND_*`.
-    pub command_kind: u32,
-}
 
 /// Everything `fl_create_args` points to, except the model services.
 pub struct CreateStorage {
@@ -59,7 +35,7 @@ fn index(i: Option<usize>) -> i32 {
 impl CreateStorage {
     /// Builds the C view of the robot, the parameters and the reference names.
     pub fn new(
-        robot: &RobotDescription,
+        robot: &RobotInfo,
         params: &BTreeMap<String, ParamValue>,
         references: &[String],
     ) -> Result<Box<Self>, HostError> {
@@ -90,7 +66,10 @@ impl CreateStorage {
         ];
         let fl_robot = FlRobot {
             struct_size: std::mem::size_of::<FlRobot>() as u32,
-            command_kind: robot.command_kind,
+            command_kind: match robot.command_kind {
+                CommandKind::JointTorque => FL_COMMAND_JOINT_TORQUE,
+                CommandKind::JointRate => FL_COMMAND_JOINT_RATE,
+            },
             n_joints: robot.joint_names.len(),
             joint_names: joint_names.as_ptr(),
             q_min: limits[0].as_ptr(),

@@ -1,0 +1,129 @@
+//! `forcelab plot LOG.csv [--channels a,b,c] [--out plot.png|.svg]`, and the plot written after every run.
+
+use anyhow::{bail, Context, Result};
+use forcelab_plot::{channels_figure, paper_figure, Log, PlotOptions};
+use std::path::{Path, PathBuf};
+
+/// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it went.
+pub fn plot(log: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<()> {
+    let written = render(log, channels, out)?;
+    println!("wrote {}", written.display());
+    Ok(())
+}
+
+/// Writes `plot.png` (the paper-style figure) for a finished run directory.
+pub fn plot_run(out_dir: &Path) -> Result<()> {
+    render(&out_dir.join("log.csv"), None, None).map(drop)
+}
+
+fn render(log_path: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<PathBuf> {
+    let log = Log::read(log_path)?;
+    let dir = log_path.parent().unwrap_or(Path::new("."));
+    let default_name = if channels.is_some() {
+        "channels.png"
+    } else {
+        "plot.png"
+    };
+    let out = out.unwrap_or_else(|| dir.join(default_name));
+    let opts = PlotOptions {
+        title: Some(run_title(log_path)),
+        ..PlotOptions::default()
+    };
+    match channels {
+        Some(list) => {
+            let list: Vec<String> = list
+                .iter()
+                .map(|c| c.trim().to_string())
+                .filter(|c| !c.is_empty())
+                .collect();
+            if list.is_empty() {
+                bail!(
+                    "--channels is empty: name columns of {}",
+                    log_path.display()
+                );
+            }
+            channels_figure(&log, &list, &out, &opts)
+        }
+        None => paper_figure(&log, &out, &opts),
+    }
+    .with_context(|| format!("plotting {}", log_path.display()))?;
+    Ok(out)
+}
+
+/// `scene — plugin` from the run's manifest.json beside the log, else the run directory's name.
+fn run_title(log_path: &Path) -> String {
+    let dir = log_path.parent().unwrap_or(Path::new("."));
+    let manifest = std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok());
+    let field = |key: &str| {
+        manifest
+            .as_ref()
+            .and_then(|m| m.get(key)?.as_str().map(str::to_string))
+    };
+    let scene = field("scene_path").map(|p| {
+        Path::new(&p)
+            .file_stem()
+            .map_or(p.clone(), |s| s.to_string_lossy().into_owned())
+    });
+    let fallback = || {
+        dir.file_name().map_or_else(
+            || log_path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    };
+    match (scene, field("plugin_name")) {
+        (Some(scene), Some(plugin)) => format!("{scene} — {plugin}"),
+        (Some(scene), None) => scene,
+        _ => fallback(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run_dir(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("forcelab-plot-cmd-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let rows = "time_s,q_j1_rad,force_measured_n,true_in_contact\n0,0,0,0\n0.001,0.1,2,1\n0.002,0.2,3,1\n";
+        std::fs::write(dir.join("log.csv"), rows).unwrap();
+        std::fs::write(
+            dir.join("manifest.json"),
+            r#"{"scene_path":"scenes/demo/beam_tap.toml","plugin_name":"joint_pd"}"#,
+        )
+        .unwrap();
+        dir
+    }
+
+    #[test]
+    fn plot_run_writes_plot_png_titled_from_the_manifest() {
+        let dir = run_dir("run");
+        plot_run(&dir).unwrap();
+        assert!(dir.join("plot.png").exists());
+        assert_eq!(run_title(&dir.join("log.csv")), "beam_tap — joint_pd");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn channels_default_to_channels_png_and_svg_by_extension() {
+        let dir = run_dir("channels");
+        let log = dir.join("log.csv");
+        plot(
+            &log,
+            Some(vec!["force_measured_n".into(), " q_j1_rad".into()]),
+            None,
+        )
+        .unwrap();
+        assert!(dir.join("channels.png").exists());
+        plot(&log, None, Some(dir.join("fig.svg"))).unwrap();
+        assert!(std::fs::read_to_string(dir.join("fig.svg"))
+            .unwrap()
+            .contains("force_measured_n"));
+        let err = plot(&log, Some(vec!["nope".into()]), None).unwrap_err();
+        assert!(format!("{err:#}").contains("nope"), "{err:#}");
+        assert!(plot(&log, Some(vec![" ".into()]), None).is_err());
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
