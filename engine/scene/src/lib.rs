@@ -14,6 +14,7 @@ mod events;
 mod model;
 mod profile;
 mod reader;
+mod realism;
 mod sections;
 mod timing;
 
@@ -30,6 +31,10 @@ pub use model::{
     ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
 };
 pub use profile::Profile;
+pub use realism::{
+    ActuatorSpec, ForceTorqueSpec, FtDelivery, LatencySpec, ModelErrorSpec, ProcessorSpec,
+    ResolverSpec, SensorsSpec, VelocitySpec,
+};
 
 use events::{read_events, read_references, EventRules};
 use reader::{Bounds, Ctx, Field, Table};
@@ -122,6 +127,14 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
     let safety = t
         .opt_with("safety", |f| read_safety(f.table()?))?
         .unwrap_or_default();
+    let sensors = t
+        .opt_with("sensors", |f| realism::read_sensors(f.table()?))?
+        .unwrap_or_default();
+    let actuators = t
+        .opt_with("actuators", |f| realism::read_actuators(f.table()?))?
+        .unwrap_or_default();
+    let processor = t.opt_with("processor", |f| realism::read_processor(f.table()?))?;
+    let model_error = t.opt_with("model_error", |f| realism::read_model_error(f.table()?))?;
     t.finish()?;
     Ok(Scene {
         path: PathBuf::new(),
@@ -139,5 +152,9 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         events,
         output,
         safety,
+        sensors,
+        actuators,
+        processor,
+        model_error,
     })
 }

@@ -38,6 +38,14 @@ pub struct Scene {
     pub output: OutputSpec,
     /// Limits that abort a run.
     pub safety: Safety,
+    /// Sensor models (`[sensors]`); ideal where absent.
+    pub sensors: crate::SensorsSpec,
+    /// Actuator model (`[actuators]`).
+    pub actuators: crate::ActuatorSpec,
+    /// Processor budget model (`[processor]`), if requested.
+    pub processor: Option<crate::ProcessorSpec>,
+    /// Nominal-model errors (`[model_error]`), if any.
+    pub model_error: Option<crate::ModelErrorSpec>,
 }
 
 /// Control rate and the physics step that divides it.
@@ -51,6 +59,8 @@ pub struct Timing {
     pub physics_dt_s: f64,
     /// Physics steps per controller tick.
     pub steps_per_tick: u32,
+    /// Compute latency: when the command of a tick is applied.
+    pub latency: crate::LatencySpec,
 }
 
 /// The robot: its URDF, initial state and the optional compliant F/T sensor joint.

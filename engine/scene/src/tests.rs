@@ -670,3 +670,91 @@ fn load_scene_reads_the_file_and_reports_io_errors() {
         "{e:?}"
     );
 }
+
+#[test]
+fn parses_the_realism_sections() {
+    let s = scene(&with(
+        r#"
+[sensors.force_torque]
+force_noise_n = 0.2
+delivery = "on_request"
+max_request_rate_hz = 200.0
+tool_frame = "tcp"
+[sensors.resolvers]
+flicker_probability = 0.1
+[sensors.velocity]
+window = [5, 5, 5, 3, 3, 3]
+[actuators]
+lag_time_constant_s = 0.002
+[processor]
+routines = ["xg"]
+[model_error]
+mass_scale = 1.1
+joint_origin_rpy_rad = { j2 = [0.01745, 0.0, 0.0] }
+link_mass_kg = { end_effector = 0.6 }
+"#,
+    ));
+    let ft = s.sensors.force_torque.expect("ft");
+    assert_eq!(ft.force_noise_n, 0.2);
+    assert_eq!(ft.sample_rate_hz, 416.0);
+    assert_eq!(ft.delivery, FtDelivery::OnRequest { max_rate_hz: 200.0 });
+    assert_eq!(ft.tool_frame.as_deref(), Some("tcp"));
+    assert_eq!(s.sensors.resolvers.expect("res").bits, 16);
+    assert_eq!(
+        s.sensors.velocity.expect("vel").windows,
+        vec![5, 5, 5, 3, 3, 3]
+    );
+    assert_eq!(s.actuators.lag_time_constant_s, 0.002);
+    assert_eq!(s.processor.expect("proc").routines, vec!["xg".to_string()]);
+    let me = s.model_error.expect("model error");
+    assert_eq!(me.mass_scale, 1.1);
+    assert_eq!(me.joint_origin_rpy_rad["j2"], [0.01745, 0.0, 0.0]);
+    assert_eq!(s.timing.latency, LatencySpec::None);
+}
+
+#[test]
+fn latency_keys_are_exclusive_and_bounded() {
+    let text = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nlatency_s = 0.0005",
+    );
+    assert_eq!(
+        scene(&text).timing.latency,
+        LatencySpec::Fixed { seconds: 0.0005 }
+    );
+    let both = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nlatency_s = 0.0005\nlatency_fraction = 0.5",
+    );
+    assert_error(&both, 7, 20, "timing.latency_fraction", "at most one");
+    let long = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nlatency_s = 0.01",
+    );
+    assert_error(&long, 6, 13, "timing.latency_s", "out of range");
+}
+
+#[test]
+fn rejects_bad_realism_values() {
+    assert_error(
+        &with("[sensors.force_torque]\ndelivery = \"sometimes\"\n"),
+        13,
+        12,
+        "sensors.force_torque.delivery",
+        "unknown delivery",
+    );
+    assert_error(
+        &with("[sensors.velocity]\nwindow = 0\n"),
+        13,
+        10,
+        "sensors.velocity.window",
+        "out of range",
+    );
+    assert_error(
+        &with("[actuators]\nlag = 1\n"),
+        13,
+        1,
+        "actuators.lag",
+        "unknown key",
+    );
+}

@@ -20,12 +20,14 @@ pub(crate) fn read_timing(mut table: Table<'_>) -> Result<Timing> {
         Some(field) => steps_for_dt(&field, control_period_s)?,
         None => default_steps(control_period_s),
     };
+    let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
     Ok(Timing {
         control_rate_hz,
         control_period_s,
         physics_dt_s: control_period_s / f64::from(steps),
         steps_per_tick: steps,
+        latency,
     })
 }
 
