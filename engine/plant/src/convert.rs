@@ -1,7 +1,7 @@
 //! Conversions between nalgebra (the model's maths) and glam (Rapier's public maths).
 
-use nalgebra::{Isometry3, Matrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
-use rapier3d_f64::math::{Matrix, Pose, Rotation, Vector};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
 
 /// nalgebra vector → glam vector.
 pub fn vec_to_glam(v: &Vector3<f64>) -> Vector {
@@ -28,15 +28,6 @@ pub fn pose_from_glam(pose: &Pose) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::from(vec_from_glam(pose.translation)),
         UnitQuaternion::new_normalize(Quaternion::new(r.w, r.x, r.y, r.z)),
-    )
-}
-
-/// nalgebra 3×3 matrix → glam matrix.
-pub fn mat_to_glam(m: &Matrix3<f64>) -> Matrix {
-    Matrix::from_cols(
-        Vector::new(m[(0, 0)], m[(1, 0)], m[(2, 0)]),
-        Vector::new(m[(0, 1)], m[(1, 1)], m[(2, 1)]),
-        Vector::new(m[(0, 2)], m[(1, 2)], m[(2, 2)]),
     )
 }
 

@@ -2,7 +2,7 @@
 
 use crate::assembly::{Assembly, BodyMass};
 use crate::config::{EnvironmentConfig, PlantConfig, SensorJointConfig};
-use crate::convert::{mat_to_glam, pose_from_glam, pose_to_glam, vec_to_glam};
+use crate::convert::{pose_from_glam, pose_to_glam, vec_to_glam};
 use crate::environment::{anchor_pose, frame_with_x_along, spring_rest_m};
 use crate::error::PlantError;
 use crate::sensor::SensorJoint;
@@ -541,8 +541,17 @@ fn sensor_joint_index(model: &RobotModel, s: &SensorJointConfig) -> Result<usize
     }
 }
 
+/// Natural frequency of Rapier's contact regularisation, Hz: far above every physical mode, so
+/// the contact itself is rigid and all compliance comes from the sensor and environment joints.
+/// Rapier's default (30 Hz, 60 Hz against fixed bodies) acts as a hidden ~kN/m spring that lets
+/// a pressed tool creep into the surface; results converge from about 30 kHz on (measured on
+/// the demo scenes: the beam's final angle and the arm's impact peak stop changing).
+const CONTACT_NATURAL_FREQUENCY_HZ: f64 = 1e5;
+
 fn configure_integration(params: &mut IntegrationParameters, dt_s: f64) {
     params.dt = dt_s;
+    params.contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
+    params.static_contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
     // Penetration slop: the default (1 mm) is three orders of magnitude above a stiff sensor's
     // deflection; keep the allowed error well below the contact deflections we measure.
     params.normalized_allowed_linear_error = 1e-6;
@@ -575,11 +584,25 @@ fn massless(model: &RobotModel, link: usize) -> PlantError {
     PlantError::MasslessBody(model.links[link].name.clone(), joint)
 }
 
+/// Rapier mass properties with the principal axes computed by nalgebra's symmetric eigen
+/// solver (parry's glam-based one mismatches eigenvalues and eigenvectors when two principal
+/// moments are equal, the usual case of a rod or a disc, swapping Ixx and Iyy).
 fn mass_properties(mass: &BodyMass) -> MassProperties {
-    MassProperties::with_inertia_matrix(
+    let eigen = nalgebra::SymmetricEigen::new(mass.inertia_kg_m2);
+    let mut axes = eigen.eigenvectors;
+    let mut moments = eigen.eigenvalues;
+    if axes.determinant() < 0.0 {
+        axes.swap_columns(1, 2);
+        moments.swap_rows(1, 2);
+    }
+    let frame =
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(axes));
+    let q = frame.quaternion();
+    MassProperties::with_principal_inertia_frame(
         vec_to_glam(&mass.com_m),
         mass.mass_kg,
-        mat_to_glam(&mass.inertia_kg_m2),
+        Vector::new(moments.x.max(0.0), moments.y.max(0.0), moments.z.max(0.0)),
+        Rotation::from_xyzw(q.i, q.j, q.k, q.w),
     )
 }
 

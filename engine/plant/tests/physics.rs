@@ -293,3 +293,28 @@ fn static_press_sensor_force_equals_environment_spring_force() {
         "spring {spring} vs {load}"
     );
 }
+
+#[test]
+fn axisymmetric_inertia_is_kept_about_the_right_axis() {
+    // A disc about x: Ixx = 0.01, Iyy = Izz = 0.002 (the smallest moment doubled, which glam's
+    // eigen solver in parry mishandles). Spinning about x under a unit torque must give
+    // alpha = 1 / Ixx (a swapped decomposition gives 1 / Iyy).
+    let mut model = pendulum(1.0, 0.0, 0.0);
+    model.joints[0].axis = Unit::new_normalize(Vector3::x());
+    if let Some(i) = model.links[1].inertial.as_mut() {
+        i.inertia_kg_m2 = Matrix3::from_diagonal(&Vector3::new(0.01, 0.002, 0.002));
+    }
+    let dt = 1e-4;
+    let mut plant = Plant::new(&model, &config(1, dt, Vector3::zeros())).expect("plant");
+    plant.set_joint_efforts(&[1.0]);
+    plant.step();
+    let mut qd = [0.0];
+    plant.joint_velocities(&mut qd);
+    let expected = 1.0 / 0.01 * dt;
+    assert!(
+        (qd[0] - expected).abs() < 1e-9 * expected,
+        "qd {} vs {}",
+        qd[0],
+        expected
+    );
+}
