@@ -21,7 +21,8 @@
  * - SI units everywhere: m, rad, s, N, N*m, kg.
  * - Status codes follow FMI: OK, WARNING (result usable, message worth logging), DISCARD (result
  *   not usable this tick: the host holds the previous command), ERROR (the run stops; the instance
- *   may still be destroyed), FATAL (the run stops; the instance is not called again).
+ *   may still be destroyed), FATAL (the run stops; the host reads `message` once and calls
+ *   nothing else on the instance, not even destroy).
  */
 #ifndef FORCELAB_CONTROLLER_H
 #define FORCELAB_CONTROLLER_H

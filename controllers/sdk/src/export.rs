@@ -14,7 +14,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::abi::{
     FlChannel, FlCreateArgs, FlDescriptor, FlInputs, FlInstanceInfo, FlOutputs, FlStatus,
-    ABI_MAJOR, ABI_MINOR, FL_DISCARD, FL_ERROR, FL_OK, FL_WARNING,
+    ABI_MAJOR, ABI_MINOR, FL_DISCARD, FL_ERROR, FL_FATAL, FL_OK, FL_WARNING,
 };
 use crate::host;
 use crate::{
@@ -199,7 +199,10 @@ impl<C: Controller> Instance<C> {
                 self.set_message(&text);
                 FL_DISCARD
             }
-            Err(e) if e.is_fatal() => self.poison(format!("fatal error: {e}")),
+            Err(e) if e.is_fatal() => {
+                self.poison(format!("fatal error: {e}"));
+                FL_FATAL
+            }
             Err(e) => {
                 self.set_message(e.message());
                 e.status()

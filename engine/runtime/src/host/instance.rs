@@ -208,11 +208,8 @@ impl ControllerInstance {
         time_s: f64,
     ) -> HostError {
         self.fatal |= status == FL_FATAL;
-        let message = if self.fatal {
-            String::new()
-        } else {
-            self.message()
-        };
+        // After Fatal only `message` may still be called (see the header).
+        let message = self.message();
         HostError::CallFailed {
             plugin: self.plugin.clone(),
             call,
