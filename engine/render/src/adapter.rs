@@ -100,8 +100,13 @@ async fn request(
 
 /// "Vulkan: llvmpipe (LLVM 15.0.6, 256 bits) (Cpu, llvmpipe Mesa 22.3.6)".
 fn describe(info: &wgpu::AdapterInfo) -> String {
+    let driver = [info.driver.trim(), info.driver_info.trim()]
+        .into_iter()
+        .filter(|s| !s.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
     format!(
-        "{:?}: {} ({:?}, {} {})",
-        info.backend, info.name, info.device_type, info.driver, info.driver_info
+        "{:?}: {} ({:?}, {driver})",
+        info.backend, info.name, info.device_type
     )
 }

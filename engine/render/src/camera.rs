@@ -19,8 +19,8 @@ impl Default for CameraSpec {
     /// A 3/4 view from the front right and above, framing a ~1.5 m robot at the origin.
     fn default() -> Self {
         Self {
-            eye_m: [2.3, -2.1, 1.5],
-            target_m: [0.45, 0.0, 0.2],
+            eye_m: [2.2, -2.3, 1.55],
+            target_m: [0.3, 0.0, 0.2],
             up: [0.0, 0.0, 1.0],
             fov_deg: 40.0,
         }

@@ -100,8 +100,14 @@ impl MeshData {
         let top = ring(0.5, &mut m);
         for i in 0..SEGMENTS {
             let j = (i + 1) % SEGMENTS;
-            m.indices
-                .extend([bottom + i, bottom + j, top + j, bottom + i, top + j, top + i]);
+            m.indices.extend([
+                bottom + i,
+                bottom + j,
+                top + j,
+                bottom + i,
+                top + j,
+                top + i,
+            ]);
         }
         m.push_disc(0.5, 1.0);
         m.push_disc(-0.5, -1.0);
@@ -116,7 +122,8 @@ impl MeshData {
         for i in 0..SEGMENTS as usize {
             let (c0, s0) = points[i];
             let (c1, s1) = points[(i + 1) % points.len()];
-            let (cm, sm) = ((c0 + c1) * 0.5, (s0 + s1) * 0.5);
+            let mid = (c0 + c1).hypot(s0 + s1);
+            let (cm, sm) = ((c0 + c1) / mid, (s0 + s1) / mid);
             let a = m.push([c0, s0, 0.0], [c0 * k, s0 * k, k]);
             let b = m.push([c1, s1, 0.0], [c1 * k, s1 * k, k]);
             let apex = m.push([0.0, 0.0, 1.0], [cm * k, sm * k, k]);
@@ -168,7 +175,11 @@ impl MeshData {
         }
         for i in 0..SEGMENTS {
             let (a, b) = (first + i, first + (i + 1) % SEGMENTS);
-            let tri = if nz > 0.0 { [centre, a, b] } else { [centre, b, a] };
+            let tri = if nz > 0.0 {
+                [centre, a, b]
+            } else {
+                [centre, b, a]
+            };
             self.indices.extend(tri);
         }
     }
@@ -267,10 +278,15 @@ fn parse_stl_ascii(text: &str) -> Result<MeshData, String> {
 }
 
 /// Three floats from `words`, with the line number in the error.
-fn parse_xyz<'a>(mut words: impl Iterator<Item = &'a str>, line: usize) -> Result<[f32; 3], String> {
+fn parse_xyz<'a>(
+    mut words: impl Iterator<Item = &'a str>,
+    line: usize,
+) -> Result<[f32; 3], String> {
     let mut p = [0.0; 3];
     for c in &mut p {
-        let w = words.next().ok_or(format!("line {line}: expected 3 numbers"))?;
+        let w = words
+            .next()
+            .ok_or(format!("line {line}: expected 3 numbers"))?;
         *c = w
             .parse()
             .map_err(|_| format!("line {line}: bad number '{w}'"))?;
@@ -307,14 +323,19 @@ fn obj_corner(
     line: usize,
 ) -> Result<([f32; 3], Option<[f32; 3]>), String> {
     let mut parts = word.split('/');
-    let p = obj_index(parts.next(), positions, line)?.ok_or(format!("line {line}: empty face index"))?;
+    let p = obj_index(parts.next(), positions, line)?
+        .ok_or(format!("line {line}: empty face index"))?;
     let _texcoord = parts.next();
     let n = obj_index(parts.next(), normals, line)?;
     Ok((p, n))
 }
 
 /// Resolves an optional OBJ index into `items`.
-fn obj_index(word: Option<&str>, items: &[[f32; 3]], line: usize) -> Result<Option<[f32; 3]>, String> {
+fn obj_index(
+    word: Option<&str>,
+    items: &[[f32; 3]],
+    line: usize,
+) -> Result<Option<[f32; 3]>, String> {
     let Some(word) = word.filter(|w| !w.is_empty()) else {
         return Ok(None);
     };

@@ -127,7 +127,11 @@ impl ForceTrace {
             self.samples.clear();
         }
         self.samples.push_back((time_s, force_n));
-        while self.samples.front().is_some_and(|&(t, _)| t < time_s - window_s) {
+        while self
+            .samples
+            .front()
+            .is_some_and(|&(t, _)| t < time_s - window_s)
+        {
             self.samples.pop_front();
         }
     }
@@ -156,7 +160,10 @@ impl ForceTrace {
     pub fn draw(&self, canvas: &mut Canvas, window_s: f64, scale: i64) {
         let (w, h) = (canvas.width as i64 / 3, canvas.height as i64 / 5);
         let margin = 6 * scale;
-        let (x0, y0) = (canvas.width as i64 - w - margin, canvas.height as i64 - h - margin);
+        let (x0, y0) = (
+            canvas.width as i64 - w - margin,
+            canvas.height as i64 - h - margin,
+        );
         canvas.fill_rect(x0, y0, w, h, [0, 0, 0], 0.55);
         let Some(&(t_now, f_now)) = self.samples.back() else {
             return;
@@ -165,9 +172,17 @@ impl ForceTrace {
         let to_px = |t: f64, f: f64| {
             let u = 1.0 - (t_now - t) / window_s;
             let v = (f - lo) / (hi - lo);
-            (x0 as f64 + u * (w - 1) as f64, (y0 + h - 1) as f64 - v * (h - 1) as f64)
+            (
+                x0 as f64 + u * (w - 1) as f64,
+                (y0 + h - 1) as f64 - v * (h - 1) as f64,
+            )
         };
-        canvas.line(to_px(t_now - window_s, 0.0), to_px(t_now, 0.0), 1, [120, 120, 120]);
+        canvas.line(
+            to_px(t_now - window_s, 0.0),
+            to_px(t_now, 0.0),
+            1,
+            [120, 120, 120],
+        );
         let points: Vec<_> = self.samples.iter().map(|&(t, f)| to_px(t, f)).collect();
         for pair in points.windows(2) {
             canvas.line(pair[0], pair[1], scale.min(2), TRACE_RGB);
@@ -217,7 +232,11 @@ mod tests {
     fn text_draws_the_glyph_pixels() {
         let (w, h) = (20, 12);
         let mut rgba = vec![0u8; w * h * 4];
-        let mut canvas = Canvas { rgba: &mut rgba, width: w, height: h };
+        let mut canvas = Canvas {
+            rgba: &mut rgba,
+            width: w,
+            height: h,
+        };
         canvas.text(2, 2, 1, "1", [255, 255, 255]);
         let lit = |x: usize, y: usize| rgba[(y * w + x) * 4] == 255;
         // '1' is a vertical bar at column 2, rows 1..=5, with a foot at row 6.

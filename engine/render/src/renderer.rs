@@ -53,6 +53,8 @@ const EXTRA_DRAWS: usize = 3;
 pub struct Renderer {
     gpu: Gpu,
     pipeline: wgpu::RenderPipeline,
+    /// Draws without depth test, for the force arrow (always visible).
+    on_top: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     vertices: wgpu::Buffer,
@@ -63,6 +65,8 @@ pub struct Renderer {
     geometry: SceneGeometry,
     settings: RenderSettings,
     draws: Vec<(usize, Instance)>,
+    /// How many of the last `draws` use the `on_top` pipeline.
+    on_top_draws: usize,
     pixels: Vec<u8>,
     trace: ForceTrace,
 }
@@ -95,11 +99,13 @@ impl Renderer {
                 resource: globals.as_entire_binding(),
             }],
         });
-        let pipeline = create_pipeline(device, &layout, settings.msaa);
+        let pipeline = create_pipeline(device, &layout, settings.msaa, false);
+        let on_top = create_pipeline(device, &layout, settings.msaa, true);
         let targets = Targets::new(device, settings.width, settings.height, settings.msaa);
         gpu.check()?;
         Ok(Self {
             pipeline,
+            on_top,
             globals,
             bind_group,
             vertices,
@@ -110,6 +116,7 @@ impl Renderer {
             geometry: geometry.clone(),
             settings: settings.clone(),
             draws: Vec::new(),
+            on_top_draws: 0,
             pixels: vec![0; (settings.width * settings.height * 4) as usize],
             trace: ForceTrace::default(),
             gpu,
@@ -135,13 +142,19 @@ impl Renderer {
     pub fn render(&mut self, state: &FrameState) -> Result<&[u8], RenderError> {
         self.collect_draws(state)?;
         let queue = &self.gpu.queue;
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&self.globals_for_frame()));
+        queue.write_buffer(
+            &self.globals,
+            0,
+            bytemuck::bytes_of(&self.globals_for_frame()),
+        );
         let instances: Vec<Instance> = self.draws.iter().map(|d| d.1).collect();
         queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&instances));
         let mut encoder = self
             .gpu
             .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
         self.encode_pass(&mut encoder);
         self.targets.encode_copy(&mut encoder);
         let submission = queue.submit([encoder.finish()]);
@@ -172,10 +185,14 @@ impl Renderer {
                 },
             };
             let model = pose.to_homogeneous().cast::<f32>() * part.local;
-            self.draws.push((part.mesh, instance(model, part.rgba, 0.0, 0.25)));
+            self.draws
+                .push((part.mesh, instance(model, part.rgba, 0.0, 0.25)));
         }
+        self.on_top_draws = 0;
         if self.settings.overlays.force_arrow {
-            self.draws.extend(arrow_draws(state, self.settings.overlays.force_arrow_m_per_n));
+            let arrow = arrow_draws(state, self.settings.overlays.force_arrow_m_per_n);
+            self.on_top_draws = arrow.len();
+            self.draws.extend(arrow);
         }
         Ok(())
     }
@@ -197,7 +214,12 @@ impl Renderer {
             view_proj: s.camera.view_proj(aspect).into(),
             eye: [ex, ey, ez, 1.0],
             light_dir: [light.x, light.y, light.z, 0.0],
-            ground: [CHECKER_M, self.geometry.ground_z_m as f32, GROUND_SIZE_M as f32 * 0.5, 0.0],
+            ground: [
+                CHECKER_M,
+                self.geometry.ground_z_m as f32,
+                GROUND_SIZE_M as f32 * 0.5,
+                0.0,
+            ],
             background: s.background,
         }
     }
@@ -207,7 +229,12 @@ impl Renderer {
         let [r, g, b, a] = self.settings.background.map(f64::from);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("scene"),
-            color_attachments: &[Some(self.targets.color_attachment(wgpu::Color { r, g, b, a }))],
+            color_attachments: &[Some(self.targets.color_attachment(wgpu::Color {
+                r,
+                g,
+                b,
+                a,
+            }))],
             depth_stencil_attachment: Some(self.targets.depth_attachment()),
             ..Default::default()
         });
@@ -216,7 +243,11 @@ impl Renderer {
         pass.set_vertex_buffer(0, self.vertices.slice(..));
         pass.set_vertex_buffer(1, self.instances.slice(..));
         pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        let first_on_top = self.draws.len() - self.on_top_draws;
         for (i, (mesh, _)) in self.draws.iter().enumerate() {
+            if i == first_on_top {
+                pass.set_pipeline(&self.on_top);
+            }
             let range = self.ranges[*mesh];
             let indices = range.first_index..range.first_index + range.index_count;
             pass.draw_indexed(indices, range.base_vertex, i as u32..i as u32 + 1);
@@ -254,7 +285,8 @@ fn validate(settings: &RenderSettings) -> Result<(), RenderError> {
             settings.msaa
         )));
     }
-    if !(settings.overlays.trace_window_s > 0.0) {
+    let window = settings.overlays.trace_window_s;
+    if !(window.is_finite() && window > 0.0) {
         return Err(RenderError::Input("trace_window_s must be positive".into()));
     }
     Ok(())
@@ -289,13 +321,17 @@ fn arrow_draws(state: &FrameState, m_per_n: f64) -> Vec<(usize, Instance)> {
     if length < 1e-4 {
         return Vec::new();
     }
-    let rotation = UnitQuaternion::rotation_between(&Vector3::z(), &dir)
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI));
+    let rotation = UnitQuaternion::rotation_between(&Vector3::z(), &dir).unwrap_or_else(|| {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
+    });
     let head = (0.35 * length).min(0.05);
     let shaft = length - head;
     let radius = (0.06 * length).clamp(0.004, 0.012);
     let at = |offset: f64| {
-        Isometry3::from_parts(Translation3::from(Vector3::from(point) + dir * offset), rotation)
+        Isometry3::from_parts(
+            Translation3::from(Vector3::from(point) + dir * offset),
+            rotation,
+        )
     };
     let shaft_m = scaled(&at(shaft * 0.5), Vector3::new(radius, radius, shaft));
     let head_m = scaled(&at(shaft), Vector3::new(radius * 2.2, radius * 2.2, head));
@@ -328,8 +364,16 @@ fn upload_meshes(
         })
     };
     (
-        buffer("vertices", bytemuck::cast_slice(&vertices), wgpu::BufferUsages::VERTEX),
-        buffer("indices", bytemuck::cast_slice(&indices), wgpu::BufferUsages::INDEX),
+        buffer(
+            "vertices",
+            bytemuck::cast_slice(&vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        buffer(
+            "indices",
+            bytemuck::cast_slice(&indices),
+            wgpu::BufferUsages::INDEX,
+        ),
         ranges,
     )
 }
@@ -352,10 +396,12 @@ fn bind_group_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 }
 
 /// The lit-mesh pipeline: per-vertex position + normal, per-instance transform and colour.
+/// `on_top`: no depth test or write, back faces culled (for closed convex overlay meshes).
 fn create_pipeline(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
     msaa: u32,
+    on_top: bool,
 ) -> wgpu::RenderPipeline {
     let shader = device.create_shader_module(wgpu::include_wgsl!("shader.wgsl"));
     let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -389,11 +435,18 @@ fn create_pipeline(
             compilation_options: Default::default(),
             buffers: &buffers,
         },
-        primitive: wgpu::PrimitiveState::default(),
+        primitive: wgpu::PrimitiveState {
+            cull_mode: on_top.then_some(wgpu::Face::Back),
+            ..Default::default()
+        },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: crate::targets::DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_write_enabled: Some(!on_top),
+            depth_compare: Some(if on_top {
+                wgpu::CompareFunction::Always
+            } else {
+                wgpu::CompareFunction::Less
+            }),
             stencil: Default::default(),
             bias: Default::default(),
         }),

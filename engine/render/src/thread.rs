@@ -1,6 +1,8 @@
 //! [`RenderThread`]: rendering and encoding on their own thread, fed through a bounded channel.
 
-use crate::{FrameState, RenderError, RenderSettings, Renderer, SceneGeometry, VideoSink, VideoStats};
+use crate::{
+    FrameState, RenderError, RenderSettings, Renderer, SceneGeometry, VideoSink, VideoStats,
+};
 use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::thread::JoinHandle;
 
@@ -57,7 +59,11 @@ impl RenderThread {
     /// error itself comes from [`RenderThread::finish`]).
     pub fn send(&self, state: FrameState) -> Result<(), RenderError> {
         let stopped = || RenderError::Device("the render thread has stopped; see finish()".into());
-        self.sender.as_ref().ok_or_else(stopped)?.send(state).map_err(|_| stopped())
+        self.sender
+            .as_ref()
+            .ok_or_else(stopped)?
+            .send(state)
+            .map_err(|_| stopped())
     }
 
     /// Renders what is queued, finalises the video and returns its statistics.

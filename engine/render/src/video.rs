@@ -66,7 +66,7 @@ impl Mp4Writer {
     /// Creates `path` for `width × height` frames at `fps`; odd sizes are cropped to even.
     pub fn create(path: &Path, width: u32, height: u32, fps: f64) -> Result<Self, RenderError> {
         let even = (width & !1, height & !1);
-        if even.0 == 0 || even.1 == 0 || !(fps > 0.0) {
+        if even.0 == 0 || even.1 == 0 || !(fps.is_finite() && fps > 0.0) {
             return Err(RenderError::Input(format!(
                 "cannot encode {width}×{height} at {fps} fps"
             )));
@@ -252,7 +252,10 @@ impl FfmpegPipe {
     /// Closes ffmpeg's input, waits for it and checks its exit status.
     pub fn finish(mut self) -> Result<VideoStats, RenderError> {
         drop(self.stdin.take());
-        let status = self.child.wait().map_err(|e| RenderError::io("ffmpeg", e))?;
+        let status = self
+            .child
+            .wait()
+            .map_err(|e| RenderError::io("ffmpeg", e))?;
         if !status.success() {
             return Err(RenderError::Encode(format!("ffmpeg failed: {status}")));
         }
@@ -266,6 +269,8 @@ impl FfmpegPipe {
 }
 
 /// Where rendered frames go.
+// One sink per run, so its size does not matter; unboxed variants keep matching simple.
+#[allow(clippy::large_enum_variant)]
 pub enum VideoSink {
     /// In-process H.264 MP4.
     Mp4(Mp4Writer),

@@ -1,0 +1,135 @@
+//! The error type of every device constructor and fallible device call.
+
+use thiserror::Error;
+
+/// What went wrong in a device model; every message names the device, the value and the limit.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum DeviceError {
+    /// A configuration value is out of its admissible range.
+    #[error("{device}: {parameter} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// The device or routine being configured.
+        device: &'static str,
+        /// The offending field.
+        parameter: &'static str,
+        /// The value given.
+        value: f64,
+        /// The admissible range or the reason it is rejected.
+        reason: &'static str,
+    },
+    /// A routine name that is not in the processor's cost table.
+    #[error("unknown routine `{name}`; the cost table has: {known}")]
+    UnknownRoutine {
+        /// The name asked for.
+        name: String,
+        /// The table's names, comma separated.
+        known: String,
+    },
+    /// A slice of the wrong length.
+    #[error("{what}: expected length {expected}, got {got}")]
+    LengthMismatch {
+        /// What the slice is.
+        what: &'static str,
+        /// The required length.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// A link or joint the device needs is missing from the robot model.
+    #[error("robot model `{robot}` has no link `{link}`")]
+    MissingLink {
+        /// Robot name.
+        robot: String,
+        /// The link asked for.
+        link: String,
+    },
+    /// A matrix that must be invertible is not.
+    #[error("{what} is singular or ill-conditioned")]
+    Singular {
+        /// Which matrix.
+        what: &'static str,
+    },
+    /// The command-delay queue has no room for another pending command.
+    #[error(
+        "command delay: {pending} commands already pending (capacity {capacity}) at step {step}"
+    )]
+    QueueFull {
+        /// Commands waiting.
+        pending: usize,
+        /// Queue capacity (latency steps + 1).
+        capacity: usize,
+        /// The step of the rejected push.
+        step: u64,
+    },
+}
+
+impl DeviceError {
+    /// Shorthand for [`DeviceError::InvalidParameter`].
+    pub(crate) fn invalid(
+        device: &'static str,
+        parameter: &'static str,
+        value: f64,
+        reason: &'static str,
+    ) -> Self {
+        Self::InvalidParameter {
+            device,
+            parameter,
+            value,
+            reason,
+        }
+    }
+}
+
+/// Checks that `value` is finite and ≥ 0.
+pub(crate) fn non_negative(
+    device: &'static str,
+    parameter: &'static str,
+    value: f64,
+) -> Result<f64, DeviceError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(DeviceError::invalid(
+            device,
+            parameter,
+            value,
+            "must be finite and >= 0",
+        ))
+    }
+}
+
+/// Checks that `value` is finite and > 0.
+pub(crate) fn positive(
+    device: &'static str,
+    parameter: &'static str,
+    value: f64,
+) -> Result<f64, DeviceError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(DeviceError::invalid(
+            device,
+            parameter,
+            value,
+            "must be finite and > 0",
+        ))
+    }
+}
+
+/// Checks that `value` is a probability in [0, 1].
+pub(crate) fn probability(
+    device: &'static str,
+    parameter: &'static str,
+    value: f64,
+) -> Result<f64, DeviceError> {
+    if (0.0..=1.0).contains(&value) {
+        Ok(value)
+    } else {
+        Err(DeviceError::invalid(
+            device,
+            parameter,
+            value,
+            "must be a probability in [0, 1]",
+        ))
+    }
+}

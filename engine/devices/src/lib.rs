@@ -1,0 +1,29 @@
+//! forcelab device models: the deterministic sensors, actuators, latency and processor budget
+//! that sit between the plant and a controller, after Volpe & Khosla, *Computational
+//! considerations in the implementation of force control strategies* (1994).
+//!
+//! - [`rng`]: one ChaCha stream per device, seeded from (scene seed, device name).
+//! - [`force_torque`]: the Lord 15/50 wrist sensor (gauges, clock, delivery) and the host's
+//!   `sgtoft` conversion with end-effector weight compensation (eq. 28–33).
+//! - [`resolver`]: the 16-bit joint resolvers with last-bit flicker (§6.2).
+//! - [`actuator`]: torque amplifiers with limit, lag and ripple.
+//! - [`latency`]: the delay between computing a command and applying it.
+//! - [`processor`]: the MC3200 / M68020 time budget of Fig. 3 and §5.5.
+//! - [`routines`]: host implementations of the routines of Fig. 3 for benchmarking.
+//!
+//! Nothing here allocates in the per-step or per-tick functions; every random draw comes from a
+//! device's own stream, so runs are byte-reproducible.
+
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+pub mod actuator;
+pub mod error;
+pub mod force_torque;
+pub mod latency;
+pub mod processor;
+pub mod resolver;
+pub mod rng;
+pub mod routines;
+
+pub use error::DeviceError;
