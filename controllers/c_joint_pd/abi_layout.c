@@ -37,11 +37,14 @@ static const fl_layout_entry ENTRIES[] = {
     SIZE(fl_channel), OFF(fl_channel, name), OFF(fl_channel, unit),
 
     SIZE(fl_instance_info), OFF(fl_instance_info, struct_size), OFF(fl_instance_info, channels),
-    OFF(fl_instance_info, n_channels),
+    OFF(fl_instance_info, n_channels), OFF(fl_instance_info, routines),
+    OFF(fl_instance_info, n_routines),
 
     SIZE(fl_inputs), OFF(fl_inputs, struct_size), OFF(fl_inputs, wrench_valid),
     OFF(fl_inputs, tick), OFF(fl_inputs, time_s), OFF(fl_inputs, q), OFF(fl_inputs, n_joints),
     OFF(fl_inputs, wrench), OFF(fl_inputs, references), OFF(fl_inputs, n_references),
+    OFF(fl_inputs, qd_est), OFF(fl_inputs, wrench_age_s), OFF(fl_inputs, gauges_valid),
+    OFF(fl_inputs, reserved), OFF(fl_inputs, gauges),
 
     SIZE(fl_outputs), OFF(fl_outputs, commands), OFF(fl_outputs, n_commands),
     OFF(fl_outputs, channels), OFF(fl_outputs, n_channels),

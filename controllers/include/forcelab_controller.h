@@ -1,5 +1,10 @@
 /*
- * forcelab_controller.h - the forcelab controller plugin ABI, version 1.0.
+ * forcelab_controller.h - the forcelab controller plugin ABI, version 1.1.
+ *
+ * 1.1 added (at the ends of their structs): fl_inputs.qd_est, wrench_age_s, gauges_valid and
+ * gauges (the host's velocity service and the raw strain gauges, Volpe & Khosla §5-6), and
+ * fl_instance_info.routines (the cost-table routines a controller runs per tick, for the
+ * processor model).
  *
  * A controller plugin is a shared library that exports one symbol:
  *
@@ -35,7 +40,7 @@ extern "C" {
 #endif
 
 #define FL_ABI_MAJOR 1u
-#define FL_ABI_MINOR 0u
+#define FL_ABI_MINOR 1u
 #define FL_DESCRIPTOR_SYMBOL "forcelab_controller_descriptor"
 
 typedef int32_t fl_status;
@@ -128,6 +133,11 @@ typedef struct fl_instance_info {
     uint32_t struct_size;
     const fl_channel *channels;  /* owned by the instance, valid until destroy */
     size_t n_channels;
+    /* ABI 1.1: names of the routines of the processor model's cost table (e.g. "xg", "sgtoft")
+       the controller runs every tick; owned by the instance, valid until destroy. Write these
+       only when struct_size covers them. */
+    const char *const *routines;
+    size_t n_routines;
 } fl_instance_info;
 
 /* Inputs of one control tick: what the controller's sensors give, never ground truth. */
@@ -143,6 +153,13 @@ typedef struct fl_inputs {
     double wrench[6];
     const double *references; /* values of the reference channels at time_s, n_references */
     size_t n_references;
+    /* ABI 1.1 (read only when struct_size covers them): */
+    const double *qd_est;     /* host velocity service, eq. 27 of Volpe & Khosla (n_joints
+                                 values, rad/s or m/s), NULL unless the scene enables it */
+    double wrench_age_s;      /* age of the F/T sample behind `wrench`, s (0 for an ideal sensor) */
+    uint32_t gauges_valid;    /* 1 when `gauges` holds the raw strain gauges of that sample */
+    uint32_t reserved;        /* 0 */
+    double gauges[8];         /* raw strain-gauge values, ADC counts (the Lord sensor's eight) */
 } fl_inputs;
 
 /* Outputs of one control tick, host-owned. commands is pre-filled with the previous command. */

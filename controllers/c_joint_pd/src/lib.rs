@@ -82,10 +82,12 @@ mod layout_tests {
             reference_names, n_references, model,
         });
         layout!(m, FlChannel => "fl_channel" { name, unit });
-        layout!(m, FlInstanceInfo => "fl_instance_info" { struct_size, channels, n_channels });
+        layout!(m, FlInstanceInfo => "fl_instance_info" {
+            struct_size, channels, n_channels, routines, n_routines,
+        });
         layout!(m, FlInputs => "fl_inputs" {
             struct_size, wrench_valid, tick, time_s, q, n_joints, wrench, references,
-            n_references,
+            n_references, qd_est, wrench_age_s, gauges_valid, reserved, gauges,
         });
         layout!(m, FlOutputs => "fl_outputs" { commands, n_commands, channels, n_channels });
         layout!(m, FlDescriptor => "fl_descriptor" {
@@ -248,6 +250,8 @@ mod plugin_tests {
             struct_size: size_of::<FlInstanceInfo>() as u32,
             channels: ptr::null(),
             n_channels: 0,
+            routines: ptr::null(),
+            n_routines: 0,
         };
         let mut instance = ptr::null_mut();
         let mut message = [0 as c_char; 128];
@@ -282,6 +286,11 @@ mod plugin_tests {
             wrench: [0.0; 6],
             references: ptr::null(),
             n_references: 0,
+            qd_est: ptr::null(),
+            wrench_age_s: 0.0,
+            gauges_valid: 0,
+            reserved: 0,
+            gauges: [0.0; 8],
         };
         let (mut commands, mut channel) = ([0.0; 2], [0.0]);
         let mut outputs = FlOutputs {

@@ -1,4 +1,4 @@
-//! The C ABI, version 1.0: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
+//! The C ABI, version 1.1: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
 //!
 //! These types are the single Rust source of truth for the boundary; the host and the SDK both
 //! use them. A test in the C example plugin checks sizes and field offsets against the header.
@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_void};
 /// ABI major version: a host and a plugin must agree on it exactly.
 pub const ABI_MAJOR: u16 = 1;
 /// ABI minor version: a host accepts plugins built against this minor or an older one.
-pub const ABI_MINOR: u16 = 0;
+pub const ABI_MINOR: u16 = 1;
 /// Name of the one symbol a plugin exports.
 pub const DESCRIPTOR_SYMBOL: &str = "forcelab_controller_descriptor";
 
@@ -163,6 +163,10 @@ pub struct FlInstanceInfo {
     pub channels: *const FlChannel,
     /// Number of declared channels.
     pub n_channels: usize,
+    /// ABI 1.1: names of the cost-table routines run per tick, owned by the instance.
+    pub routines: *const *const c_char,
+    /// ABI 1.1: number of routines.
+    pub n_routines: usize,
 }
 
 /// Inputs of one control tick.
@@ -187,6 +191,16 @@ pub struct FlInputs {
     pub references: *const f64,
     /// Number of reference channels.
     pub n_references: usize,
+    /// ABI 1.1: the host's eq. 27 velocity estimate (n_joints values), or null.
+    pub qd_est: *const f64,
+    /// ABI 1.1: age of the F/T sample behind `wrench`, s.
+    pub wrench_age_s: f64,
+    /// ABI 1.1: 1 when `gauges` is valid.
+    pub gauges_valid: u32,
+    /// ABI 1.1: 0.
+    pub reserved: u32,
+    /// ABI 1.1: raw strain-gauge values of that sample, ADC counts.
+    pub gauges: [f64; 8],
 }
 
 /// Outputs of one control tick (host-owned buffers).

@@ -19,6 +19,12 @@ pub trait Controller: Sized {
         Vec::new()
     }
 
+    /// Routines of the processor model's cost table (e.g. `"xg"`, `"sgtoft"`; see
+    /// `engine/devices`) this controller runs every tick (called once, right after create).
+    fn routines(&self) -> Vec<String> {
+        Vec::new()
+    }
+
     /// One control tick.
     fn step(
         &mut self,
@@ -207,6 +213,9 @@ pub struct StepInput<'a> {
     q: &'a [f64],
     wrench: Option<&'a [f64; 6]>,
     references: &'a [f64],
+    qd_est: Option<&'a [f64]>,
+    wrench_age_s: f64,
+    gauges: Option<&'a [f64; 8]>,
 }
 
 impl<'a> StepInput<'a> {
@@ -224,7 +233,41 @@ impl<'a> StepInput<'a> {
             q,
             wrench,
             references,
+            qd_est: None,
+            wrench_age_s: 0.0,
+            gauges: None,
         }
+    }
+
+    /// The same inputs with the host's sensing services of ABI 1.1 (velocity estimate, F/T
+    /// sample age, raw gauges).
+    pub fn with_sensing(
+        mut self,
+        qd_est: Option<&'a [f64]>,
+        wrench_age_s: f64,
+        gauges: Option<&'a [f64; 8]>,
+    ) -> Self {
+        self.qd_est = qd_est;
+        self.wrench_age_s = wrench_age_s;
+        self.gauges = gauges;
+        self
+    }
+
+    /// The host's velocity estimate by n-cycle differencing (Volpe & Khosla eq. 27), rad/s or
+    /// m/s, when the scene enables `[sensors.velocity]`.
+    pub fn qd_est(&self) -> Option<&'a [f64]> {
+        self.qd_est
+    }
+
+    /// Age of the F/T sample behind [`wrench`](Self::wrench), s (0 for an ideal sensor).
+    pub fn wrench_age_s(&self) -> f64 {
+        self.wrench_age_s
+    }
+
+    /// The raw strain-gauge values (ADC counts) of the same sample, when the scene models the
+    /// strain-gauge sensor.
+    pub fn gauges(&self) -> Option<&'a [f64; 8]> {
+        self.gauges
     }
 
     /// Tick counter: 0, 1, 2, ...

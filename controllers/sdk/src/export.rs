@@ -112,6 +112,9 @@ struct Instance<C> {
     /// Owns the strings `channel_table` points into.
     _channel_text: Vec<(CString, CString)>,
     channel_table: Vec<FlChannel>,
+    /// Owns the strings `routine_table` points into.
+    _routine_text: Vec<CString>,
+    routine_table: Vec<*const c_char>,
     /// The last message, always NUL-terminated; reused so that OK steps do not allocate.
     message: Vec<u8>,
     /// Why the instance refuses further calls (a panic or a fatal error), if it does.
@@ -147,6 +150,15 @@ impl<C: Controller> Instance<C> {
                 unit: unit.as_ptr(),
             })
             .collect();
+        let routine_text = controller
+            .routines()
+            .into_iter()
+            .map(|r| {
+                CString::new(r.as_str())
+                    .map_err(|_| ControllerError::new(format!("routine `{r}`: NUL in the name")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let routine_table = routine_text.iter().map(|r| r.as_ptr()).collect();
         let mut message = Vec::with_capacity(256);
         message.push(0);
         Ok(Self {
@@ -158,6 +170,8 @@ impl<C: Controller> Instance<C> {
             },
             _channel_text: text,
             channel_table,
+            _routine_text: routine_text,
+            routine_table,
             message,
             broken: None,
         })
@@ -237,7 +251,18 @@ impl<C: Controller> Instance<C> {
             )
         };
         let wrench = (inputs.wrench_valid != 0).then_some(&inputs.wrench);
-        let input = StepInput::new(inputs.tick, inputs.time_s, q, wrench, references);
+        let gauges = (inputs.gauges_valid != 0).then_some(&inputs.gauges);
+        let qd_est = if inputs.qd_est.is_null() {
+            None
+        } else {
+            // SAFETY: a non-null qd_est has n_joints values for the call (ABI 1.1 contract).
+            Some(unsafe { host::slice(inputs.qd_est, inputs.n_joints, "inputs.qd_est")? })
+        };
+        let input = StepInput::new(inputs.tick, inputs.time_s, q, wrench, references).with_sensing(
+            qd_est,
+            inputs.wrench_age_s,
+            gauges,
+        );
         let mut output = StepOutput::new(commands, channels);
         self.controller.step(&input, &mut output)
     }
@@ -349,6 +374,8 @@ unsafe fn create_body<P: Plugin>(
     let info = unsafe { host::sized_mut(info, "instance info")? };
     info.channels = boxed.channel_table.as_ptr();
     info.n_channels = boxed.channel_table.len();
+    info.routines = boxed.routine_table.as_ptr();
+    info.n_routines = boxed.routine_table.len();
     // SAFETY: instance is a non-null out-pointer of the host, valid for the call.
     unsafe { instance.write(Box::into_raw(boxed).cast()) };
     Ok(())

@@ -236,6 +236,8 @@ impl Host {
             struct_size: size_of::<FlInstanceInfo>() as u32,
             channels: ptr::null(),
             n_channels: 0,
+            routines: ptr::null(),
+            n_routines: 0,
         };
         let mut message = vec![b'#' as c_char; capacity.max(1)];
         // SAFETY: all pointers are valid for the call.
@@ -274,6 +276,11 @@ fn step(instance: *mut c_void, tick: u64) -> (FlStatus, [f64; 2], [f64; 2], Stri
         wrench: [0.0; 6],
         references: ptr::null(),
         n_references: 0,
+        qd_est: ptr::null(),
+        wrench_age_s: 0.0,
+        gauges_valid: 0,
+        reserved: 0,
+        gauges: [0.0; 8],
     };
     let (mut commands, mut channels) = ([9.0; 2], [9.0; 2]);
     let mut outputs = FlOutputs {
@@ -361,7 +368,7 @@ fn create_checks_struct_size_and_abi_major() {
     host.args.abi_major = 2;
     let (status, _, _, msg) = host.create(256);
     assert_eq!(status, FL_ERROR);
-    assert!(msg.contains("host ABI 2.0"), "{msg}");
+    assert!(msg.contains(&format!("host ABI 2.{ABI_MINOR}")), "{msg}");
     host.args.abi_major = ABI_MAJOR;
     host.args.struct_size = 8;
     let (status, _, _, msg) = host.create(256);
@@ -416,6 +423,11 @@ fn step_checks_the_sizes_it_was_created_for() {
         wrench: [0.0; 6],
         references: ptr::null(),
         n_references: 0,
+        qd_est: ptr::null(),
+        wrench_age_s: 0.0,
+        gauges_valid: 0,
+        reserved: 0,
+        gauges: [0.0; 8],
     };
     let mut buf = [0.0; 3];
     let mut outputs = FlOutputs {

@@ -35,6 +35,27 @@ pub struct PluginChannel {
     pub unit: String,
 }
 
+/// What the controller gets at one tick (all measured, none of it ground truth).
+#[derive(Debug, Clone, Copy)]
+pub struct TickInputs<'a> {
+    /// Tick counter.
+    pub tick: u64,
+    /// Tick time, s.
+    pub time_s: f64,
+    /// Measured joint positions.
+    pub q: &'a [f64],
+    /// Measured wrench (`None` without a sensor).
+    pub wrench: Option<[f64; 6]>,
+    /// Age of the F/T sample behind `wrench`, s.
+    pub wrench_age_s: f64,
+    /// Raw strain gauges of that sample, if modelled.
+    pub gauges: Option<[f64; 8]>,
+    /// The host's velocity estimate (eq. 27), if enabled.
+    pub qd_est: Option<&'a [f64]>,
+    /// Reference channel values.
+    pub references: &'a [f64],
+}
+
 /// How a successful step went.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
@@ -50,6 +71,7 @@ pub enum StepOutcome {
 pub struct ControllerInstance {
     instance: *mut c_void,
     channels: Vec<PluginChannel>,
+    routines: Vec<String>,
     commands: Vec<f64>,
     held: Vec<f64>,
     channel_values: Vec<f64>,
@@ -89,6 +111,8 @@ impl ControllerInstance {
             struct_size: std::mem::size_of::<FlInstanceInfo>() as u32,
             channels: std::ptr::null(),
             n_channels: 0,
+            routines: std::ptr::null(),
+            n_routines: 0,
         };
         let mut instance = std::ptr::null_mut();
         let mut message = [0 as c_char; 1024];
@@ -111,14 +135,15 @@ impl ControllerInstance {
                 message: buffer_text(&message),
             });
         }
-        // SAFETY: on success the plugin hands back n_channels declarations that stay valid
-        // until destroy.
-        let channels = unsafe { read_channels(&info) };
+        // SAFETY: on success the plugin hands back n_channels declarations and n_routines
+        // names that stay valid until destroy.
+        let (channels, routines) = unsafe { (read_channels(&info), read_routines(&info)) };
         let n = setup.robot.joint_names.len();
         Ok(Self {
             instance,
             channel_values: vec![0.0; channels.len()],
             channels,
+            routines,
             commands: vec![0.0; n],
             held: vec![0.0; n],
             fatal: false,
@@ -135,6 +160,16 @@ impl ControllerInstance {
         &self.channels
     }
 
+    /// The cost-table routines the plugin declared it runs every tick (ABI 1.1).
+    pub fn routines(&self) -> &[String] {
+        &self.routines
+    }
+
+    /// The model-service routines the plugin used since the last call (and clears them).
+    pub fn take_service_charges(&self) -> crate::host::model_services::ServiceUse {
+        self._services.take_use()
+    }
+
     /// The commands of the last step (held ones after a Discard).
     pub fn commands(&self) -> &[f64] {
         &self.commands
@@ -145,26 +180,25 @@ impl ControllerInstance {
         &self.channel_values
     }
 
-    /// Runs one control tick. `wrench` is `None` when the robot has no sensor.
-    pub fn step(
-        &mut self,
-        tick: u64,
-        time_s: f64,
-        q: &[f64],
-        wrench: Option<[f64; 6]>,
-        references: &[f64],
-    ) -> Result<StepOutcome, HostError> {
+    /// Runs one control tick.
+    pub fn step(&mut self, input: &TickInputs<'_>) -> Result<StepOutcome, HostError> {
+        let (tick, time_s) = (input.tick, input.time_s);
         self.held.copy_from_slice(&self.commands);
         let inputs = FlInputs {
             struct_size: std::mem::size_of::<FlInputs>() as u32,
-            wrench_valid: u32::from(wrench.is_some()),
+            wrench_valid: u32::from(input.wrench.is_some()),
             tick,
             time_s,
-            q: q.as_ptr(),
-            n_joints: q.len(),
-            wrench: wrench.unwrap_or([0.0; 6]),
-            references: references.as_ptr(),
-            n_references: references.len(),
+            q: input.q.as_ptr(),
+            n_joints: input.q.len(),
+            wrench: input.wrench.unwrap_or([0.0; 6]),
+            references: input.references.as_ptr(),
+            n_references: input.references.len(),
+            qd_est: input.qd_est.map_or(std::ptr::null(), <[f64]>::as_ptr),
+            wrench_age_s: input.wrench_age_s,
+            gauges_valid: u32::from(input.gauges.is_some()),
+            reserved: 0,
+            gauges: input.gauges.unwrap_or([0.0; 8]),
         };
         let mut outputs = FlOutputs {
             commands: self.commands.as_mut_ptr(),
@@ -254,6 +288,33 @@ fn buffer_text(buffer: &[c_char]) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
+/// NUL-terminated plugin string, lossy.
+///
+/// # Safety
+/// A non-null `p` is NUL-terminated and valid for the call.
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: caller contract.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Copies the plugin's routine names (ABI 1.1).
+///
+/// # Safety
+/// `info.routines` must point at `info.n_routines` NUL-terminated strings, or be null.
+unsafe fn read_routines(info: &FlInstanceInfo) -> Vec<String> {
+    if info.routines.is_null() {
+        return Vec::new();
+    }
+    // SAFETY: caller contract.
+    let names = unsafe { std::slice::from_raw_parts(info.routines, info.n_routines) };
+    // SAFETY: caller contract: each name is NUL-terminated.
+    names.iter().map(|p| unsafe { text(*p) }).collect()
+}
+
 /// Copies the plugin's channel declarations.
 ///
 /// # Safety
@@ -264,19 +325,13 @@ unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
     }
     // SAFETY: caller contract.
     let decls = unsafe { std::slice::from_raw_parts(info.channels, info.n_channels) };
-    let text = |p: *const c_char| {
-        if p.is_null() {
-            String::new()
-        } else {
-            // SAFETY: caller contract: NUL-terminated strings owned by the instance.
-            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-        }
-    };
     decls
         .iter()
         .map(|d| PluginChannel {
-            name: text(d.name),
-            unit: text(d.unit),
+            // SAFETY: caller contract: NUL-terminated strings owned by the instance.
+            name: unsafe { text(d.name) },
+            // SAFETY: as above.
+            unit: unsafe { text(d.unit) },
         })
         .collect()
 }

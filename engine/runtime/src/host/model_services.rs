@@ -15,10 +15,35 @@ struct Scratch {
     mass: DMatrix<f64>,
 }
 
+/// Which services a plugin used, for the processor model's charges.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ServiceUse {
+    /// Forward kinematics or Jacobian (`fkj`).
+    pub kinematics: bool,
+    /// Gravity torques (`gravcomp`).
+    pub gravity: bool,
+    /// Inverse dynamics, mass matrix or Coriolis terms (`invdynamics`).
+    pub dynamics: bool,
+}
+
+impl ServiceUse {
+    /// The cost-table routines these uses stand for.
+    pub fn routines(&self) -> impl Iterator<Item = &'static str> {
+        [
+            (self.kinematics, "fkj"),
+            (self.gravity, "gravcomp"),
+            (self.dynamics, "invdynamics"),
+        ]
+        .into_iter()
+        .filter_map(|(used, name)| used.then_some(name))
+    }
+}
+
 /// The nominal model and its workspace. Boxed by the instance; `FlModel::ctx` points at it.
 pub struct ModelServices {
     model: RobotModel,
     scratch: RefCell<Scratch>,
+    used: std::cell::Cell<ServiceUse>,
 }
 
 impl ModelServices {
@@ -30,7 +55,22 @@ impl ModelServices {
             jacobian: DMatrix::zeros(6, n),
             mass: DMatrix::zeros(n, n),
         });
-        Box::new(Self { model, scratch })
+        Box::new(Self {
+            model,
+            scratch,
+            used: std::cell::Cell::new(ServiceUse::default()),
+        })
+    }
+
+    /// The services used since the last call, and clears them.
+    pub fn take_use(&self) -> ServiceUse {
+        self.used.replace(ServiceUse::default())
+    }
+
+    fn note(&self, mark: impl FnOnce(&mut ServiceUse)) {
+        let mut used = self.used.get();
+        mark(&mut used);
+        self.used.set(used);
     }
 
     /// The function table for this context. `self` must outlive every use of the table.
@@ -55,6 +95,7 @@ impl ModelServices {
 /// `ctx` must be the `ctx` of a table made by [`ModelServices::table`] whose services are alive.
 unsafe fn with_services(
     ctx: *mut c_void,
+    mark: fn(&mut ServiceUse),
     f: impl FnOnce(&RobotModel, &mut Scratch) -> bool,
 ) -> FlStatus {
     if ctx.is_null() {
@@ -62,6 +103,7 @@ unsafe fn with_services(
     }
     // SAFETY: per this function's contract, ctx points at a live ModelServices.
     let services = unsafe { &*ctx.cast::<ModelServices>() };
+    services.note(mark);
     let result = catch_unwind(AssertUnwindSafe(|| {
         let Ok(mut scratch) = services.scratch.try_borrow_mut() else {
             return false;
@@ -100,16 +142,20 @@ unsafe extern "C" fn link_pose(
 ) -> FlStatus {
     // SAFETY: the ABI contract: q has n entries, out has 16; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(out)) = (input(q, m.dof), output(out, 16)) else {
-                return false;
-            };
-            let Some(pose) = s.dynamics.link_poses(m, q).get(link) else {
-                return false;
-            };
-            out.copy_from_slice(pose.to_homogeneous().as_slice());
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.kinematics = true,
+            |m, s| {
+                let (Some(q), Some(out)) = (input(q, m.dof), output(out, 16)) else {
+                    return false;
+                };
+                let Some(pose) = s.dynamics.link_poses(m, q).get(link) else {
+                    return false;
+                };
+                out.copy_from_slice(pose.to_homogeneous().as_slice());
+                true
+            },
+        )
     }
 }
 
@@ -121,17 +167,21 @@ unsafe extern "C" fn jacobian(
 ) -> FlStatus {
     // SAFETY: the ABI contract: q has n entries, out has 6·n; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(out)) = (input(q, m.dof), output(out, 6 * m.dof)) else {
-                return false;
-            };
-            if link >= m.links.len() {
-                return false;
-            }
-            s.dynamics.jacobian(m, q, link, &mut s.jacobian);
-            out.copy_from_slice(s.jacobian.as_slice());
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.kinematics = true,
+            |m, s| {
+                let (Some(q), Some(out)) = (input(q, m.dof), output(out, 6 * m.dof)) else {
+                    return false;
+                };
+                if link >= m.links.len() {
+                    return false;
+                }
+                s.dynamics.jacobian(m, q, link, &mut s.jacobian);
+                out.copy_from_slice(s.jacobian.as_slice());
+                true
+            },
+        )
     }
 }
 
@@ -144,45 +194,57 @@ unsafe extern "C" fn jdot_qdot(
 ) -> FlStatus {
     // SAFETY: the ABI contract: q, qd have n entries, out has 6; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(qd), Some(out)) =
-                (input(q, m.dof), input(qd, m.dof), output(out, 6))
-            else {
-                return false;
-            };
-            if link >= m.links.len() {
-                return false;
-            }
-            out.copy_from_slice(s.dynamics.jdot_qdot(m, q, qd, link).as_slice());
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.kinematics = true,
+            |m, s| {
+                let (Some(q), Some(qd), Some(out)) =
+                    (input(q, m.dof), input(qd, m.dof), output(out, 6))
+                else {
+                    return false;
+                };
+                if link >= m.links.len() {
+                    return false;
+                }
+                out.copy_from_slice(s.dynamics.jdot_qdot(m, q, qd, link).as_slice());
+                true
+            },
+        )
     }
 }
 
 unsafe extern "C" fn mass_matrix(ctx: *mut c_void, q: *const f64, out: *mut f64) -> FlStatus {
     // SAFETY: the ABI contract: q has n entries, out has n·n; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(out)) = (input(q, m.dof), output(out, m.dof * m.dof)) else {
-                return false;
-            };
-            s.dynamics.mass_matrix(m, q, &mut s.mass);
-            out.copy_from_slice(s.mass.as_slice());
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.dynamics = true,
+            |m, s| {
+                let (Some(q), Some(out)) = (input(q, m.dof), output(out, m.dof * m.dof)) else {
+                    return false;
+                };
+                s.dynamics.mass_matrix(m, q, &mut s.mass);
+                out.copy_from_slice(s.mass.as_slice());
+                true
+            },
+        )
     }
 }
 
 unsafe extern "C" fn gravity(ctx: *mut c_void, q: *const f64, out: *mut f64) -> FlStatus {
     // SAFETY: the ABI contract: q and out have n entries; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(out)) = (input(q, m.dof), output(out, m.dof)) else {
-                return false;
-            };
-            s.dynamics.gravity_torques(m, q, out);
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.gravity = true,
+            |m, s| {
+                let (Some(q), Some(out)) = (input(q, m.dof), output(out, m.dof)) else {
+                    return false;
+                };
+                s.dynamics.gravity_torques(m, q, out);
+                true
+            },
+        )
     }
 }
 
@@ -194,15 +256,19 @@ unsafe extern "C" fn coriolis(
 ) -> FlStatus {
     // SAFETY: the ABI contract: q, qd and out have n entries; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let (Some(q), Some(qd), Some(out)) =
-                (input(q, m.dof), input(qd, m.dof), output(out, m.dof))
-            else {
-                return false;
-            };
-            s.dynamics.coriolis_torques(m, q, qd, out);
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.dynamics = true,
+            |m, s| {
+                let (Some(q), Some(qd), Some(out)) =
+                    (input(q, m.dof), input(qd, m.dof), output(out, m.dof))
+                else {
+                    return false;
+                };
+                s.dynamics.coriolis_torques(m, q, qd, out);
+                true
+            },
+        )
     }
 }
 
@@ -215,15 +281,19 @@ unsafe extern "C" fn inverse_dynamics(
 ) -> FlStatus {
     // SAFETY: the ABI contract: q, qd, qdd and out have n entries; ctx comes from our table.
     unsafe {
-        with_services(ctx, |m, s| {
-            let n = m.dof;
-            let (Some(q), Some(qd), Some(qdd), Some(out)) =
-                (input(q, n), input(qd, n), input(qdd, n), output(out, n))
-            else {
-                return false;
-            };
-            s.dynamics.inverse_dynamics(m, q, qd, qdd, out);
-            true
-        })
+        with_services(
+            ctx,
+            |u| u.dynamics = true,
+            |m, s| {
+                let n = m.dof;
+                let (Some(q), Some(qd), Some(qdd), Some(out)) =
+                    (input(q, n), input(qd, n), input(qdd, n), output(out, n))
+                else {
+                    return false;
+                };
+                s.dynamics.inverse_dynamics(m, q, qd, qdd, out);
+                true
+            },
+        )
     }
 }
