@@ -2,7 +2,7 @@
 //! applies. Coulomb and viscous friction stay in the plant's joints, which integrate them
 //! implicitly.
 
-use crate::error::{non_negative, positive, DeviceError};
+use crate::error::{non_negative, DeviceError};
 
 const DEVICE: &str = "torque_actuator";
 
@@ -40,7 +40,15 @@ pub struct TorqueActuator {
 impl TorqueActuator {
     /// Validates the configuration.
     pub fn new(config: TorqueActuatorConfig) -> Result<Self, DeviceError> {
-        positive(DEVICE, "effort_limit", config.effort_limit)?;
+        // +∞ is a valid limit: a URDF joint without an effort attribute is unlimited.
+        if config.effort_limit.is_nan() || config.effort_limit <= 0.0 {
+            return Err(DeviceError::invalid(
+                DEVICE,
+                "effort_limit",
+                config.effort_limit,
+                "must be > 0 (or +inf for no limit)",
+            ));
+        }
         non_negative(DEVICE, "lag_time_constant_s", config.lag_time_constant_s)?;
         non_negative(DEVICE, "ripple_fraction", config.ripple_fraction)?;
         non_negative(

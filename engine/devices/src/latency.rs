@@ -90,6 +90,17 @@ impl CommandDelay {
 
     /// Queues `commands` computed at step `step_index`, to apply from `step_index + L`.
     pub fn push(&mut self, step_index: u64, commands: &[f64]) -> Result<(), DeviceError> {
+        self.push_delayed(step_index, self.latency, commands)
+    }
+
+    /// Queues `commands` computed at step `step_index` with this push's own latency (steps, at
+    /// most the constructed one): for a latency measured tick by tick.
+    pub fn push_delayed(
+        &mut self,
+        step_index: u64,
+        latency_steps: u64,
+        commands: &[f64],
+    ) -> Result<(), DeviceError> {
         if commands.len() != self.n {
             return Err(DeviceError::LengthMismatch {
                 what: "command delay push",
@@ -107,7 +118,7 @@ impl CommandDelay {
         }
         let slot = (self.head + self.len) % capacity;
         self.pending[slot * self.n..(slot + 1) * self.n].copy_from_slice(commands);
-        self.due[slot] = step_index + self.latency;
+        self.due[slot] = step_index + latency_steps.min(self.latency);
         self.len += 1;
         Ok(())
     }

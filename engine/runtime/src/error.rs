@@ -64,6 +64,14 @@ pub enum RunError {
         /// What exceeded its bound.
         what: String,
     },
+    /// A device model rejected its configuration.
+    #[error("{}: {source}", .file.display())]
+    Device {
+        /// The scene file.
+        file: PathBuf,
+        /// The device's error.
+        source: forcelab_devices::DeviceError,
+    },
     /// The scene asks for something this version cannot do yet.
     #[error("{0}")]
     Unsupported(String),

@@ -17,7 +17,7 @@ pub struct Layout {
     pub tau_cmd: usize,
     /// First column of the applied (saturated) efforts.
     pub tau_applied: usize,
-    /// First column of the measured wrench (6 columns).
+    /// First column of the measured wrench (6 columns, then the sample age).
     pub wrench: usize,
     /// Column of the measured normal force.
     pub force_measured: usize,
@@ -66,6 +66,7 @@ impl Layout {
         for axis in ["tx", "ty", "tz"] {
             channels.push(Channel::new(format!("ft_{axis}_nm"), "N*m"));
         }
+        channels.push(Channel::new("ft_sample_age_s", "s"));
         let force_measured = channels.len();
         channels.push(Channel::new("force_measured_n", "N"));
         let refs = channels.len();

@@ -2,17 +2,22 @@
 //!
 //! - [`setup`]: scene + URDF → true and nominal models, plant configuration, robot description.
 //! - [`host`]: the controller plugin host (the only `unsafe` in the engine).
+//! - [`sensing`], [`actuation`], [`budget`]: the implementation details between plant and
+//!   controller (sensor models, latency and amplifiers, processor budget).
 //! - [`run`]: the multi-rate loop (physics steps, control ticks, events).
 //! - [`layout`], [`recorder`]: the columns of `log.csv` and the CSV writer.
 //! - [`truth`]: ground truth at physics-step resolution (contacts, bounces, peaks).
 //! - [`outputs`]: `summary.json` and `manifest.json`.
 
+pub mod actuation;
+pub mod budget;
 pub mod error;
 pub mod host;
 pub mod layout;
 pub mod outputs;
 pub mod recorder;
 pub mod run;
+pub mod sensing;
 pub mod setup;
 pub mod truth;
 

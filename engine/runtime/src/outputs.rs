@@ -44,6 +44,10 @@ pub struct Summary {
     pub controller_messages: Vec<String>,
     /// URDF loader warnings.
     pub model_warnings: Vec<String>,
+    /// The run was ended by its observer before the scene's duration (e.g. `forcelab render`).
+    pub stopped_early: bool,
+    /// The processor budget, when the scene has a `[processor]` table (else null).
+    pub processor: Option<crate::budget::ProcessorReport>,
 }
 
 /// `manifest.json`: what exactly was run.

@@ -5,11 +5,16 @@
 //! tick k is held (zero-order hold) over those steps. Scene events take effect at the first
 //! physics step at or after their time.
 
+use crate::actuation::Actuation;
+use crate::budget::ProcessorAccount;
 use crate::error::RunError;
-use crate::host::{ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome};
+use crate::host::{
+    ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome, TickInputs,
+};
 use crate::layout::Layout;
 use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, Summary};
 use crate::recorder::CsvRecorder;
+use crate::sensing::Sensing;
 use crate::setup::{prepare, Prepared};
 use crate::truth::TruthTracker;
 use forcelab_plant::Plant;
@@ -46,6 +51,11 @@ pub trait RunObserver {
     fn progress(&mut self, _sim_time_s: f64, _duration_s: f64) {}
     /// Called after every physics step; keep it cheap.
     fn after_step(&mut self, _view: &StepView<'_>) {}
+    /// Checked after every control tick: `true` ends the run there (its outputs are still
+    /// written; `summary.json` says `"stopped_early": true`).
+    fn should_stop(&self) -> bool {
+        false
+    }
 }
 
 /// An observer that ignores everything.
@@ -103,16 +113,17 @@ struct Simulation<'a> {
     layout: Layout,
     recorder: CsvRecorder,
     log_path: PathBuf,
+    sensing: Sensing,
+    actuation: Actuation,
+    processor: Option<ProcessorAccount>,
     row: Vec<f64>,
     q: Vec<f64>,
     qd: Vec<f64>,
     refs: Vec<f64>,
-    applied: Vec<f64>,
     profiles: Vec<Profile>,
     next_event: usize,
     truth: TruthTracker,
     ticks: u64,
-    saturations: u64,
     warnings: u64,
     discards: u64,
     messages: Vec<String>,
@@ -120,6 +131,7 @@ struct Simulation<'a> {
     force_series: Vec<(f64, f64)>,
     wall: Instant,
     wall_time_s: f64,
+    stopped_early: bool,
 }
 
 impl<'a> Simulation<'a> {
@@ -159,24 +171,40 @@ impl<'a> Simulation<'a> {
             .map_err(|e| RunError::io(&log_path, e))?;
         let n = layout.n;
         let n_ticks = tick_count(scene);
+        let sensing = Sensing::new(scene, &prepared)?;
+        let actuation = Actuation::new(scene, &prepared.model)?;
+        let processor = scene
+            .processor
+            .as_ref()
+            .map(|p| {
+                ProcessorAccount::new(
+                    scene,
+                    p,
+                    controller.routines(),
+                    sensing.models_force_sensor(),
+                )
+            })
+            .transpose()?;
         Ok(Self {
+            sensing,
+            actuation,
+            processor,
             row: vec![0.0; layout.width()],
             q: vec![0.0; n],
             qd: vec![0.0; n],
             refs: vec![0.0; prepared.references.len()],
-            applied: vec![0.0; n],
             profiles: scene.references.iter().map(|r| r.profile.clone()).collect(),
             force_ref: prepared.references.iter().position(|r| r == "force_n"),
             force_series: Vec::with_capacity(n_ticks as usize),
             next_event: 0,
             truth: TruthTracker::default(),
             ticks: 0,
-            saturations: 0,
             warnings: 0,
             discards: 0,
             messages: Vec::new(),
             wall: Instant::now(),
             wall_time_s: 0.0,
+            stopped_early: false,
             scene,
             prepared,
             plant,
@@ -201,6 +229,10 @@ impl<'a> Simulation<'a> {
                 self.plant.steps() as f64 * self.plant.dt_s(),
                 self.scene.duration_s,
             );
+            if observer.should_stop() {
+                self.stopped_early = true;
+                break;
+            }
         }
         self.wall_time_s = self.wall.elapsed().as_secs_f64();
         let flushed = self
@@ -212,24 +244,48 @@ impl<'a> Simulation<'a> {
 
     fn tick(&mut self, tick: u64, observer: &mut dyn RunObserver) -> Result<(), RunError> {
         let time_s = tick as f64 * self.scene.timing.control_period_s;
-        self.plant.joint_positions(&mut self.q);
-        let wrench = self.plant.sensor_wrench();
+        let first_step = self.plant.steps();
         for (value, profile) in self.refs.iter_mut().zip(&self.profiles) {
             *value = profile.value_at(time_s);
         }
-        let outcome = self
-            .controller
-            .step(tick, time_s, &self.q, wrench, &self.refs);
+        let m = self.sensing.measure(time_s, &self.plant);
+        let inputs = TickInputs {
+            tick,
+            time_s,
+            q: m.q,
+            wrench: m.wrench,
+            wrench_age_s: m.wrench_age_s,
+            gauges: m.gauges,
+            qd_est: m.qd_est,
+            references: &self.refs,
+        };
+        let started = Instant::now();
+        let outcome = self.controller.step(&inputs);
+        let wall_s = started.elapsed().as_secs_f64();
+        self.q.copy_from_slice(m.q);
+        let (wrench, wrench_age_s) = (m.wrench, m.wrench_age_s);
         self.note(tick, outcome?);
         self.check_commands(tick, time_s)?;
-        self.actuate();
-        let force_measured_n = self.record(time_s, wrench)?;
+        let services = self.controller.take_service_charges();
+        if let Some(p) = self.processor.as_mut() {
+            p.tick(services, self.sensing.models_force_sensor());
+        }
+        self.actuation
+            .command(first_step, self.controller.commands(), wall_s)?;
         self.ticks += 1;
-        self.truth.begin_tick();
-        for _ in 0..self.scene.timing.steps_per_tick {
+        let mut force_measured_n = f64::NAN;
+        for s in 0..self.scene.timing.steps_per_tick {
             self.apply_due_events();
+            self.actuation
+                .before_step(self.plant.steps(), &mut self.plant);
+            if s == 0 {
+                // The row's `true_in_contact` covers the period that just ended.
+                force_measured_n = self.record(time_s, wrench, wrench_age_s)?;
+                self.truth.begin_tick();
+            }
             self.plant.step();
             let t = self.plant.steps() as f64 * self.plant.dt_s();
+            self.sensing.after_step(t, &self.plant);
             self.truth.update(&self.plant.contact(), t);
             self.check_blow_up(t)?;
             observer.after_step(&StepView {
@@ -276,34 +332,22 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    /// Saturates each command at the joint's URDF effort limit (`to320s` in Volpe & Khosla).
-    fn actuate(&mut self) {
-        let joints = self.prepared.model.moving_joints();
-        for ((out, cmd), joint) in self
-            .applied
-            .iter_mut()
-            .zip(self.controller.commands())
-            .zip(joints)
-        {
-            let limit = joint.effort_limit;
-            *out = cmd.clamp(-limit, limit);
-            if cmd.abs() > limit {
-                self.saturations += 1;
-            }
-        }
-        self.plant.set_joint_efforts(&self.applied);
-    }
-
     /// Writes the row of this tick; returns the measured normal force.
-    fn record(&mut self, time_s: f64, wrench: Option<[f64; 6]>) -> Result<f64, RunError> {
+    fn record(
+        &mut self,
+        time_s: f64,
+        wrench: Option<[f64; 6]>,
+        wrench_age_s: f64,
+    ) -> Result<f64, RunError> {
         let l = &self.layout;
         let n = l.n;
         self.row[0] = time_s;
         self.row[l.q..l.q + n].copy_from_slice(&self.q);
         self.row[l.tau_cmd..l.tau_cmd + n].copy_from_slice(self.controller.commands());
-        self.row[l.tau_applied..l.tau_applied + n].copy_from_slice(&self.applied);
+        self.row[l.tau_applied..l.tau_applied + n].copy_from_slice(self.actuation.applied());
         let w = wrench.unwrap_or([f64::NAN; 6]);
         self.row[l.wrench..l.wrench + 6].copy_from_slice(&w);
+        self.row[l.wrench + 6] = wrench_age_s;
         let measured = self.measured_normal_force(wrench);
         self.row[l.force_measured] = measured;
         self.row[l.refs..l.refs + self.refs.len()].copy_from_slice(&self.refs);
@@ -420,7 +464,9 @@ impl<'a> Simulation<'a> {
             } else {
                 0.0
             },
-            torque_saturations: self.saturations,
+            torque_saturations: self.actuation.saturations(),
+            processor: self.processor.as_ref().map(ProcessorAccount::report),
+            stopped_early: self.stopped_early,
             peak_contact_force_n: self.truth.peak_contact_force_n,
             contact_losses: self.truth.contact_losses,
             first_contact_time_s: self.truth.first_contact_s,

@@ -43,7 +43,7 @@ pub struct ForceTorqueSpec {
     pub force_noise_n: f64,
     /// Standard deviation of the torque noise per axis after conversion, N·m (0.005).
     pub torque_noise_nm: f64,
-    /// ADC resolution of each gauge, bits (12).
+    /// ADC resolution of each gauge, bits (16).
     pub adc_bits: u32,
     /// Delivery to the controller.
     pub delivery: FtDelivery,
@@ -66,7 +66,7 @@ impl Default for ForceTorqueSpec {
             phase_s: None,
             force_noise_n: 0.1,
             torque_noise_nm: 0.005,
-            adc_bits: 12,
+            adc_bits: 16,
             delivery: FtDelivery::Stream,
             weight_compensation: true,
             tool_mass_kg: 0.57,

@@ -1,0 +1,224 @@
+//! What the controller's sensors give at a tick (Volpe & Khosla §5–6): resolver angles, the
+//! strain-gauge F/T sensor on its own 416 Hz clock converted by the host's `sgtoft`, and the
+//! host's velocity service (eq. 27). Each detail is off (ideal) unless the scene's `[sensors]`
+//! asks for it.
+
+use crate::error::RunError;
+use crate::setup::Prepared;
+use forcelab_devices::force_torque::{
+    sensor_rotation_world, Delivery, FtDelivery, FtSensor, FtSensorConfig, Sgtoft, SgtoftConfig,
+    ToolLoad,
+};
+use forcelab_devices::resolver::{Resolver, ResolverConfig};
+use forcelab_devices::DeviceError;
+use forcelab_model::{Dynamics, RobotModel};
+use forcelab_plant::Plant;
+use forcelab_scene::{ForceTorqueSpec, FtDelivery as SceneDelivery, Scene};
+use forcelab_sdk::DifferencingVelocity;
+use nalgebra::{Isometry3, Vector3};
+
+/// The F/T sensor model and the host's conversion.
+struct FtChain {
+    sensor: FtSensor,
+    delivery: FtDelivery,
+    sgtoft: Sgtoft,
+    nominal: RobotModel,
+    dynamics: Dynamics,
+    sensor_link: usize,
+    gravity: Vector3<f64>,
+}
+
+/// One tick's measurements.
+#[derive(Debug, Clone, Copy)]
+pub struct Measurement<'a> {
+    /// Measured joint positions.
+    pub q: &'a [f64],
+    /// Measured (converted) wrench, `None` without a sensor or before its first sample.
+    pub wrench: Option<[f64; 6]>,
+    /// Age of the sample behind `wrench`, s.
+    pub wrench_age_s: f64,
+    /// Raw gauges of that sample, when modelled.
+    pub gauges: Option<[f64; 8]>,
+    /// The host's velocity estimate, when enabled.
+    pub qd_est: Option<&'a [f64]>,
+}
+
+/// The sensing chain of a run.
+pub struct Sensing {
+    resolvers: Vec<Resolver>,
+    ft: Option<FtChain>,
+    velocity: Option<DifferencingVelocity>,
+    q_true: Vec<f64>,
+    q: Vec<f64>,
+}
+
+fn device(scene: &Scene, e: DeviceError) -> RunError {
+    RunError::Device {
+        file: scene.path.clone(),
+        source: e,
+    }
+}
+
+impl Sensing {
+    /// Builds the sensors the scene asks for.
+    pub fn new(scene: &Scene, prepared: &Prepared) -> Result<Self, RunError> {
+        let n = prepared.model.dof;
+        let spec = &scene.sensors;
+        let resolvers = match &spec.resolvers {
+            None => Vec::new(),
+            Some(r) => (0..n)
+                .map(|i| {
+                    let config = ResolverConfig {
+                        bits: r.bits,
+                        flicker_probability: r.flicker_probability,
+                    };
+                    Resolver::new(config, scene.seed, &format!("resolver_{i}"))
+                })
+                .collect::<Result<_, _>>()
+                .map_err(|e| device(scene, e))?,
+        };
+        let ft = match &spec.force_torque {
+            Some(ft) => Some(ft_chain(scene, prepared, ft)?),
+            None => None,
+        };
+        let velocity = spec.velocity.as_ref().map(|v| {
+            let windows: Vec<usize> = (0..n)
+                .map(|i| v.windows.get(i).or(v.windows.last()).copied().unwrap_or(1))
+                .collect();
+            DifferencingVelocity::new(&windows, scene.timing.control_period_s)
+        });
+        Ok(Self {
+            resolvers,
+            ft,
+            velocity,
+            q_true: vec![0.0; n],
+            q: vec![0.0; n],
+        })
+    }
+
+    /// Whether the strain-gauge model is on (the processor model then counts its interrupts).
+    pub fn models_force_sensor(&self) -> bool {
+        self.ft.is_some()
+    }
+
+    /// Runs the sensor's own clock after a physics step ending at `time_s`.
+    pub fn after_step(&mut self, time_s: f64, plant: &Plant) {
+        if let (Some(ft), Some(w)) = (self.ft.as_mut(), plant.sensor_wrench()) {
+            ft.sensor.update(time_s, &w);
+        }
+    }
+
+    /// The measurements of the tick at `time_s`.
+    pub fn measure(&mut self, time_s: f64, plant: &Plant) -> Measurement<'_> {
+        plant.joint_positions(&mut self.q_true);
+        if self.resolvers.is_empty() {
+            self.q.copy_from_slice(&self.q_true);
+        } else {
+            for ((q, t), r) in self.q.iter_mut().zip(&self.q_true).zip(&mut self.resolvers) {
+                *q = r.measure(*t);
+            }
+        }
+        let (wrench, wrench_age_s, gauges) = match self.ft.as_mut() {
+            None => (plant.sensor_wrench(), 0.0, None),
+            Some(ft) => ft.read(time_s, &self.q),
+        };
+        let qd_est = self.velocity.as_mut().map(|v| v.update(&self.q));
+        Measurement {
+            q: &self.q,
+            wrench,
+            wrench_age_s,
+            gauges,
+            qd_est,
+        }
+    }
+}
+
+impl FtChain {
+    /// The delivered sample, converted from the measured pose: (wrench, age, gauges).
+    fn read(&mut self, time_s: f64, q: &[f64]) -> (Option<[f64; 6]>, f64, Option<[f64; 8]>) {
+        let Some(delivered) = self.delivery.at_tick(time_s, &mut self.sensor) else {
+            return (None, 0.0, None);
+        };
+        let rotation =
+            sensor_rotation_world(&self.nominal, &mut self.dynamics, q, self.sensor_link);
+        let gauges = delivered.sample.gauges;
+        let wrench = self.sgtoft.convert(&gauges, &rotation, &self.gravity);
+        (Some(wrench), delivered.age_s, Some(gauges))
+    }
+}
+
+fn ft_chain(
+    scene: &Scene,
+    prepared: &Prepared,
+    spec: &ForceTorqueSpec,
+) -> Result<FtChain, RunError> {
+    let unsupported = |what: &str| {
+        RunError::Unsupported(format!(
+            "{}: `sensors.force_torque` {what}",
+            scene.path.display()
+        ))
+    };
+    let sensor_link = prepared
+        .sensor_link
+        .ok_or_else(|| unsupported("needs a compliant sensor joint (`robot.sensor`)"))?;
+    let config = FtSensorConfig {
+        sample_rate_hz: spec.sample_rate_hz,
+        phase_s: spec.phase_s,
+        force_noise_n: spec.force_noise_n,
+        torque_noise_nm: spec.torque_noise_nm,
+        adc_bits: spec.adc_bits,
+        calibration_error: spec.calibration_error,
+        ..FtSensorConfig::default()
+    };
+    let bias = config.gauge_bias;
+    let sensor = FtSensor::new(config, scene.seed, "force_torque").map_err(|e| device(scene, e))?;
+    let delivery = FtDelivery::new(match spec.delivery {
+        SceneDelivery::Stream => Delivery::Stream,
+        SceneDelivery::OnRequest { max_rate_hz } => Delivery::OnRequest { max_rate_hz },
+    })
+    .map_err(|e| device(scene, e))?;
+    let nominal = prepared.nominal.clone();
+    let tool_frame = tool_frame(&nominal, sensor_link, spec.tool_frame.as_deref())
+        .ok_or_else(|| unsupported("names a `tool_frame` link the robot does not have"))?;
+    let tool = ToolLoad {
+        mass_kg: if spec.weight_compensation {
+            spec.tool_mass_kg
+        } else {
+            0.0
+        },
+        com_m: Vector3::new(spec.tool_length_m * 0.5, 0.0, 0.0),
+    };
+    let sgtoft = Sgtoft::new(
+        sensor.nominal_calibration(),
+        SgtoftConfig {
+            tool,
+            tool_frame,
+            bias,
+        },
+    )
+    .map_err(|e| device(scene, e))?;
+    Ok(FtChain {
+        sensor,
+        delivery,
+        sgtoft,
+        dynamics: Dynamics::new(&nominal),
+        gravity: nominal.gravity_m_s2,
+        nominal,
+        sensor_link,
+    })
+}
+
+/// Pose of the tool link's frame in the sensor frame (rigidly attached: any q will do).
+fn tool_frame(
+    model: &RobotModel,
+    sensor_link: usize,
+    tool: Option<&str>,
+) -> Option<Isometry3<f64>> {
+    let Some(tool) = tool else {
+        return Some(Isometry3::identity());
+    };
+    let link = model.link_index(tool)?;
+    let mut dynamics = Dynamics::new(model);
+    let poses = dynamics.link_poses(model, &vec![0.0; model.dof]);
+    Some(poses[sensor_link].inverse() * poses[link])
+}
