@@ -251,7 +251,10 @@ fn plugin_built_for_another_abi_is_refused() {
         &err,
         &[
             lib,
-            "was built for controller ABI 2.0; this forcelab provides ABI 1.0",
+            &format!(
+                "was built for controller ABI 2.0; this forcelab provides ABI 1.{}",
+                forcelab_sdk::abi::ABI_MINOR
+            ),
         ],
     );
 }

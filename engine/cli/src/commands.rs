@@ -1,53 +1,125 @@
 //! The subcommands.
 
-use anyhow::{Context, Result};
-use forcelab_runtime::{output_dir, run_scene, RunObserver, RunOptions};
+use crate::video::{VideoOverrides, VideoRecorder, VideoReport, VideoTarget};
+use anyhow::{bail, Context, Result};
+use forcelab_render::RenderError;
+use forcelab_runtime::{
+    output_dir, run_scene, RunError, RunObserver, RunOptions, RunReport, StepView,
+};
+use forcelab_scene::Scene;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-/// A progress bar over simulated time, shown on a terminal only.
-struct Progress {
+/// A progress bar on a terminal only: over simulated time, or over video frames when filming
+/// (the frame count is set by the [`VideoRecorder`], the simulated time shown as a message).
+pub(crate) struct Progress {
     bar: Option<ProgressBar>,
+    frames: bool,
 }
 
 impl Progress {
-    fn new(duration_s: f64, quiet: bool) -> Self {
-        let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let bar = ProgressBar::new((duration_s * 1000.0).round() as u64);
+    /// A bar over `duration_s` of simulated time.
+    pub(crate) fn new(duration_s: f64, quiet: bool) -> Self {
+        let len = (duration_s * 1000.0).round() as u64;
+        let template = "{bar:40} {pos}/{len} ms simulated  {elapsed} [{eta} left]";
+        Self {
+            bar: Self::bar(len, template, quiet),
+            frames: false,
+        }
+    }
+
+    /// A bar over `frames` video frames.
+    fn frames(frames: u64, quiet: bool) -> Self {
+        let template = "{bar:40} {pos}/{len} frames  {msg}  {elapsed} [{eta} left]";
+        Self {
+            bar: Self::bar(frames, template, quiet),
+            frames: true,
+        }
+    }
+
+    fn bar(len: u64, template: &str, quiet: bool) -> Option<ProgressBar> {
+        (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let bar = ProgressBar::new(len);
             bar.set_style(
-                ProgressStyle::with_template(
-                    "{bar:40} {pos}/{len} ms simulated  {elapsed} [{eta} left]",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+                ProgressStyle::with_template(template)
+                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
             bar
-        });
-        Self { bar }
+        })
+    }
+
+    /// Removes the bar.
+    pub(crate) fn finish(&self) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
     }
 }
 
 impl RunObserver for Progress {
     fn progress(&mut self, sim_time_s: f64, _duration_s: f64) {
-        if let Some(bar) = &self.bar {
-            bar.set_position((sim_time_s * 1000.0).round() as u64);
+        let Some(bar) = &self.bar else {
+            return;
+        };
+        let ms = (sim_time_s * 1000.0).round() as u64;
+        if self.frames {
+            bar.set_message(format!("{ms} ms simulated"));
+        } else {
+            bar.set_position(ms);
         }
     }
 }
 
+/// What `run_scene` returns.
+type RunResult = Result<RunReport, RunError>;
+
+/// Two observers, in turn.
+pub(crate) struct Both<'a>(pub &'a mut dyn RunObserver, pub &'a mut dyn RunObserver);
+
+impl RunObserver for Both<'_> {
+    fn progress(&mut self, sim_time_s: f64, duration_s: f64) {
+        self.0.progress(sim_time_s, duration_s);
+        self.1.progress(sim_time_s, duration_s);
+    }
+
+    fn after_step(&mut self, view: &StepView<'_>) {
+        self.0.after_step(view);
+        self.1.after_step(view);
+    }
+
+    fn should_stop(&self) -> bool {
+        self.0.should_stop() || self.1.should_stop()
+    }
+}
+
+/// What `forcelab run` films, if anything.
+#[derive(Debug, Clone, Default)]
+pub struct VideoArgs {
+    /// `--video PATH`.
+    pub video: Option<PathBuf>,
+    /// `--frames DIR`.
+    pub frames: Option<PathBuf>,
+    /// `--ffmpeg`.
+    pub ffmpeg: bool,
+    /// `--size`, `--fps`, `--speed`.
+    pub overrides: VideoOverrides,
+}
+
 /// `forcelab run`.
-pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<()> {
+pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool, video: VideoArgs) -> Result<()> {
     let scene = forcelab_scene::load_scene(scene_path)?;
+    let target = VideoTarget::new(video.video, video.frames, video.ffmpeg)?;
+    if target.is_none() && video.overrides.any() {
+        bail!("--size, --fps and --speed need --video PATH or --frames DIR");
+    }
     let options = RunOptions {
         out_dir: out,
         search: None,
     };
     let dir = output_dir(&scene, &options);
-    let mut progress = Progress::new(scene.duration_s, quiet);
-    let result = run_scene(&scene, &options, &mut progress);
-    if let Some(bar) = &progress.bar {
-        bar.finish_and_clear();
-    }
+    let recorder = target.map(|t| VideoRecorder::new(&scene, video.overrides.apply(&scene), t));
+    let (result, video) = run_filmed(&scene, &options, quiet, recorder);
     // A failed run keeps its partial log: plot that too.
     if dir.join("log.csv").is_file() {
         if let Err(e) = crate::plot_cmd::plot_run(&dir) {
@@ -60,11 +132,63 @@ pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<()> {
             scene_path.display(),
             dir.display()
         )
-    })?;
+    });
+    if let Ok(report) = &report {
+        print_report(&scene.name, report);
+    }
+    let video = video.map(report_video).transpose();
+    match (report, video) {
+        (Err(run), Err(video)) => {
+            eprintln!("warning: {video:#}");
+            Err(run)
+        }
+        (Err(e), _) | (_, Err(e)) => Err(e),
+        (Ok(_), Ok(_)) => Ok(()),
+    }
+}
+
+/// Runs `scene` with a progress bar and, if given, the video recorder; returns the run's and
+/// the video's results.
+fn run_filmed(
+    scene: &Scene,
+    options: &RunOptions,
+    quiet: bool,
+    recorder: Option<VideoRecorder>,
+) -> (RunResult, Option<Result<VideoReport, RenderError>>) {
+    let Some(mut recorder) = recorder else {
+        let mut progress = Progress::new(scene.duration_s, quiet);
+        let result = run_scene(scene, options, &mut progress);
+        progress.finish();
+        return (result, None);
+    };
+    let mut progress = Progress::frames(recorder.expected_frames(scene.duration_s), quiet);
+    recorder.set_bar(progress.bar.clone());
+    let result = run_scene(scene, options, &mut Both(&mut progress, &mut recorder));
+    progress.finish();
+    (result, Some(recorder.finish()))
+}
+
+/// Prints the video line, or turns the video error into the command's error.
+fn report_video(video: Result<VideoReport, RenderError>) -> Result<()> {
+    let v = video.context("no video (the run's log, summary and plot are written)")?;
+    let s = &v.stats;
+    eprintln!(
+        "video: {} frames ({:.2} s of video) in {}, {:.0} kB, {:.1} frames/s rendered on {}",
+        s.frames,
+        s.duration_s,
+        s.path.display(),
+        s.bytes as f64 / 1e3,
+        s.frames as f64 / v.wall_s.max(1e-9),
+        v.adapter
+    );
+    Ok(())
+}
+
+fn print_report(name: &str, report: &RunReport) {
     let s = &report.summary;
     println!(
         "{}: {:.3} s simulated in {} physics steps, {} control ticks, {:.2} s wall ({:.2}x real time)",
-        scene.name, s.sim_time_s, s.physics_steps, s.control_ticks, s.wall_time_s, s.real_time_factor
+        name, s.sim_time_s, s.physics_steps, s.control_ticks, s.wall_time_s, s.real_time_factor
     );
     println!(
         "peak contact force {:.3} N, {} contact losses, {} torque saturations{}",
@@ -76,7 +200,6 @@ pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool) -> Result<()> {
             .unwrap_or_default()
     );
     println!("outputs in {}", report.out_dir.display());
-    Ok(())
 }
 
 /// `forcelab check`.

@@ -2,6 +2,7 @@
 
 mod commands;
 mod plot_cmd;
+mod video;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -17,11 +18,55 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run a scene: writes log.csv, summary.json and manifest.json.
+    /// Run a scene: writes log.csv, summary.json and manifest.json (and a video on request).
+    ///
+    /// With --video or --frames, frames are sampled from simulated time at the frame rate and
+    /// rendered off-screen on a separate thread. Without a graphics adapter the run still
+    /// completes and writes its outputs; the command then reports the video error and exits
+    /// with a non-zero status.
     Run {
         /// The scene file (TOML).
         scene: PathBuf,
         /// Output directory (default: the scene's output.dir, else out/<scene name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+        /// Film the run into this H.264 MP4 file (settings from the scene's [video] table).
+        #[arg(long, value_name = "PATH", conflicts_with = "frames")]
+        video: Option<PathBuf>,
+        /// Film the run as numbered PNG files (frame_000000.png, ...) in this directory.
+        #[arg(long, value_name = "DIR")]
+        frames: Option<PathBuf>,
+        /// Video frames per second (overrides video.fps; default 30).
+        #[arg(long, value_name = "F", value_parser = video::parse_fps)]
+        fps: Option<f64>,
+        /// Image size, e.g. 1280x720 (overrides video.width_px / video.height_px).
+        #[arg(long, value_name = "WxH", value_parser = video::parse_size)]
+        size: Option<(u32, u32)>,
+        /// Simulated seconds per video second (overrides video.speed; 0.05 = 20× slow motion).
+        #[arg(long, value_name = "S", value_parser = video::parse_positive)]
+        speed: Option<f64>,
+        /// Encode the MP4 with the `ffmpeg` program (libx264, smaller files) when it is on
+        /// PATH; without it, or without this flag, the built-in encoder is used.
+        #[arg(long)]
+        ffmpeg: bool,
+    },
+    /// Run a scene headless up to a simulated instant and write one PNG image of it.
+    Render {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// The PNG file to write.
+        png: PathBuf,
+        /// Simulated time of the image: 1.5s, 1.5 or 1500ms (the first physics step at or
+        /// after it).
+        #[arg(long, value_name = "T", value_parser = video::parse_time)]
+        at: f64,
+        /// Image size, e.g. 1280x720 (overrides the scene's [video] table).
+        #[arg(long, value_name = "WxH", value_parser = video::parse_size)]
+        size: Option<(u32, u32)>,
+        /// Keep the run's outputs in this directory (default: a temporary one, removed).
         #[arg(long)]
         out: Option<PathBuf>,
         /// No progress bar.
@@ -49,7 +94,40 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run { scene, out, quiet } => commands::run(&scene, out, quiet),
+        Command::Run {
+            scene,
+            out,
+            quiet,
+            video,
+            frames,
+            fps,
+            size,
+            speed,
+            ffmpeg,
+        } => {
+            let video = commands::VideoArgs {
+                video,
+                frames,
+                ffmpeg,
+                overrides: video::VideoOverrides { size, fps, speed },
+            };
+            commands::run(&scene, out, quiet, video)
+        }
+        Command::Render {
+            scene,
+            png,
+            at,
+            size,
+            out,
+            quiet,
+        } => video::render_still(&video::StillRequest {
+            scene,
+            at_s: at,
+            png,
+            out,
+            size,
+            quiet,
+        }),
         Command::Check { scene } => commands::check(&scene),
         Command::Plot { log, channels, out } => plot_cmd::plot(&log, channels, out),
     };

@@ -17,6 +17,7 @@ mod reader;
 mod realism;
 mod sections;
 mod timing;
+mod video;
 
 #[cfg(test)]
 mod tests;
@@ -35,6 +36,7 @@ pub use realism::{
     ActuatorSpec, ForceTorqueSpec, FtDelivery, LatencySpec, ModelErrorSpec, ProcessorSpec,
     ResolverSpec, SensorsSpec, VelocitySpec,
 };
+pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 
 use events::{read_events, read_references, EventRules};
 use reader::{Bounds, Ctx, Field, Table};
@@ -135,6 +137,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         .unwrap_or_default();
     let processor = t.opt_with("processor", |f| realism::read_processor(f.table()?))?;
     let model_error = t.opt_with("model_error", |f| realism::read_model_error(f.table()?))?;
+    let video = t.opt_with("video", |f| video::read_video(f.table()?))?;
     t.finish()?;
     Ok(Scene {
         path: PathBuf::new(),
@@ -156,5 +159,6 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         actuators,
         processor,
         model_error,
+        video,
     })
 }

@@ -46,6 +46,8 @@ pub struct Scene {
     pub processor: Option<crate::ProcessorSpec>,
     /// Nominal-model errors (`[model_error]`), if any.
     pub model_error: Option<crate::ModelErrorSpec>,
+    /// How `forcelab run --video` / `forcelab render` film the run (`[video]`), if given.
+    pub video: Option<crate::VideoSpec>,
 }
 
 /// Control rate and the physics step that divides it.

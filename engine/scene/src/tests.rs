@@ -758,3 +758,89 @@ fn rejects_bad_realism_values() {
         "unknown key",
     );
 }
+
+#[test]
+fn video_table_is_optional_and_takes_the_renderer_defaults() {
+    assert_eq!(scene(BASE).video, None);
+    let s = scene(&with("[video]\n"));
+    assert_eq!(s.video, Some(VideoSpec::default()));
+    let d = VideoSpec::default();
+    assert_eq!(
+        (d.width_px, d.height_px, d.fps, d.speed, d.msaa),
+        (640, 480, 30.0, 1.0, 4)
+    );
+}
+
+#[test]
+fn video_table_reads_every_key() {
+    let s = scene(&with(
+        r#"[video]
+width_px = 1280
+height_px = 720
+fps = 60
+speed = 0.05
+background_rgba = [0, 0, 0, 1]
+camera_eye_m = [1.0, -1.0, 1.0]
+camera_target_m = [0.5, 0.0, 0.1]
+camera_up = [0, 0, 2]
+camera_fov_deg = 30
+overlay_force_arrow = false
+force_arrow_m_per_n = 0.002
+overlay_time = false
+overlay_force_trace = false
+msaa = 1
+"#,
+    ));
+    let v = s.video.expect("video");
+    assert_eq!(
+        (v.width_px, v.height_px, v.fps, v.speed),
+        (1280, 720, 60.0, 0.05)
+    );
+    assert_eq!(v.background_rgba, [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(v.camera_eye_m, [1.0, -1.0, 1.0]);
+    assert_eq!(v.camera_target_m, [0.5, 0.0, 0.1]);
+    assert_eq!(v.camera_up, [0.0, 0.0, 2.0]);
+    assert_eq!(v.camera_fov_deg, 30.0);
+    assert!(!v.overlay_force_arrow && !v.overlay_time && !v.overlay_force_trace);
+    assert_eq!((v.force_arrow_m_per_n, v.msaa), (0.002, 1));
+}
+
+#[test]
+fn rejects_bad_video_values() {
+    assert_error(
+        &with("[video]\nwidth_px = 641\n"),
+        13,
+        12,
+        "video.width_px",
+        "odd",
+    );
+    assert_error(
+        &with("[video]\nfps = 500\n"),
+        13,
+        7,
+        "video.fps",
+        "out of range",
+    );
+    assert_error(&with("[video]\nmsaa = 2\n"), 13, 8, "video.msaa", "1 or 4");
+    assert_error(
+        &with("[video]\nbackground_rgba = [1, 1, 1]\n"),
+        13,
+        19,
+        "video.background_rgba",
+        "4 numbers",
+    );
+    assert_error(
+        &with("[video]\ncamera_eye_m = [0, 0, 3]\ncamera_target_m = [0, 0, 0]\n"),
+        14,
+        19,
+        "video.camera_target_m",
+        "not along the view",
+    );
+    assert_error(
+        &with("[video]\nfov = 30\n"),
+        13,
+        1,
+        "video.fov",
+        "unknown key",
+    );
+}
