@@ -186,11 +186,11 @@ fn report_video(video: Result<VideoReport, RenderError>) -> Result<()> {
 
 fn print_report(name: &str, report: &RunReport) {
     let s = &report.summary;
-    println!(
+    say!(
         "{}: {:.3} s simulated in {} physics steps, {} control ticks, {:.2} s wall ({:.2}x real time)",
         name, s.sim_time_s, s.physics_steps, s.control_ticks, s.wall_time_s, s.real_time_factor
     );
-    println!(
+    say!(
         "peak contact force {:.3} N, {} contact losses, {} torque saturations{}",
         s.peak_contact_force_n,
         s.contact_losses,
@@ -199,7 +199,7 @@ fn print_report(name: &str, report: &RunReport) {
             .map(|e| format!(", final force error {e:.4} N"))
             .unwrap_or_default()
     );
-    println!("outputs in {}", report.out_dir.display());
+    say!("outputs in {}", report.out_dir.display());
 }
 
 /// `forcelab check`.
@@ -207,6 +207,6 @@ pub fn check(scene_path: &Path) -> Result<()> {
     let scene = forcelab_scene::load_scene(scene_path)?;
     let summary = forcelab_runtime::check_scene(&scene)
         .with_context(|| format!("{} is not runnable", scene_path.display()))?;
-    println!("{}: ok ({summary})", scene_path.display());
+    say!("{}: ok ({summary})", scene_path.display());
     Ok(())
 }

@@ -1,5 +1,7 @@
 //! `forcelab`: run, check and inspect force-control co-simulation scenes.
 
+#[macro_use]
+mod output;
 mod commands;
 mod plot_cmd;
 mod video;

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 /// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it went.
 pub fn plot(log: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<()> {
     let written = render(log, channels, out)?;
-    println!("wrote {}", written.display());
+    say!("wrote {}", written.display());
     Ok(())
 }
 

@@ -532,7 +532,7 @@ fn report_still(
     let png = request.png.display();
     match still {
         Some(Ok((t, adapter))) => {
-            println!("{png}: the scene at t = {t:.6} s ({adapter})");
+            say!("{png}: the scene at t = {t:.6} s ({adapter})");
             if let Err(e) = run {
                 eprintln!("warning: the run failed after the image was taken: {e}");
             }
