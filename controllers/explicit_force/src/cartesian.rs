@@ -1,0 +1,146 @@
+//! Cartesian quantities from the model services: poses, `ẋ = J q̇`, `τ = Jᵀ f`, and the
+//! first-order impedance (Cartesian PD) of Volpe & Khosla eq. 25.
+
+use forcelab_sdk::{ControllerError, Model};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3, Vector6};
+
+use crate::config::PositionGains;
+
+/// The model services the controller uses (the host's [`Model`], or a fake in tests).
+pub trait Services {
+    /// World pose of link `link` at `q`, column-major 4×4.
+    fn link_pose(&self, q: &[f64], link: usize) -> Result<[f64; 16], ControllerError>;
+    /// Geometric Jacobian of link `link`'s origin, 6×n column-major (vx vy vz wx wy wz).
+    fn jacobian(&self, q: &[f64], link: usize, out: &mut [f64]) -> Result<(), ControllerError>;
+    /// Gravity torques g(q).
+    fn gravity(&self, q: &[f64], out: &mut [f64]) -> Result<(), ControllerError>;
+}
+
+impl Services for Model {
+    fn link_pose(&self, q: &[f64], link: usize) -> Result<[f64; 16], ControllerError> {
+        Model::link_pose(self, q, link)
+    }
+    fn jacobian(&self, q: &[f64], link: usize, out: &mut [f64]) -> Result<(), ControllerError> {
+        Model::jacobian(self, q, link, out)
+    }
+    fn gravity(&self, q: &[f64], out: &mut [f64]) -> Result<(), ControllerError> {
+        Model::gravity(self, q, out)
+    }
+}
+
+/// A rigid pose: position (m) and orientation, world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Origin of the frame, m.
+    pub position: Vector3<f64>,
+    /// Orientation of the frame.
+    pub rotation: Matrix3<f64>,
+}
+
+impl Pose {
+    /// From a column-major 4×4 homogeneous matrix.
+    pub fn from_matrix(m: &[f64; 16]) -> Self {
+        let m = Matrix4::from_column_slice(m);
+        Self {
+            position: Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]),
+            rotation: m.fixed_view::<3, 3>(0, 0).into_owned(),
+        }
+    }
+}
+
+/// `ẋ = J q̇` (6-vector: linear m/s, angular rad/s) for a 6×n column-major Jacobian.
+pub fn twist(jacobian: &[f64], qd: &[f64]) -> Vector6<f64> {
+    let mut v = Vector6::zeros();
+    for (column, qd_j) in jacobian.chunks_exact(6).zip(qd) {
+        for (r, x) in column.iter().enumerate() {
+            v[r] += x * qd_j;
+        }
+    }
+    v
+}
+
+/// `τ = Jᵀ w` for a wrench `w` (force N, moment N·m) written into `tau`.
+pub fn joint_torques(jacobian: &[f64], wrench: &Vector6<f64>, tau: &mut [f64]) {
+    for (t, column) in tau.iter_mut().zip(jacobian.chunks_exact(6)) {
+        *t = column.iter().zip(wrench.iter()).map(|(j, w)| j * w).sum();
+    }
+}
+
+/// Orientation error `R_c R_mᵀ` as a rotation vector (axis × angle, rad, world frame).
+pub fn orientation_error(commanded: &Matrix3<f64>, measured: &Matrix3<f64>) -> Vector3<f64> {
+    Rotation3::from_matrix(&(commanded * measured.transpose())).scaled_axis()
+}
+
+/// Eq. 25 without the Jacobian: the wrench `K_v Δẋ + K_p Δx` of the first-order impedance,
+/// with `Δx = x_c − x_m` (orientation error as a rotation vector) and `Δẋ = ẋ_c − ẋ_m`
+/// (commanded angular velocity zero).
+pub fn impedance_wrench(
+    g: &PositionGains,
+    commanded: &Pose,
+    velocity_c: &Vector3<f64>,
+    measured: &Pose,
+    twist_m: &Vector6<f64>,
+) -> Vector6<f64> {
+    let force = g.kp_n_m * (commanded.position - measured.position)
+        + g.kd_n_s_m * (velocity_c - twist_m.fixed_rows::<3>(0));
+    let moment = g.kp_nm_rad * orientation_error(&commanded.rotation, &measured.rotation)
+        - g.kd_nm_s_rad * twist_m.fixed_rows::<3>(3);
+    Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn twist_and_torques_are_transposes() {
+        // Two joints: column 0 = (1..6), column 1 = (6..1).
+        let j: Vec<f64> = (1..=6).chain((1..=6).rev()).map(f64::from).collect();
+        let v = twist(&j, &[1.0, 2.0]);
+        assert_eq!(v, Vector6::new(13.0, 12.0, 11.0, 10.0, 9.0, 8.0));
+        let mut tau = [0.0; 2];
+        joint_torques(&j, &Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0), &mut tau);
+        assert_eq!(tau, [7.0, 7.0]);
+    }
+
+    #[test]
+    fn impedance_pulls_towards_the_setpoint_and_damps() {
+        let g = PositionGains {
+            kp_n_m: 100.0,
+            kd_n_s_m: 10.0,
+            kp_nm_rad: 5.0,
+            kd_nm_s_rad: 1.0,
+        };
+        let measured = Pose {
+            position: Vector3::new(0.0, 0.0, 0.1),
+            rotation: Matrix3::identity(),
+        };
+        let commanded = Pose {
+            position: Vector3::zeros(),
+            rotation: *Rotation3::from_axis_angle(&Vector3::z_axis(), 0.1).matrix(),
+        };
+        let twist = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 2.0);
+        let w = impedance_wrench(
+            &g,
+            &commanded,
+            &Vector3::new(0.0, 0.0, -0.5),
+            &measured,
+            &twist,
+        );
+        let expected = Vector6::new(0.0, 0.0, -10.0 - 5.0, 0.0, 0.0, 0.5 - 2.0);
+        assert!((w - expected).norm() < 1e-12, "{w}");
+    }
+
+    #[test]
+    fn pose_reads_column_major() {
+        let mut m = [0.0; 16];
+        m[0] = 1.0;
+        m[6] = 1.0; // R(2,1) = 1
+        m[9] = -1.0; // R(1,2) = −1
+        m[15] = 1.0;
+        m[12..15].copy_from_slice(&[0.5, 0.0, 0.2]);
+        let p = Pose::from_matrix(&m);
+        assert_eq!(p.position, Vector3::new(0.5, 0.0, 0.2));
+        assert_eq!(p.rotation * Vector3::y(), Vector3::z());
+    }
+}

@@ -1,0 +1,120 @@
+//! explicit_force: explicit force control in a hybrid position/force framework (Volpe &
+//! Khosla, *Computational considerations in the implementation of force control strategies*,
+//! §2 eq. 1–6, §4.2 eq. 25, §6.1 eq. 27, §6.4, §6.5 and Fig. 15).
+//!
+//! One controller for the whole family. Along the unit force axis `a` (`force_axis`, world
+//! frame, default `[0, 0, −1]`: pushing down) the measured force `f_m = a·(R_s f_sensor)` (the
+//! sensor wrench rotated to the world with the pose measured at q; positive when the robot
+//! pushes along `a`) is controlled by one law,
+//!
+//! `f = w_ff·f_c + K_fp·e + K_fi·∫e dt + K_fd·ė − K_v·ẋ_m`,  `e = f_c − f_m`,
+//!
+//! whose terms and filtering the `mode` selects (see [`law::Mode`]): `proportional` (eq. 1),
+//! `integral` (eq. 2, with `feedforward` as in Fig. 13), `pi` (eq. 3), `pd` (eq. 4), `pd_filtered`
+//! (eq. 5, `a/(s+a)` on f_m), `lowpass2` (eq. 6) and `impact` (Fig. 15). The other five
+//! directions, and the axis itself in position mode, follow the first-order impedance (eq. 25)
+//! `Jᵀ(K_v Δẋ + K_p Δx)` around the tool pose measured at tick 0 (or the `x_m`, `y_m`, `z_m`
+//! references); in position mode the setpoint approaches the surface along `a` at
+//! `approach_velocity_m_s`. The switch to force control (§6.4) happens above `switch_on_n`, back
+//! below `switch_off_n` when `bidirectional`, evaluated every `round(control rate / switch_rate_hz)`
+//! ticks. Torques: `τ = Jᵀ(S a f + (I − S) f_pos) + g(q)` with the tool Jacobian and the model's
+//! gravity. `ẋ_m = J q̇`, with q̇ from the host's velocity service when the scene enables
+//! `[sensors.velocity]`, else from this plugin's own eq. 27 differencing (`velocity_window`).
+//!
+//! Declared routine for the processor model: `xfg` (hybrid control with force control and
+//! gravity compensation, eq. 25 + 9 + 14 + 1–6), whatever the mode.
+//!
+//! Log channels (the paper's legend): `RefForc` (N), `MezForc` (N), `Filter_Forc` (N), `Fdot`
+//! (N/s), `MezXVel` (m/s), `MezP` (m), `SHybrid` (1 force, 0 position), `force_cmd` (N, log
+//! column `ctl_force_cmd_n`: the force commanded along the axis, by the force law or the
+//! impedance). Parameters: see `controllers/README.md`.
+
+#![warn(missing_docs)]
+
+pub mod cartesian;
+pub mod config;
+pub mod core;
+pub mod filter;
+pub mod law;
+pub mod switch;
+
+use forcelab_sdk::{
+    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
+    StepInput, StepOutput, StepStatus,
+};
+
+use crate::config::Config;
+use crate::core::{Core, Links, References, CHANNELS};
+
+/// The explicit force controller: the host's model services and the [`Core`] they drive.
+pub struct ExplicitForce {
+    model: Model,
+    core: Core,
+}
+
+fn requirement(what: &str) -> ControllerError {
+    ControllerError::new(format!("explicit_force needs {what}"))
+}
+
+/// The links and the services the controller cannot run without.
+fn requirements(ctx: &CreateContext<'_>) -> Result<(Links, Model), ControllerError> {
+    let robot = ctx.robot();
+    if robot.command_kind != CommandKind::JointTorque {
+        return Err(requirement(
+            "joint-torque commands, but the scene's actuators take joint rates",
+        ));
+    }
+    let tool = robot.tool_link.ok_or_else(|| {
+        requirement("a tool frame: set `robot.tool_link` (e.g. \"tcp\") in the scene")
+    })?;
+    let sensor = robot.sensor_link.ok_or_else(|| {
+        requirement("a force/torque sensor: add `[robot.sensor]` with its joint to the scene")
+    })?;
+    let model = ctx.model().ok_or_else(|| {
+        requirement("the host's model services (link_pose, jacobian, gravity), which this host does not offer")
+    })?;
+    Ok((Links { tool, sensor }, model))
+}
+
+impl Controller for ExplicitForce {
+    fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
+        let n = ctx.robot().n_joints();
+        let cfg = Config::read(ctx.params(), n)?;
+        ctx.params().finish()?;
+        let (links, model) = requirements(ctx)?;
+        let refs = References::find(ctx.reference_names());
+        Ok(Self {
+            model,
+            core: Core::new(cfg, n, ctx.control_period_s(), links, refs),
+        })
+    }
+
+    fn channels(&self) -> Vec<Channel> {
+        CHANNELS
+            .iter()
+            .map(|(name, unit)| Channel::new(*name, *unit))
+            .collect()
+    }
+
+    fn routines(&self) -> Vec<String> {
+        vec!["xfg".to_owned()]
+    }
+
+    fn step(
+        &mut self,
+        input: &StepInput<'_>,
+        output: &mut StepOutput<'_>,
+    ) -> Result<StepStatus, ControllerError> {
+        self.core.step(&self.model, input, output)
+    }
+
+    fn reset(&mut self) -> Result<(), ControllerError> {
+        self.core.reset();
+        Ok(())
+    }
+}
+
+export_controller!(ExplicitForce);
+
+#[cfg(test)]
+mod tests;
