@@ -323,3 +323,74 @@ beam_joint = {initial_q:?}
         urdf = toml_path(&repo_path("robots/beam_rig/beam_rig.urdf")),
     )
 }
+
+/// The DD Arm II (`robots/dd_arm_ii`) in free space (no environment) with the compliant
+/// strain-gauge joint `tool_mount`, holding `initial_q` (joint name, rad) under `joint_pd`
+/// with gravity compensation at `rate_hz`; `extra` is appended (realism sections...).
+pub fn dd_arm_hold_scene(
+    name: &str,
+    duration_s: f64,
+    rate_hz: f64,
+    initial_q: &[(&str, f64)],
+    extra: &str,
+) -> String {
+    let q: String = initial_q
+        .iter()
+        .map(|(j, v)| format!("{j} = {v:?}\n"))
+        .collect();
+    format!(
+        r#"name = "{name}"
+duration_s = {duration_s:?}
+seed = 5
+
+[timing]
+control_rate_hz = {rate_hz:?}
+
+[robot]
+urdf = {urdf}
+tool_link = "tcp"
+
+[robot.initial_q]
+{q}
+[robot.sensor]
+joint = "tool_mount"
+
+[controller]
+plugin = "joint_pd"
+
+[controller.params]
+kp_nm_rad = [2000.0, 4000.0, 2000.0, 50.0, 50.0, 10.0]
+kd_nm_s_rad = [150.0, 250.0, 100.0, 2.0, 2.0, 0.3]
+velocity_window = [5, 5, 5, 3, 3, 3]
+
+{extra}
+"#,
+        urdf = toml_path(&repo_path("robots/dd_arm_ii/dd_arm_ii.urdf")),
+    )
+}
+
+/// Parses scene `text` (written to `dir` as `name.toml`) and runs it into `dir/name` with
+/// `observer`.
+pub fn run_scene_text(
+    dir: &TempDir,
+    name: &str,
+    text: &str,
+    observer: &mut dyn forcelab_runtime::RunObserver,
+) -> Result<forcelab_runtime::RunReport, forcelab_runtime::RunError> {
+    require_plugins();
+    let path = dir.write(&format!("{name}.toml"), text);
+    let scene = forcelab_scene::load_scene(&path)?;
+    let options = forcelab_runtime::RunOptions {
+        out_dir: Some(dir.join(name)),
+        search: None,
+    };
+    forcelab_runtime::run_scene(&scene, &options, observer)
+}
+
+/// Mean and (sample) standard deviation of `x`.
+pub fn mean_std(x: &[f64]) -> (f64, f64) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
+    (mean, var.sqrt())
+}

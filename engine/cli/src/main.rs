@@ -2,6 +2,7 @@
 
 #[macro_use]
 mod output;
+mod bench;
 mod commands;
 mod plot_cmd;
 mod video;
@@ -91,6 +92,23 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Benchmarks (timings of this machine; nothing is asserted).
+    Bench {
+        #[command(subcommand)]
+        what: BenchTarget,
+    },
+}
+
+/// What `forcelab bench` times.
+#[derive(Debug, Subcommand)]
+enum BenchTarget {
+    /// Time the host implementations of the paper's Fig. 3 routines on the DD Arm II and
+    /// compare them with the MC3200 times.
+    Routines {
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -132,6 +150,9 @@ fn main() -> ExitCode {
         }),
         Command::Check { scene } => commands::check(&scene),
         Command::Plot { log, channels, out } => plot_cmd::plot(&log, channels, out),
+        Command::Bench {
+            what: BenchTarget::Routines { json },
+        } => bench::routines(json),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,6 +15,10 @@ pub struct PlantConfig {
     pub initial_qd: Vec<f64>,
     /// Apply the URDF `<dynamics>` damping (viscous) and friction (Coulomb) in the joints.
     pub joint_dynamics: bool,
+    /// Scale of the URDF viscous damping (1 = as written).
+    pub damping_scale: f64,
+    /// Scale of the URDF Coulomb friction (1 = as written).
+    pub friction_scale: f64,
     /// The compliant F/T sensor joint, if the robot has one.
     pub sensor: Option<SensorJointConfig>,
     /// Links whose collision geometry may touch the environment.

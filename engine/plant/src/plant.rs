@@ -2,7 +2,7 @@
 
 use crate::assembly::{Assembly, BodyMass};
 use crate::config::{EnvironmentConfig, PlantConfig, SensorJointConfig};
-use crate::convert::{pose_from_glam, pose_to_glam, vec_to_glam};
+use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::environment::{anchor_pose, frame_with_x_along, spring_rest_m};
 use crate::error::PlantError;
 use crate::sensor::SensorJoint;
@@ -250,6 +250,23 @@ impl Plant {
         Some(pose_from_glam(rb.position()) * self.assembly.link_offset[link])
     }
 
+    /// Velocity of a model link's frame origin, world frame (ground truth): (linear velocity of
+    /// that point, m/s; angular velocity, rad/s), from the Rapier body carrying the link.
+    /// `None` for an unknown link. Links merged into the fixed base read zero. Rapier writes
+    /// body velocities during a step, at the pose of its last substep (an O(|ω|²·r·dt) offset
+    /// from the velocity at the final pose), and before the first step this reads zero even
+    /// with initial joint velocities.
+    pub fn link_velocity(&self, link: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let body = *self.bodies.get(*self.assembly.link_body.get(link)?)?;
+        let rb = self.world.bodies.get(body)?;
+        let origin = pose_from_glam(rb.position()) * self.assembly.link_offset[link];
+        let point = vec_to_glam(&origin.translation.vector);
+        Some((
+            vec_from_glam(rb.velocity_at_point(point)),
+            vec_from_glam(rb.angvel()),
+        ))
+    }
+
     /// World pose of the surface body (x axis along the outward normal, origin on the surface).
     pub fn surface_pose(&self) -> Option<Isometry3<f64>> {
         let env = self.environment.as_ref()?;
@@ -485,8 +502,8 @@ impl Plant {
                 *v = *qd0;
             }
             if joint_dynamics {
-                mb.damping_mut()[act.dof] = joint.damping;
-                mb.frictions_mut()[act.dof] = joint.friction;
+                mb.damping_mut()[act.dof] = joint.damping * config.damping_scale;
+                mb.frictions_mut()[act.dof] = joint.friction * config.friction_scale;
             }
         }
         if let Some(s) = sensor {

@@ -88,6 +88,8 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
         initial_q: vec![0.0; dof],
         initial_qd: vec![0.0; dof],
         joint_dynamics: false,
+        damping_scale: 1.0,
+        friction_scale: 1.0,
         sensor: None,
         contact_links: vec![],
         environment: None,
@@ -317,4 +319,105 @@ fn axisymmetric_inertia_is_kept_about_the_right_axis() {
         qd[0],
         expected
     );
+}
+
+#[test]
+fn sensor_measures_the_tools_inertia_when_accelerating() {
+    // Volpe & Khosla §6.2 "Inertial effects": a sensor accelerating upward with a reads
+    // m_tool·(g + a), not the weight. A prismatic slider (1 kg) carries the sensor and the 0.57 kg
+    // tool; a constant upward force F gives a = F/1.57 − g exactly.
+    let mut slider = link("slider", 1.0, Vector3::zeros(), 1e-3, Some(0));
+    slider.parent_joint = Some(0);
+    let mut tool = hanging_tool(0.57).links.remove(1);
+    tool.parent_joint = Some(1);
+    let model = RobotModel {
+        name: "lift".into(),
+        source: "inline".into(),
+        links: vec![link("base", 0.0, Vector3::zeros(), 0.0, None), slider, tool],
+        joints: vec![
+            joint(
+                "z",
+                JointKind::Prismatic,
+                0,
+                1,
+                Vector3::zeros(),
+                Vector3::z(),
+                Some(0),
+            ),
+            joint(
+                "gauge",
+                JointKind::Fixed,
+                1,
+                2,
+                Vector3::zeros(),
+                Vector3::x(),
+                None,
+            ),
+        ],
+        dof: 1,
+        gravity_m_s2: Vector3::new(0.0, 0.0, -G),
+    };
+    let mut cfg = config(1, 1e-4, Vector3::new(0.0, 0.0, -G));
+    cfg.sensor = Some(lord_sensor());
+    let mut plant = Plant::new(&model, &cfg).expect("plant");
+    let force = 40.0;
+    plant.set_joint_efforts(&[force]);
+    for _ in 0..3_000 {
+        plant.step();
+    }
+    let a = force / 1.57 - G;
+    let w = plant.sensor_wrench().expect("sensor");
+    // Tolerance 0.5 %: the 900 Hz sensor mode rings a little around the mean (damped).
+    let expected = 0.57 * (G + a);
+    assert!(
+        (w[2] - expected).abs() < 5e-3 * expected,
+        "fz {} vs m(g+a) = {expected}",
+        w[2]
+    );
+    assert!(
+        (w[2] - 0.57 * G).abs() > 5.0,
+        "the reading must differ from the weight"
+    );
+}
+
+#[test]
+fn link_velocity_is_the_velocity_of_the_link_frame_origin() {
+    // A pendulum turning at 2 rad/s about y (no gravity, no damping) with a massless `tip`
+    // frame fixed 0.5 m out along x. After one step (Rapier writes body velocities in a step),
+    // the tip moves at ω × r with r its position (the joint sits at the origin), to within the
+    // one-substep pose lag of Rapier's body velocities (≤ |ω|²·|r|·dt = 2e-4 m/s); the joint's
+    // own frame origin does not move (to the same bound: the body's centre of mass is 0.5 m
+    // out), and both turn at (0, 2, 0) rad/s (to 1e-9).
+    let mut model = pendulum(1.0, 0.5, 1e-3);
+    model
+        .links
+        .push(link("tip", 0.0, Vector3::zeros(), 0.0, Some(1)));
+    model.joints.push(joint(
+        "tip_mount",
+        JointKind::Fixed,
+        1,
+        2,
+        Vector3::new(0.5, 0.0, 0.0),
+        Vector3::x(),
+        None,
+    ));
+    let mut cfg = config(1, 1e-4, Vector3::zeros());
+    cfg.initial_qd = vec![2.0];
+    let mut plant = Plant::new(&model, &cfg).expect("plant");
+    plant.step();
+    let (v_tip, w_tip) = plant.link_velocity(2).expect("tip velocity");
+    let (v_arm, w_arm) = plant.link_velocity(1).expect("arm velocity");
+    let r = plant.link_pose(2).expect("tip pose").translation.vector;
+    assert!((r.norm() - 0.5).abs() < 1e-12 && r.z < 0.0, "{r}");
+    let expected = Vector3::new(0.0, 2.0, 0.0).cross(&r);
+    assert!(
+        (v_tip - expected).norm() < 4.0 * 0.5 * 1e-4,
+        "{v_tip} vs {expected}"
+    );
+    assert!((v_tip.norm() - 1.0).abs() < 1e-6, "{v_tip}");
+    assert!(v_arm.norm() < 4.0 * 0.5 * 1e-4, "{v_arm}");
+    for w in [w_tip, w_arm] {
+        assert!((w - Vector3::new(0.0, 2.0, 0.0)).norm() < 1e-9, "{w}");
+    }
+    assert!(plant.link_velocity(7).is_none());
 }

@@ -30,12 +30,17 @@ pub struct Layout {
 }
 
 /// Names of the ground-truth columns after the true joint velocities.
-const TRUTH_TAIL: [(&str, &str); 4] = [
+const TRUTH_TAIL: [(&str, &str); 5] = [
     ("true_contact_force_n", "N"),
     ("true_env_deflection_m", "m"),
     ("true_in_contact", ""),
     ("true_kinetic_energy_j", "J"),
+    ("true_tool_vel_m_s", "m/s"),
 ];
+
+/// Name of the plugin channel holding the controller's measured Cartesian velocity along its
+/// force axis, compared with `true_tool_vel_m_s` by [`crate::metrics`].
+pub const MEASURED_AXIS_VELOCITY: &str = "ctl_MezXVel_m_s";
 
 impl Layout {
     /// Builds the column list for a robot, its references and the plugin's channels.
@@ -102,6 +107,11 @@ impl Layout {
     /// Number of columns.
     pub fn width(&self) -> usize {
         self.channels.len()
+    }
+
+    /// Column of the plugin channel called `name` (full column name), if the plugin has it.
+    pub fn plugin_column(&self, name: &str) -> Option<usize> {
+        (self.plugin..self.truth).find(|&i| self.channels[i].name == name)
     }
 
     /// Name of the commanded-effort channel of joint `i`.

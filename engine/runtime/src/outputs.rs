@@ -48,6 +48,24 @@ pub struct Summary {
     pub stopped_early: bool,
     /// The processor budget, when the scene has a `[processor]` table (else null).
     pub processor: Option<crate::budget::ProcessorReport>,
+    /// Lag of the plugin's `ctl_MezXVel_m_s` behind `true_tool_vel_m_s`, s (cross-correlation
+    /// peak over 0…50 ms after first contact; null without that channel, a tool link, an
+    /// environment or a contact). See [`crate::metrics`].
+    pub velocity_lag_s: Option<f64>,
+    /// Dominant frequency of the true contact force after first contact, Hz (null as above).
+    pub oscillation_hz: Option<f64>,
+    /// 360 · `velocity_lag_s` · `oscillation_hz`, degrees.
+    pub velocity_phase_deg: Option<f64>,
+    /// Effective n of eq. 27 behind the measured velocity (joint windows weighted by their
+    /// share of the true tool velocity along the normal).
+    pub velocity_window_n: Option<f64>,
+    /// n·T/2: the group delay of the n-cycle difference, s (what `velocity_lag_s` estimates).
+    pub velocity_lag_expected_s: Option<f64>,
+    /// n·T/2 + T/2 (zero-order hold) + the scene's compute latency: true velocity to applied
+    /// damping torque, s (null with a wall-time latency).
+    pub velocity_loop_delay_expected_s: Option<f64>,
+    /// n·T: the paper's "three to five cycles" figure, s.
+    pub velocity_lag_paper_s: Option<f64>,
 }
 
 /// `manifest.json`: what exactly was run.

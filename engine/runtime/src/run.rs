@@ -11,7 +11,8 @@ use crate::error::RunError;
 use crate::host::{
     ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome, TickInputs,
 };
-use crate::layout::Layout;
+use crate::layout::{Layout, MEASURED_AXIS_VELOCITY};
+use crate::metrics::{scene_latency_s, scene_windows, VelocityProbe};
 use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, Summary};
 use crate::recorder::CsvRecorder;
 use crate::sensing::Sensing;
@@ -132,6 +133,17 @@ struct Simulation<'a> {
     wall: Instant,
     wall_time_s: f64,
     stopped_early: bool,
+    q_true: Vec<f64>,
+    tool: Option<ToolTruth>,
+}
+
+/// The tool link's true velocity along the surface's inward normal, and the velocity-lag probe
+/// when the plugin logs its measured velocity (`ctl_MezXVel_m_s`).
+struct ToolTruth {
+    link: usize,
+    inward: nalgebra::Vector3<f64>,
+    measured_column: Option<usize>,
+    probe: VelocityProbe,
 }
 
 impl<'a> Simulation<'a> {
@@ -205,6 +217,8 @@ impl<'a> Simulation<'a> {
             wall: Instant::now(),
             wall_time_s: 0.0,
             stopped_early: false,
+            q_true: vec![0.0; n],
+            tool: tool_truth(&prepared, &plant, &layout),
             scene,
             prepared,
             plant,
@@ -361,6 +375,8 @@ impl<'a> Simulation<'a> {
         self.row[tail + 1] = contact.env_deflection_m;
         self.row[tail + 2] = f64::from(u8::from(self.truth.contact_in_tick));
         self.row[tail + 3] = self.plant.kinetic_energy_j();
+        self.row[tail + 4] = self.tool_velocity();
+        self.probe_velocity();
         if let Some(r) = self.force_ref {
             self.force_series.push((self.refs[r], measured));
         }
@@ -368,6 +384,32 @@ impl<'a> Simulation<'a> {
             .write_row(&self.row)
             .map_err(|e| RunError::io(&self.log_path, e))?;
         Ok(measured)
+    }
+
+    /// True velocity of the tool link origin along the inward normal, m/s (NaN without both).
+    fn tool_velocity(&self) -> f64 {
+        self.tool
+            .as_ref()
+            .and_then(|t| Some(self.plant.link_velocity(t.link)?.0.dot(&t.inward)))
+            .unwrap_or(f64::NAN)
+    }
+
+    /// Adds the row just filled to the velocity-lag window once contact was made.
+    fn probe_velocity(&mut self) {
+        let Some(tool) = self.tool.as_mut() else {
+            return;
+        };
+        let Some(column) = tool.measured_column else {
+            return;
+        };
+        if self.truth.first_contact_s.is_none() {
+            return;
+        }
+        let tail = self.layout.truth + self.layout.n;
+        let sample = [self.row[column], self.row[tail + 4], self.row[tail]];
+        self.plant.joint_positions(&mut self.q_true);
+        tool.probe
+            .record(sample, &tool.inward, &self.q_true, &self.qd);
     }
 
     /// The measured force along the surface's inward normal (the force the robot applies to
@@ -477,7 +519,42 @@ impl<'a> Simulation<'a> {
             model_warnings: self.prepared.warnings.clone(),
             ..Summary::default()
         };
+        self.velocity_lag(summary);
     }
+
+    /// The velocity-lag figures, when the plugin logs `ctl_MezXVel_m_s` and contact was made.
+    fn velocity_lag(&self, summary: &mut Summary) {
+        let Some(tool) = self.tool.as_ref().filter(|t| t.measured_column.is_some()) else {
+            return;
+        };
+        if self.truth.first_contact_s.is_none() {
+            return;
+        }
+        let windows = scene_windows(self.scene, self.prepared.model.dof);
+        let period_s = self.scene.timing.control_period_s;
+        let lag = tool
+            .probe
+            .analyse(&windows, period_s, scene_latency_s(self.scene));
+        summary.velocity_lag_s = lag.lag_s;
+        summary.oscillation_hz = lag.oscillation_hz;
+        summary.velocity_phase_deg = lag.phase_deg;
+        summary.velocity_window_n = Some(lag.window_n);
+        summary.velocity_lag_expected_s = Some(lag.expected_s);
+        summary.velocity_loop_delay_expected_s = lag.loop_delay_expected_s;
+        summary.velocity_lag_paper_s = Some(lag.paper_s);
+    }
+}
+
+/// The tool-velocity truth of a run with a tool link and an environment.
+fn tool_truth(prepared: &Prepared, plant: &Plant, layout: &Layout) -> Option<ToolTruth> {
+    let link = prepared.robot.tool_link?;
+    let inward = -plant.environment()?.surface_normal.try_normalize(1e-12)?;
+    Some(ToolTruth {
+        link,
+        inward,
+        measured_column: layout.plugin_column(MEASURED_AXIS_VELOCITY),
+        probe: VelocityProbe::new(&prepared.model, link),
+    })
 }
 
 /// Number of control ticks covering the scene's duration.

@@ -15,7 +15,8 @@ use std::collections::BTreeMap;
 pub struct Prepared {
     /// The robot as simulated.
     pub model: RobotModel,
-    /// The robot as the controller's model services know it.
+    /// The robot as the controller's model services and the host's conversions know it: the
+    /// true model with the scene's `[model_error]` applied ([`crate::nominal`]).
     pub nominal: RobotModel,
     /// Warnings from the URDF loader.
     pub warnings: Vec<String>,
@@ -52,8 +53,9 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         .map(|j| model.joints[j].child);
     let tool_link = tool_link(scene, &model)?;
     let robot = describe(&model, tool_link, sensor_link);
+    let nominal = crate::nominal::nominal_model(scene, &model)?;
     Ok(Prepared {
-        nominal: model.clone(),
+        nominal,
         references: scene.references.iter().map(|r| r.name.clone()).collect(),
         warnings: loaded.warnings,
         model,
@@ -150,6 +152,8 @@ fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunErr
         initial_q: per_dof(scene, model, "robot.initial_q", &robot.initial_q)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,
         joint_dynamics: robot.joint_dynamics,
+        damping_scale: scene.actuators.damping_scale,
+        friction_scale: scene.actuators.friction_scale,
         sensor,
         contact_links: robot.contact_links.clone(),
         environment: scene.environment.as_ref().map(|e| EnvironmentConfig {
