@@ -222,26 +222,35 @@ impl VelocityProbe {
         if self.measured.len() >= MAX_WINDOW_TICKS {
             return;
         }
-        let [measured, truth, force] = sample;
-        self.measured.push(measured);
-        self.truth.push(truth);
-        self.force.push(force);
+        let [measured, _tool_truth, force] = sample;
         self.dynamics
             .jacobian(&self.model, q_true, self.tool_link, &mut self.jacobian);
+        // The true counterpart of J(q)·q̇_est: J(q_true)·q̇_true along the axis, the velocity of
+        // the tool point as the rigid arm carries it. The tool link's own velocity would add the
+        // sensor's ~900 Hz ringing, aliased at the control rate, which is not what eq. 27 sees.
+        let mut rigid = 0.0;
         for (j, (energy, qd)) in self.joint_energy.iter_mut().zip(qd_true).enumerate() {
             let along = axis.x * self.jacobian[(0, j)]
                 + axis.y * self.jacobian[(1, j)]
                 + axis.z * self.jacobian[(2, j)];
             *energy += (along * qd).powi(2);
+            rigid += along * qd;
         }
+        self.measured.push(measured);
+        self.truth.push(rigid);
+        self.force.push(force);
     }
 
     /// The figures, for per-joint eq. 27 windows `windows`, control period `period_s` and a
     /// compute latency `latency_s` (`None`: varies per tick).
     pub fn analyse(&self, windows: &[f64], period_s: f64, latency_s: Option<f64>) -> VelocityLag {
         let window_n = effective_window(windows, &self.joint_energy);
-        let lag_s = cross_correlation_lag(&self.measured, &self.truth, period_s, MAX_LAG_S);
         let oscillation_hz = dominant_frequency(&self.force, period_s);
+        // The lag at the contact oscillation frequency (the paper's figure); cross-correlation
+        // only without one (its peak is ill-defined for broadband, bouncing motion).
+        let lag_s = oscillation_hz
+            .and_then(|f| phase_lag_at(&self.measured, &self.truth, period_s, f))
+            .or_else(|| cross_correlation_lag(&self.measured, &self.truth, period_s, MAX_LAG_S));
         let expected_s = window_n * period_s / 2.0;
         VelocityLag {
             lag_s,
@@ -253,6 +262,28 @@ impl VelocityProbe {
             paper_s: window_n * period_s,
         }
     }
+}
+
+/// How long `measured` lags `truth` at the frequency `f_hz`, s: the phase of their
+/// cross-spectrum at f (single-bin DFT of the detrended signals) divided by 2πf, in [0, 1/f).
+pub fn phase_lag_at(measured: &[f64], truth: &[f64], period_s: f64, f_hz: f64) -> Option<f64> {
+    let n = measured.len().min(truth.len());
+    if n < 8 || f_hz <= 0.0 || !all_finite(&measured[..n]) || !all_finite(&truth[..n]) {
+        return None;
+    }
+    let (m, t) = (detrended(&measured[..n]), detrended(&truth[..n]));
+    let w = 2.0 * std::f64::consts::PI * f_hz * period_s;
+    let bin = |x: &[f64]| {
+        x.iter().enumerate().fold((0.0, 0.0), |(re, im), (k, v)| {
+            let a = w * k as f64;
+            (re + v * a.cos(), im - v * a.sin())
+        })
+    };
+    let ((mr, mi), (tr, ti)) = (bin(&m), bin(&t));
+    // arg(T · conj(M)): positive when the measured signal comes later.
+    let phase = (ti * mr - tr * mi).atan2(tr * mr + ti * mi);
+    let phase = phase.rem_euclid(2.0 * std::f64::consts::PI);
+    Some(phase / (2.0 * std::f64::consts::PI * f_hz))
 }
 
 /// The eq. 27 window of each of `n` joints for the velocity the controller measures: its
@@ -290,6 +321,19 @@ pub fn scene_latency_s(scene: &Scene) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn phase_lag_of_a_delayed_sine_is_its_delay() {
+        let (period, f, delay) = (1.0 / 300.0, 12.0, 0.0101);
+        let truth: Vec<f64> = (0..900)
+            .map(|k| (2.0 * std::f64::consts::PI * f * k as f64 * period).sin())
+            .collect();
+        let measured: Vec<f64> = (0..900)
+            .map(|k| (2.0 * std::f64::consts::PI * f * (k as f64 * period - delay)).sin())
+            .collect();
+        let lag = phase_lag_at(&measured, &truth, period, f).expect("lag");
+        assert!((lag - delay).abs() < 2e-4, "{lag}");
+    }
     use std::f64::consts::PI;
 
     fn sine(n: usize, period_s: f64, f_hz: f64, delay_s: f64) -> Vec<f64> {
