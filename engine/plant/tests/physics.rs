@@ -218,40 +218,44 @@ fn sensor_reads_the_weight_of_a_hanging_tool() {
     assert!(w[0].abs() < 1e-6 && w[1].abs() < 1e-6, "{w:?}");
 }
 
-#[test]
-fn static_press_sensor_force_equals_environment_spring_force() {
-    // A prismatic "robot" along z pushes a tool on a sensor into a compliant surface.
+/// base → prismatic slider along z (1 kg) → (fixed, made compliant) sensor → 0.57 kg tool.
+fn slider_with_tool() -> RobotModel {
     let mut slider = link("slider", 1.0, Vector3::zeros(), 1e-3, Some(0));
     slider.parent_joint = Some(0);
     let mut tool = hanging_tool(0.57).links.remove(1);
     tool.parent_joint = Some(1);
-    let model = RobotModel {
-        name: "press".into(),
+    let z = joint(
+        "z",
+        JointKind::Prismatic,
+        0,
+        1,
+        Vector3::zeros(),
+        Vector3::z(),
+        Some(0),
+    );
+    let gauge = joint(
+        "gauge",
+        JointKind::Fixed,
+        1,
+        2,
+        Vector3::zeros(),
+        Vector3::x(),
+        None,
+    );
+    RobotModel {
+        name: "slider".into(),
         source: "inline".into(),
         links: vec![link("base", 0.0, Vector3::zeros(), 0.0, None), slider, tool],
-        joints: vec![
-            joint(
-                "z",
-                JointKind::Prismatic,
-                0,
-                1,
-                Vector3::zeros(),
-                Vector3::z(),
-                Some(0),
-            ),
-            joint(
-                "gauge",
-                JointKind::Fixed,
-                1,
-                2,
-                Vector3::zeros(),
-                Vector3::x(),
-                None,
-            ),
-        ],
+        joints: vec![z, gauge],
         dof: 1,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
-    };
+    }
+}
+
+#[test]
+fn static_press_sensor_force_equals_environment_spring_force() {
+    // A prismatic "robot" along z pushes a tool on a sensor into a compliant surface.
+    let model = slider_with_tool();
     let dt = 1e-4;
     let mut cfg = config(1, dt, Vector3::new(0.0, 0.0, -G));
     cfg.sensor = Some(lord_sensor());
@@ -326,37 +330,7 @@ fn sensor_measures_the_tools_inertia_when_accelerating() {
     // Volpe & Khosla §6.2 "Inertial effects": a sensor accelerating upward with a reads
     // m_tool·(g + a), not the weight. A prismatic slider (1 kg) carries the sensor and the 0.57 kg
     // tool; a constant upward force F gives a = F/1.57 − g exactly.
-    let mut slider = link("slider", 1.0, Vector3::zeros(), 1e-3, Some(0));
-    slider.parent_joint = Some(0);
-    let mut tool = hanging_tool(0.57).links.remove(1);
-    tool.parent_joint = Some(1);
-    let model = RobotModel {
-        name: "lift".into(),
-        source: "inline".into(),
-        links: vec![link("base", 0.0, Vector3::zeros(), 0.0, None), slider, tool],
-        joints: vec![
-            joint(
-                "z",
-                JointKind::Prismatic,
-                0,
-                1,
-                Vector3::zeros(),
-                Vector3::z(),
-                Some(0),
-            ),
-            joint(
-                "gauge",
-                JointKind::Fixed,
-                1,
-                2,
-                Vector3::zeros(),
-                Vector3::x(),
-                None,
-            ),
-        ],
-        dof: 1,
-        gravity_m_s2: Vector3::new(0.0, 0.0, -G),
-    };
+    let model = slider_with_tool();
     let mut cfg = config(1, 1e-4, Vector3::new(0.0, 0.0, -G));
     cfg.sensor = Some(lord_sensor());
     let mut plant = Plant::new(&model, &cfg).expect("plant");
