@@ -9,11 +9,13 @@
 //! - [`layout`], [`recorder`]: the columns of `log.csv` and the CSV writer.
 //! - [`truth`]: ground truth at physics-step resolution (contacts, bounces, peaks).
 //! - [`metrics`]: analyses of the recorded columns after a run (velocity lag, oscillation).
+//! - [`force_metrics`]: force-tracking figures (rise, overshoot, settling, steady state).
 //! - [`outputs`]: `summary.json` and `manifest.json`.
 
 pub mod actuation;
 pub mod budget;
 pub mod error;
+pub mod force_metrics;
 pub mod host;
 pub mod layout;
 pub mod metrics;

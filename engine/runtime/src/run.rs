@@ -8,6 +8,7 @@
 use crate::actuation::Actuation;
 use crate::budget::ProcessorAccount;
 use crate::error::RunError;
+use crate::force_metrics::force_metrics;
 use crate::host::{
     ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome, TickInputs,
 };
@@ -520,6 +521,11 @@ impl<'a> Simulation<'a> {
             ..Summary::default()
         };
         self.velocity_lag(summary);
+        if self.force_ref.is_some() {
+            let period_s = self.scene.timing.control_period_s;
+            let first_contact = self.truth.first_contact_s;
+            summary.set_force_metrics(&force_metrics(&self.force_series, period_s, first_contact));
+        }
     }
 
     /// The velocity-lag figures, when the plugin logs `ctl_MezXVel_m_s` and contact was made.
