@@ -35,11 +35,9 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
-pub mod cartesian;
 pub mod config;
 pub mod law;
-pub mod settings;
-pub mod signals;
+pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
     export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
@@ -128,6 +126,6 @@ impl Controller for Impedance {
 export_controller!(Impedance);
 
 #[cfg(test)]
-mod fake;
+use task_space::fake;
 #[cfg(test)]
 mod tests;

@@ -21,9 +21,9 @@
 //! resolved-acceleration mode. θ̇_m is the host's `qd_est` when the scene enables
 //! `[sensors.velocity]`, else this plugin's eq. 27 differencing (`velocity_window`).
 //!
-//! The Cartesian kinematics, the torque resolutions and the signal helpers are the `impedance`
-//! plugin's modules, included here with `#[path]`, so both plugins run the same arithmetic
-//! (and impedance with `use_force = false` gives these torques exactly).
+//! The Cartesian kinematics, the torque resolutions and the signal helpers come from the
+//! `task_space` crate, shared with the `impedance` plugin, so both plugins run the same
+//! arithmetic (and impedance with `use_force = false` gives these torques exactly).
 //!
 //! Log channels: `MezP_tool_x|y|z` (m, measured tool position), `RefP_tool_x|y|z` (m,
 //! commanded: `x_c`, or `F(θ_c)` in the joint modes), `MezXVel_tool_x|y|z` (m/s), `pos_err`
@@ -31,14 +31,9 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
-#[path = "../../impedance/src/cartesian.rs"]
-pub mod cartesian;
 pub mod config;
 pub mod law;
-#[path = "../../impedance/src/settings.rs"]
-pub mod settings;
-#[path = "../../impedance/src/signals.rs"]
-pub mod signals;
+pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
     export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
@@ -120,7 +115,6 @@ impl Controller for PositionControl {
 export_controller!(PositionControl);
 
 #[cfg(test)]
-#[path = "../../impedance/src/fake.rs"]
-mod fake;
+use task_space::fake;
 #[cfg(test)]
 mod tests;
