@@ -1,52 +1,11 @@
 //! Cartesian quantities from the model services: poses, `ẋ = J q̇`, `τ = Jᵀ f`, and the
 //! first-order impedance (Cartesian PD) of Volpe & Khosla eq. 25.
 
-use forcelab_sdk::{ControllerError, Model};
-use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3, Vector6};
+use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
 
 use crate::config::PositionGains;
 
-/// The model services the controller uses (the host's [`Model`], or a fake in tests).
-pub trait Services {
-    /// World pose of link `link` at `q`, column-major 4×4.
-    fn link_pose(&self, q: &[f64], link: usize) -> Result<[f64; 16], ControllerError>;
-    /// Geometric Jacobian of link `link`'s origin, 6×n column-major (vx vy vz wx wy wz).
-    fn jacobian(&self, q: &[f64], link: usize, out: &mut [f64]) -> Result<(), ControllerError>;
-    /// Gravity torques g(q).
-    fn gravity(&self, q: &[f64], out: &mut [f64]) -> Result<(), ControllerError>;
-}
-
-impl Services for Model {
-    fn link_pose(&self, q: &[f64], link: usize) -> Result<[f64; 16], ControllerError> {
-        Model::link_pose(self, q, link)
-    }
-    fn jacobian(&self, q: &[f64], link: usize, out: &mut [f64]) -> Result<(), ControllerError> {
-        Model::jacobian(self, q, link, out)
-    }
-    fn gravity(&self, q: &[f64], out: &mut [f64]) -> Result<(), ControllerError> {
-        Model::gravity(self, q, out)
-    }
-}
-
-/// A rigid pose: position (m) and orientation, world frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    /// Origin of the frame, m.
-    pub position: Vector3<f64>,
-    /// Orientation of the frame.
-    pub rotation: Matrix3<f64>,
-}
-
-impl Pose {
-    /// From a column-major 4×4 homogeneous matrix.
-    pub fn from_matrix(m: &[f64; 16]) -> Self {
-        let m = Matrix4::from_column_slice(m);
-        Self {
-            position: Vector3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]),
-            rotation: m.fixed_view::<3, 3>(0, 0).into_owned(),
-        }
-    }
-}
+pub use task_space::cartesian::{Pose, Services};
 
 /// `ẋ = J q̇` (6-vector: linear m/s, angular rad/s) for a 6×n column-major Jacobian.
 pub fn twist(jacobian: &[f64], qd: &[f64]) -> Vector6<f64> {

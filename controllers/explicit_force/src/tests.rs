@@ -37,6 +37,19 @@ impl Services for Fake {
         out.copy_from_slice(&[0.0, 0.0, 3.0, 0.0, 0.0, 0.0]);
         Ok(())
     }
+    fn jdot_qdot(&self, _: &[f64], _: &[f64], _: usize) -> Result<[f64; 6], ControllerError> {
+        Ok([0.0; 6])
+    }
+    fn inverse_dynamics(
+        &self,
+        _: &[f64],
+        _: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ControllerError> {
+        out.copy_from_slice(qdd);
+        Ok(())
+    }
 }
 
 fn params(values: &[(&str, ParamValue)]) -> Params {
