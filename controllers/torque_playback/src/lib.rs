@@ -1,4 +1,6 @@
-//! torque_playback: applies a joint-torque table read once at create.
+//! torque_playback: applies a joint-command table read once at create: joint torques, or,
+//! in a scene with `command = "rate"`, joint rates for the rate servo (the table's values are
+//! the commands as the scene's actuators take them).
 //!
 //! Parameters: `table_path` (CSV, resolved by the host relative to the scene file) and
 //! `interpolation` (`"linear"`, the default, or `"zoh"`). The CSV has a header
@@ -10,8 +12,8 @@
 mod table;
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, StepInput, StepOutput,
+    StepStatus,
 };
 
 pub use table::{Interpolation, Table};
@@ -32,11 +34,6 @@ fn read_table(path: &str, joints: &[String]) -> Result<Table, ControllerError> {
 
 impl Controller for TorquePlayback {
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
-        if ctx.robot().command_kind != CommandKind::JointTorque {
-            return Err(ControllerError::new(
-                "torque_playback commands joint torques, but the scene's actuators take joint rates",
-            ));
-        }
         let path = ctx.params().string("table_path")?.ok_or_else(|| {
             ControllerError::new("parameter `table_path` is required (a CSV of joint torques)")
         })?;

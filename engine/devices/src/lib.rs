@@ -6,7 +6,8 @@
 //! - [`force_torque`]: the Lord 15/50 wrist sensor (gauges, clock, delivery) and the host's
 //!   `sgtoft` conversion with end-effector weight compensation (eq. 28–33).
 //! - [`resolver`]: the 16-bit joint resolvers with last-bit flicker (§6.2).
-//! - [`actuator`]: torque amplifiers with limit, lag and ripple.
+//! - [`actuator`]: torque amplifiers with limit, lag and ripple, and the Chiu & Lee PID rate
+//!   servo (a joint-rate command becomes a motor current).
 //! - [`latency`]: the delay between computing a command and applying it.
 //! - [`processor`]: the MC3200 / M68020 time budget of Fig. 3 and §5.5.
 //! - [`routines`]: host implementations of the routines of Fig. 3 for benchmarking.

@@ -32,11 +32,14 @@ pub struct Prepared {
 
 /// Loads the URDF and checks and converts the scene.
 pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
-    if scene.controller.command == CommandKind::JointRate {
-        return Err(RunError::Unsupported(format!(
-            "{}: `controller.command = \"rate\"` needs a rate-servo actuator model, which this version does not have yet",
-            scene.path.display()
-        )));
+    let rate = scene.controller.command == CommandKind::JointRate;
+    if !rate && scene.actuators.rate_servo.is_some() {
+        return Err(mismatch(
+            scene,
+            "actuators",
+            "rate_servo",
+            "`[actuators.rate_servo]` is used only with `controller.command = \"rate\"`".into(),
+        ));
     }
     let opts = LoadOptions {
         package_paths: scene.robot.package_paths.clone(),
@@ -52,7 +55,12 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         .and_then(|s| model.joint_index(&s.joint))
         .map(|j| model.joints[j].child);
     let tool_link = tool_link(scene, &model)?;
-    let robot = describe(&model, tool_link, sensor_link);
+    let command_kind = if rate {
+        forcelab_sdk::CommandKind::JointRate
+    } else {
+        forcelab_sdk::CommandKind::JointTorque
+    };
+    let robot = describe(&model, tool_link, sensor_link, command_kind);
     let nominal = crate::nominal::nominal_model(scene, &model)?;
     Ok(Prepared {
         nominal,
@@ -218,7 +226,12 @@ fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunErro
     }
 }
 
-fn describe(model: &RobotModel, tool_link: Option<usize>, sensor_link: Option<usize>) -> RobotInfo {
+fn describe(
+    model: &RobotModel,
+    tool_link: Option<usize>,
+    sensor_link: Option<usize>,
+    command_kind: forcelab_sdk::CommandKind,
+) -> RobotInfo {
     let joints: Vec<_> = model.moving_joints().collect();
     RobotInfo {
         joint_names: joints.iter().map(|j| j.name.clone()).collect(),
@@ -230,7 +243,7 @@ fn describe(model: &RobotModel, tool_link: Option<usize>, sensor_link: Option<us
         tool_link,
         sensor_link,
         urdf_path: model.source.display().to_string(),
-        command_kind: forcelab_sdk::CommandKind::JointTorque,
+        command_kind,
     }
 }
 

@@ -34,7 +34,7 @@ pub use model::{
 pub use profile::Profile;
 pub use realism::{
     ActuatorSpec, ForceTorqueSpec, FtDelivery, LatencySpec, ModelErrorSpec, ProcessorSpec,
-    ResolverSpec, SensorsSpec, VelocitySpec,
+    RateServoSpec, ResolverSpec, SensorsSpec, VelocitySpec,
 };
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 

@@ -106,6 +106,9 @@ pub struct ActuatorSpec {
     pub friction_scale: f64,
     /// Scale of the URDF viscous damping (1).
     pub damping_scale: f64,
+    /// `[actuators.rate_servo]`: the rate servo used when `controller.command = "rate"`;
+    /// `None` = the defaults of [`RateServoSpec`] (the table is rejected with torque commands).
+    pub rate_servo: Option<RateServoSpec>,
 }
 
 impl Default for ActuatorSpec {
@@ -116,6 +119,54 @@ impl Default for ActuatorSpec {
             ripple_cycles_per_rev: 0.0,
             friction_scale: 1.0,
             damping_scale: 1.0,
+            rate_servo: None,
+        }
+    }
+}
+
+/// `[actuators.rate_servo]`: a digital PID rate servo (the Galil DMC1000 of Chiu & Lee) per
+/// joint, i = K_p·e + K_i·∫e + K_d·ė on the rate error e, clipped at the current limit, giving
+/// τ = K_t·N·η·i at the joint. Defaults: the parameter sheet §3.3 (beam rig motor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RateServoSpec {
+    /// `kp_a_s_rad`: rate gain K_p, A per rad/s (3.7234: 20 Hz on J = 0.040 kg·m²).
+    pub kp_a_s_rad: f64,
+    /// `ki_a_rad`: integral gain, A per rad (0, as in the paper).
+    pub ki_a_rad: f64,
+    /// `kd_a_s2_rad`: derivative gain, A per rad/s² (0, as in the paper).
+    pub kd_a_s2_rad: f64,
+    /// `servo_rate_hz`: servo sample rate, Hz (1000).
+    pub servo_rate_hz: f64,
+    /// `current_limit_a`: peak current, A (3).
+    pub current_limit_a: f64,
+    /// `torque_constant_nm_a`: motor K_t, N·m/A (0.06).
+    pub torque_constant_nm_a: f64,
+    /// `gear_ratio`: N (30).
+    pub gear_ratio: f64,
+    /// `efficiency`: gearhead η, 0…1 (0.75).
+    pub efficiency: f64,
+    /// `max_rate_rad_s`: speed-command limit, rad/s (3).
+    pub max_rate_rad_s: f64,
+}
+
+impl RateServoSpec {
+    /// Default K_p: J·2π·f / (K_t·N·η) with J = 0.040 kg·m² (sheet §3.3, the loaded beam) and
+    /// f = 20 Hz, i.e. 0.040·125.66 / 1.35 = 3.7234 A·s/rad.
+    pub const DEFAULT_KP_A_S_RAD: f64 = 0.040 * std::f64::consts::TAU * 20.0 / (0.06 * 30.0 * 0.75);
+}
+
+impl Default for RateServoSpec {
+    fn default() -> Self {
+        Self {
+            kp_a_s_rad: Self::DEFAULT_KP_A_S_RAD,
+            ki_a_rad: 0.0,
+            kd_a_s2_rad: 0.0,
+            servo_rate_hz: 1000.0,
+            current_limit_a: 3.0,
+            torque_constant_nm_a: 0.06,
+            gear_ratio: 30.0,
+            efficiency: 0.75,
+            max_rate_rad_s: 3.0,
         }
     }
 }
@@ -325,6 +376,64 @@ pub(crate) fn read_actuators(mut t: Table<'_>) -> Result<ActuatorSpec> {
             "damping_scale",
             Bounds::NON_NEGATIVE,
             d.damping_scale,
+        )?,
+        rate_servo: t.opt_with("rate_servo", |f| read_rate_servo(f.table()?))?,
+    };
+    t.finish()?;
+    Ok(spec)
+}
+
+fn read_rate_servo(mut t: Table<'_>) -> Result<RateServoSpec> {
+    let d = RateServoSpec::default();
+    let spec = RateServoSpec {
+        kp_a_s_rad: number_or(
+            &mut t,
+            "kp_a_s_rad",
+            Bounds::POSITIVE.at_most(1e6),
+            d.kp_a_s_rad,
+        )?,
+        ki_a_rad: number_or(&mut t, "ki_a_rad", Bounds::NON_NEGATIVE.at_most(1e9), 0.0)?,
+        kd_a_s2_rad: number_or(
+            &mut t,
+            "kd_a_s2_rad",
+            Bounds::NON_NEGATIVE.at_most(1e3),
+            0.0,
+        )?,
+        servo_rate_hz: number_or(
+            &mut t,
+            "servo_rate_hz",
+            Bounds::POSITIVE.at_most(1e6),
+            d.servo_rate_hz,
+        )?,
+        current_limit_a: number_or(
+            &mut t,
+            "current_limit_a",
+            Bounds::POSITIVE.at_most(1e4),
+            d.current_limit_a,
+        )?,
+        torque_constant_nm_a: number_or(
+            &mut t,
+            "torque_constant_nm_a",
+            Bounds::POSITIVE.at_most(1e3),
+            d.torque_constant_nm_a,
+        )?,
+        gear_ratio: number_or(
+            &mut t,
+            "gear_ratio",
+            Bounds::POSITIVE.at_most(1e5),
+            d.gear_ratio,
+        )?,
+        efficiency: number_or(
+            &mut t,
+            "efficiency",
+            Bounds::POSITIVE.at_most(1.0),
+            d.efficiency,
+        )?,
+        max_rate_rad_s: number_or(
+            &mut t,
+            "max_rate_rad_s",
+            Bounds::POSITIVE.at_most(1e4),
+            d.max_rate_rad_s,
         )?,
     };
     t.finish()?;

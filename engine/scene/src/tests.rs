@@ -844,3 +844,89 @@ fn rejects_bad_video_values() {
         "unknown key",
     );
 }
+
+#[test]
+fn reads_the_rate_servo_table_with_sheet_defaults() {
+    assert_eq!(scene(BASE).actuators.rate_servo, None);
+    let s = scene(&with("[actuators.rate_servo]\n"));
+    let d = s.actuators.rate_servo.expect("rate servo");
+    assert_eq!(d, Default::default());
+    // K_p = 0.040·2π·20 / (0.06·30·0.75) = 3.7234 A·s/rad: 20 Hz on the loaded beam.
+    assert!((d.kp_a_s_rad - 3.7234).abs() < 1e-4, "{}", d.kp_a_s_rad);
+    assert_eq!(
+        (
+            d.ki_a_rad,
+            d.kd_a_s2_rad,
+            d.servo_rate_hz,
+            d.current_limit_a
+        ),
+        (0.0, 0.0, 1000.0, 3.0)
+    );
+    assert_eq!(
+        (
+            d.torque_constant_nm_a,
+            d.gear_ratio,
+            d.efficiency,
+            d.max_rate_rad_s
+        ),
+        (0.06, 30.0, 0.75, 3.0)
+    );
+    let s = scene(&with(
+        "[actuators]\ndamping_scale = 0.5\n[actuators.rate_servo]\nkp_a_s_rad = 1.63\nki_a_rad = 2\nkd_a_s2_rad = 0.001\nservo_rate_hz = 500\ncurrent_limit_a = 1\ntorque_constant_nm_a = 0.05\ngear_ratio = 20\nefficiency = 1\nmax_rate_rad_s = 2.5\n",
+    ));
+    assert_eq!(s.actuators.damping_scale, 0.5);
+    let r = s.actuators.rate_servo.expect("rate servo");
+    assert_eq!(
+        (r.kp_a_s_rad, r.ki_a_rad, r.kd_a_s2_rad, r.servo_rate_hz),
+        (1.63, 2.0, 0.001, 500.0)
+    );
+    assert_eq!(
+        (
+            r.current_limit_a,
+            r.torque_constant_nm_a,
+            r.gear_ratio,
+            r.efficiency,
+            r.max_rate_rad_s
+        ),
+        (1.0, 0.05, 20.0, 1.0, 2.5)
+    );
+}
+
+#[test]
+fn rejects_bad_rate_servo_values() {
+    assert_error(
+        &with("[actuators.rate_servo]\nefficiency = 1.5\n"),
+        13,
+        14,
+        "actuators.rate_servo.efficiency",
+        "out of range",
+    );
+    assert_error(
+        &with("[actuators.rate_servo]\nkp_a_s_rad = 0\n"),
+        13,
+        14,
+        "actuators.rate_servo.kp_a_s_rad",
+        "out of range",
+    );
+    assert_error(
+        &with("[actuators.rate_servo]\nki_a_rad = -1\n"),
+        13,
+        12,
+        "actuators.rate_servo.ki_a_rad",
+        "out of range",
+    );
+    assert_error(
+        &with("[actuators.rate_servo]\nkp = 1\n"),
+        13,
+        1,
+        "actuators.rate_servo.kp",
+        "unknown key",
+    );
+    assert_error(
+        &with("[actuators.rate_servo]\nservo_rate_hz = \"fast\"\n"),
+        13,
+        17,
+        "actuators.rate_servo.servo_rate_hz",
+        "",
+    );
+}
