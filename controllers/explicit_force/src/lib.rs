@@ -39,9 +39,11 @@ pub mod law;
 pub mod switch;
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
-    StepInput, StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
+    StepOutput, StepStatus,
 };
+use task_space::setup::{model_services, requirement, tool_link};
+const PLUGIN: &str = "explicit_force";
 
 use crate::config::Config;
 use crate::core::{Core, Links, References, CHANNELS};
@@ -52,27 +54,16 @@ pub struct ExplicitForce {
     core: Core,
 }
 
-fn requirement(what: &str) -> ControllerError {
-    ControllerError::new(format!("explicit_force needs {what}"))
-}
-
 /// The links and the services the controller cannot run without.
 fn requirements(ctx: &CreateContext<'_>) -> Result<(Links, Model), ControllerError> {
-    let robot = ctx.robot();
-    if robot.command_kind != CommandKind::JointTorque {
-        return Err(requirement(
-            "joint-torque commands, but the scene's actuators take joint rates",
-        ));
-    }
-    let tool = robot.tool_link.ok_or_else(|| {
-        requirement("a tool frame: set `robot.tool_link` (e.g. \"tcp\") in the scene")
+    let tool = tool_link(ctx, PLUGIN)?;
+    let sensor = ctx.robot().sensor_link.ok_or_else(|| {
+        requirement(
+            PLUGIN,
+            "a force/torque sensor: add `[robot.sensor]` with its joint to the scene",
+        )
     })?;
-    let sensor = robot.sensor_link.ok_or_else(|| {
-        requirement("a force/torque sensor: add `[robot.sensor]` with its joint to the scene")
-    })?;
-    let model = ctx.model().ok_or_else(|| {
-        requirement("the host's model services (link_pose, jacobian, gravity), which this host does not offer")
-    })?;
+    let model = model_services(ctx, PLUGIN, "link_pose, jacobian, gravity")?;
     Ok((Links { tool, sensor }, model))
 }
 

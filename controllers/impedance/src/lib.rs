@@ -40,9 +40,12 @@ pub mod law;
 pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
-    StepInput, StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
+    StepOutput, StepStatus,
 };
+use task_space::setup::{model_services, requirement, tool_link};
+const PLUGIN: &str = "impedance";
+const SERVICES: &str = "link_pose, jacobian, jdot_qdot, gravity, inverse_dynamics";
 
 use crate::config::Config;
 use crate::law::{Core, Links};
@@ -54,33 +57,20 @@ pub struct Impedance {
     routine: &'static str,
 }
 
-fn requirement(what: &str) -> ControllerError {
-    ControllerError::new(format!("impedance needs {what}"))
-}
-
 /// The links and the services the controller cannot run without.
 fn requirements(
     ctx: &CreateContext<'_>,
     use_force: bool,
 ) -> Result<(Links, Model), ControllerError> {
-    let robot = ctx.robot();
-    if robot.command_kind != CommandKind::JointTorque {
-        return Err(requirement(
-            "joint-torque commands, but the scene's actuators take joint rates",
-        ));
-    }
-    let tool = robot.tool_link.ok_or_else(|| {
-        requirement("a tool frame: set `robot.tool_link` (e.g. \"tcp\") in the scene")
-    })?;
-    let sensor = robot.sensor_link;
+    let tool = tool_link(ctx, PLUGIN)?;
+    let sensor = ctx.robot().sensor_link;
     if use_force && sensor.is_none() {
         return Err(requirement(
+            PLUGIN,
             "a force/torque sensor for use_force = true: add `[robot.sensor]` to the scene, or set use_force = false",
         ));
     }
-    let model = ctx.model().ok_or_else(|| {
-        requirement("the host's model services (link_pose, jacobian, jdot_qdot, gravity, inverse_dynamics), which this host does not offer")
-    })?;
+    let model = model_services(ctx, PLUGIN, SERVICES)?;
     Ok((Links { tool, sensor }, model))
 }
 

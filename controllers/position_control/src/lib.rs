@@ -36,9 +36,10 @@ pub mod law;
 pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, Model,
-    StepInput, StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
+    StepOutput, StepStatus,
 };
+use task_space::setup::{model_services, tool_link};
 
 use crate::config::Config;
 use crate::law::Core;
@@ -51,25 +52,12 @@ pub struct PositionControl {
     routines: Vec<String>,
 }
 
-fn requirement(what: &str) -> ControllerError {
-    ControllerError::new(format!("position_control needs {what}"))
-}
-
 /// The tool link and the services the controller cannot run without.
 fn requirements(ctx: &CreateContext<'_>) -> Result<(usize, Model), ControllerError> {
-    let robot = ctx.robot();
-    if robot.command_kind != CommandKind::JointTorque {
-        return Err(requirement(
-            "joint-torque commands, but the scene's actuators take joint rates",
-        ));
-    }
-    let tool = robot.tool_link.ok_or_else(|| {
-        requirement("a tool frame: set `robot.tool_link` (e.g. \"tcp\") in the scene")
-    })?;
-    let model = ctx.model().ok_or_else(|| {
-        requirement("the host's model services (link_pose, jacobian, jdot_qdot, gravity, inverse_dynamics), which this host does not offer")
-    })?;
-    Ok((tool, model))
+    const PLUGIN: &str = "position_control";
+    let tool = tool_link(ctx, PLUGIN)?;
+    let services = "link_pose, jacobian, jdot_qdot, gravity, inverse_dynamics";
+    Ok((tool, model_services(ctx, PLUGIN, services)?))
 }
 
 impl Controller for PositionControl {

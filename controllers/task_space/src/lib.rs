@@ -7,6 +7,7 @@
 //! - [`settings`]: per-axis Cartesian gains from scene parameters.
 //! - [`signals`]: setpoints from reference channels, measured velocity (eq. 27 or the host's
 //!   service) and the log channels.
+//! - [`setup`]: the create-time checks (torque commands, tool frame, model services).
 //! - [`fake`]: a fake six-joint model for unit tests of controllers built on these blocks.
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -14,4 +15,5 @@
 pub mod cartesian;
 pub mod fake;
 pub mod settings;
+pub mod setup;
 pub mod signals;
