@@ -62,6 +62,44 @@ pub fn zoh(
     })
 }
 
+/// (D′): the steady-state gain of the sampled observer (a discrete Kalman filter) for
+/// x_{k+1} = Φx_k + w_k, y_k = Cx_k + v_k, cov(w) = W_d, cov(v) = V_d: the Riccati recursion
+/// P⁻ = ΦPΦᵀ + W_d, L = P⁻Cᵀ(CP⁻Cᵀ + V_d)⁻¹, P = (I − LC)P⁻ iterated from P = W_d until L
+/// changes by less than 1e-12 (relative). The corrected estimate is x̂ = x̂⁻ + L(y − Cx̂⁻).
+/// This is the sampled counterpart of (O): a continuous observer faster than 1/T, propagated
+/// with the measurement held, settles on the held sample and loses the velocity.
+pub fn sampled_observer_gain(
+    phi: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    w_d: &DMatrix<f64>,
+    v_d: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, JicError> {
+    const MAX_ITERATIONS: usize = 200_000;
+    let n = phi.nrows();
+    let mut p = w_d.clone();
+    let mut gain = DMatrix::zeros(n, c.nrows());
+    let mut change = f64::INFINITY;
+    for iteration in 0..MAX_ITERATIONS {
+        let prior = phi * &p * phi.transpose() + w_d;
+        let innovation = c * &prior * c.transpose() + v_d;
+        let inv = innovation
+            .try_inverse()
+            .ok_or_else(|| JicError::Singular("innovation covariance".into()))?;
+        let next = &prior * c.transpose() * inv;
+        p = (DMatrix::identity(n, n) - &next * c) * prior;
+        check_finite("observer Riccati", &p)?;
+        change = (&next - &gain).norm() / next.norm().max(f64::MIN_POSITIVE);
+        gain = next;
+        if change < 1e-12 && iteration > 0 {
+            return Ok(gain);
+        }
+    }
+    Err(JicError::NotConverged {
+        iterations: MAX_ITERATIONS,
+        residual: change,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -75,5 +113,25 @@ mod tests {
         assert!((d.gamma[(0, 0)] - 0.125).abs() < 1e-14);
         assert!((d.gamma[(1, 0)] - 0.5).abs() < 1e-14);
         assert!(zoh(&a, &b, &DVector::zeros(3), 0.5).is_err());
+    }
+
+    #[test]
+    fn sampled_gain_of_a_random_walk_is_the_scalar_kalman_gain() {
+        // x⁺ = x + w, y = x + v, q = 1, r = 1: P⁻ = (1 + √5)/2 and L = P⁻/(P⁻ + 1).
+        let one = DMatrix::from_element(1, 1, 1.0);
+        let l = sampled_observer_gain(&one, &one, &one, &one).unwrap();
+        let p = (1.0 + 5f64.sqrt()) / 2.0;
+        assert!((l[(0, 0)] - p / (p + 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sampled_gain_makes_the_error_dynamics_stable() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, 0.0, 0.0]);
+        let d = zoh(&a, &DMatrix::zeros(2, 1), &DVector::zeros(2), 0.018).unwrap();
+        let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
+        let w = DMatrix::from_diagonal(&DVector::from_column_slice(&[1e-12, 1e-2]));
+        let l = sampled_observer_gain(&d.phi, &c, &w, &DMatrix::from_element(1, 1, 1e-8)).unwrap();
+        let err = (DMatrix::identity(2, 2) - &l * &c) * &d.phi;
+        assert!(err.complex_eigenvalues().iter().all(|e| e.norm() < 1.0));
     }
 }

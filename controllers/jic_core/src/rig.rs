@@ -77,6 +77,28 @@ impl BeamRig {
         }
     }
 
+    /// The forcelab beam rig (parameter sheet §3.2–3.5) in SI coordinates along the tip arc
+    /// (x = L·θ in m, forces in N at the tip): m_r = 0.188 kg, m_s = 0.062 kg,
+    /// k_s = 2.8e4 N/m, b_s = 0.83 N·s/m, the clamped aluminium block of the scenes
+    /// (m_e = 0.05 kg, k_e = 2e6 N/m, b_e = 20 N·s/m), k₁ = k_s, b₀ = b_s as in the seed's
+    /// identification, and b_r the rate servo seen as a damper (eq. (16)):
+    /// b_r = K_t·N·η·K_p / L² = `servo_gain_nm_s_rad` / `lever_m`².
+    pub fn sheet(servo_gain_nm_s_rad: f64, lever_m: f64) -> Self {
+        Self {
+            m_r: 0.188,
+            b_r: servo_gain_nm_s_rad / (lever_m * lever_m),
+            m_s: 0.062,
+            k_s: 2.8e4,
+            b_s: 0.83,
+            m_e: 0.05,
+            b_e: 20.0,
+            k_e: 2.0e6,
+            k_1: 2.8e4,
+            b_0: 0.83,
+            tau_z: 0.01,
+        }
+    }
+
     fn check(&self) -> Result<(), JicError> {
         let pos = [
             self.m_r, self.m_s, self.m_e, self.k_s, self.k_e, self.k_1, self.tau_z,
@@ -153,18 +175,52 @@ impl BeamRig {
     /// Affine term cᵢ: with d̂₀ the expected offset, f = α adds k₁d̂₀ in contact; ξ̇ gets
     /// k₁d̂₀ − f_ref, f_ref = f_d in contact and f_push in free mode (README §5.3).
     pub fn c(&self, contact: bool, design: &Design) -> DVector<f64> {
+        let f_ref = if contact { design.f_d } else { design.f_push };
+        self.c_with_reference(contact, f_ref, design.d0_hat)
+    }
+
+    /// Affine term for α-regime `contact` with an explicit reference f_ref (N) in ξ̇ and the
+    /// expected offset `d0_hat` (README §1, c₁ and c₂).
+    pub fn c_with_reference(&self, contact: bool, f_ref: f64, d0_hat: f64) -> DVector<f64> {
         let mut c = DVector::zeros(N_STATES);
-        let f0 = self.k_1 * design.d0_hat;
+        let f0 = self.k_1 * d0_hat;
         if contact {
             c[idx::VS] = -f0 / self.m_s;
             c[idx::VE] = f0 / self.m_e;
         }
-        c[idx::XI] = f0 - if contact { design.f_d } else { design.f_push };
+        c[idx::XI] = f0 - f_ref;
         c
     }
 
-    /// The two-regime JLQ problem (regime 0 free, 1 contact) for a design.
+    /// The two-regime JLQ problem (regime 0 free, 1 contact) for a design, the reference of
+    /// ξ̇ following the regime (f_push free, f_d in contact).
     pub fn problem(&self, design: &Design) -> Result<JlqProblem, JicError> {
+        let c = vec![self.c(false, design), self.c(true, design)];
+        self.two_regime(design, c)
+    }
+
+    /// The α-regimes (free, contact) inside one θ-group of the seed's four regimes (README
+    /// §2): the measured group fixes the reference, f_d when θ > ν (`group_contact`) and
+    /// f_push otherwise, for both α-regimes. `four_regime_rates` has no rate between the
+    /// groups, so the four-regime (R) splits into these two problems.
+    pub fn group_problem(
+        &self,
+        design: &Design,
+        group_contact: bool,
+    ) -> Result<JlqProblem, JicError> {
+        let f_ref = if group_contact {
+            design.f_d
+        } else {
+            design.f_push
+        };
+        let c = vec![
+            self.c_with_reference(false, f_ref, design.d0_hat),
+            self.c_with_reference(true, f_ref, design.d0_hat),
+        ];
+        self.two_regime(design, c)
+    }
+
+    fn two_regime(&self, design: &Design, c: Vec<DVector<f64>>) -> Result<JlqProblem, JicError> {
         self.check()?;
         design.check()?;
         let q = DMatrix::from_diagonal(&DVector::from_column_slice(&design.q_diag));
@@ -174,7 +230,7 @@ impl BeamRig {
             q: vec![q.clone(), q],
             r: DMatrix::from_element(1, 1, design.r),
             rates: two_regime_rates(design.sigma, design.alpha_hat_rate)?,
-            c: vec![self.c(false, design), self.c(true, design)],
+            c,
         })
     }
 }
