@@ -56,7 +56,10 @@ fn rate_command_tracks_in_free_motion_and_presses_with_the_calibrated_force() {
         .expect("the beam reaches the block");
     assert!((0.3..0.8).contains(&t_contact), "contact at {t_contact} s");
     // The logged command is the rate.
-    assert!(log.col("tau_cmd_beam_joint_nm").iter().all(|&c| c == RATE));
+    assert!(log
+        .col("rate_cmd_beam_joint_rad_s")
+        .iter()
+        .all(|&c| c == RATE));
 
     // Free motion.
     let qd = window(&log, "true_qd_beam_joint_rad_s", 0.1, t_contact - 0.01);

@@ -58,4 +58,17 @@ pub struct EnvironmentConfig {
     pub mass_kg: f64,
     /// Coulomb friction coefficient between tool and surface.
     pub friction: f64,
+    /// Piecewise-linear hardening of the spring beyond a compression (`None`: linear).
+    pub hardening: Option<SpringHardening>,
+}
+
+/// A spring that hardens: with compression x (m, from the rest position under the surface's
+/// weight) the spring pushes back with k₁·x up to x = `depth_m`, and k₁·x_h + k₂·(x − x_h) beyond
+/// (k₁ the environment's stiffness, k₂ = `stiffness_n_m`; continuous at x_h).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringHardening {
+    /// Compression x_h at which the spring hardens, m (> 0).
+    pub depth_m: f64,
+    /// Stiffness k₂ beyond it, N/m (> 0).
+    pub stiffness_n_m: f64,
 }

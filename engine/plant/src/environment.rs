@@ -4,6 +4,12 @@
 //! lumped model of a surface and its fixture (Volpe & Khosla's "environment" spring, Chiu &
 //! Lee's `k_e, b_e, m_e`). The spring is preloaded by the body's weight so that the surface rests
 //! exactly at its configured location.
+//!
+//! A hardening spring (a bubble sheet that bottoms out on its block) is piecewise linear in the
+//! compression x = −q: k₁·x up to x_h, k₁·x_h + k₂·(x − x_h) beyond. Rapier's joint spring is
+//! linear, −k·(q − rest), and implicit; the plant puts the segment of the coming step in force
+//! before every step ([`spring_segment`]): stiffness k₂ and a rest coordinate shifted so that the
+//! force is continuous at x_h, the weight preload included.
 
 use crate::config::EnvironmentConfig;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -36,9 +42,88 @@ pub fn spring_rest_m(env: &EnvironmentConfig, gravity_m_s2: &Vector3<f64>) -> f6
     }
 }
 
+/// The linear spring in force at compression `compression_m` (m, positive pressed in):
+/// (stiffness N/m, rest coordinate m) of `−k·(q − rest)` on the joint coordinate q = −x.
+/// Up to the hardening depth (or without hardening) that is k₁ and [`spring_rest_m`]; beyond it
+/// k₂ and the rest at which k₂ gives the same force as k₁ at x_h, preload included:
+/// `k₂·(x + rest₂) = k₁·rest₁ + k₁·x_h + k₂·(x − x_h)`.
+pub fn spring_segment(
+    env: &EnvironmentConfig,
+    gravity_m_s2: &Vector3<f64>,
+    compression_m: f64,
+) -> (f64, f64) {
+    let k1 = env.stiffness_n_m;
+    let rest1 = spring_rest_m(env, gravity_m_s2);
+    match env.hardening {
+        Some(h) if compression_m > h.depth_m && h.stiffness_n_m > 0.0 => {
+            let k2 = h.stiffness_n_m;
+            (k2, (k1 * rest1 + (k1 - k2) * h.depth_m) / k2)
+        }
+        _ => (k1, rest1),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::SpringHardening;
+
+    fn sheet(hardening: Option<SpringHardening>) -> EnvironmentConfig {
+        EnvironmentConfig {
+            surface_point_m: Vector3::zeros(),
+            surface_normal: Vector3::z(),
+            size_m: Vector3::new(0.2, 0.2, 0.05),
+            d0_m: 0.0,
+            stiffness_n_m: 500.0,
+            damping_n_s_m: 3.0,
+            mass_kg: 0.2,
+            friction: 0.3,
+            hardening,
+        }
+    }
+
+    /// Spring force pushing the surface out (along +n) at compression x, the weight included.
+    fn force(env: &EnvironmentConfig, g: &Vector3<f64>, x: f64) -> f64 {
+        let (k, rest) = spring_segment(env, g, x);
+        -k * (-x - rest)
+    }
+
+    #[test]
+    fn segments_follow_the_piecewise_law_with_the_weight_preload() {
+        let g = Vector3::new(0.0, 0.0, -9.81);
+        let weight = 0.2 * 9.81;
+        let h = SpringHardening {
+            depth_m: 0.003,
+            stiffness_n_m: 2e6,
+        };
+        let env = sheet(Some(h));
+        let law = |x: f64| {
+            weight
+                + if x <= 0.003 {
+                    500.0 * x
+                } else {
+                    1.5 + 2e6 * (x - 0.003)
+                }
+        };
+        for x in [-0.001, 0.0, 0.002, 0.003, 0.003 + 1e-9, 0.0031, 0.004] {
+            let f = force(&env, &g, x);
+            assert!(
+                (f - law(x)).abs() < 1e-9 * law(x).abs().max(1.0),
+                "x {x}: {f}"
+            );
+        }
+        // Continuity at x_h, and the linear spring unchanged without hardening.
+        let below = force(&env, &g, 0.003);
+        let above = force(&env, &g, 0.003 * (1.0 + 1e-12));
+        assert!((below - above).abs() < 1e-6, "{below} vs {above}");
+        let linear = sheet(None);
+        for x in [0.0, 0.002, 0.004, 0.02] {
+            assert_eq!(
+                spring_segment(&linear, &g, x),
+                (500.0, spring_rest_m(&linear, &g))
+            );
+        }
+    }
 
     #[test]
     fn x_axis_maps_to_normal() {

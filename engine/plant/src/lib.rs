@@ -4,7 +4,8 @@
 //! - [`assembly`]: URDF links merged into rigid bodies across fixed joints, inertias exactly as
 //!   written, multibody joints built from the joint origins and axes.
 //! - [`sensor`]: the compliant 6-axis F/T joint and the wrench transmitted through it.
-//! - [`environment`]: the surface body on a compliant prismatic spring-damper joint.
+//! - [`environment`]: the surface body on a compliant prismatic spring-damper joint (linear, or
+//!   hardening beyond a compression).
 //! - [`plant`]: the [`Plant`] itself: applying joint efforts exactly, stepping, reading state and
 //!   ground truth.
 //!
@@ -18,6 +19,6 @@ pub mod error;
 pub mod plant;
 pub mod sensor;
 
-pub use config::{EnvironmentConfig, PlantConfig, SensorJointConfig};
+pub use config::{EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening};
 pub use error::PlantError;
 pub use plant::{ContactTruth, Plant};

@@ -1,9 +1,9 @@
 //! The plant: robot multibody, compliant sensor joint, environment, stepping and readout.
 
 use crate::assembly::{Assembly, BodyMass};
-use crate::config::{EnvironmentConfig, PlantConfig, SensorJointConfig};
+use crate::config::{EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening};
 use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
-use crate::environment::{anchor_pose, frame_with_x_along, spring_rest_m};
+use crate::environment::{anchor_pose, frame_with_x_along, spring_rest_m, spring_segment};
 use crate::error::PlantError;
 use crate::sensor::SensorJoint;
 use forcelab_model::{Geometry, JointKind, RobotModel, Shape};
@@ -123,8 +123,42 @@ impl Plant {
     /// Advances the world by one physics step with the efforts last set.
     pub fn step(&mut self) {
         self.apply_efforts();
+        self.harden_environment();
         self.world.step();
         self.steps += 1;
+    }
+
+    /// Gravity of the world, m/s².
+    fn gravity(&self) -> Vector3<f64> {
+        vec_from_glam(self.world.gravity)
+    }
+
+    /// With a hardening environment, puts the spring segment of the coming step in force: the
+    /// one of the compression predicted at its end, x + dt·ẋ (the force law is continuous, so a
+    /// wrong guess near x_h costs little; a late switch at impact would let the body sink one
+    /// step into the hard segment). No-op for a linear spring.
+    fn harden_environment(&mut self) {
+        let gravity = self.gravity();
+        let dt_s = self.dt_s();
+        let Some(env) = self.environment.as_ref() else {
+            return;
+        };
+        if env.config.hardening.is_none() {
+            return;
+        }
+        let Some((mb, _)) = self.world.multibody_joints.get_mut(env.joint) else {
+            return;
+        };
+        let q = mb.link(env.link_id).map_or(0.0, |l| l.joint().coords()[0]);
+        let qd = mb
+            .generalized_velocity()
+            .get(env.dof)
+            .copied()
+            .unwrap_or(0.0);
+        let (stiffness, rest) = spring_segment(&env.config, &gravity, -(q + dt_s * qd));
+        if let Some(link) = mb.link_mut(env.link_id) {
+            link.joint.set_spring(0, stiffness, rest);
+        }
     }
 
     /// Applies each joint effort as equal and opposite torques (or forces at one point) on the
@@ -295,13 +329,29 @@ impl Plant {
         }
     }
 
-    /// Changes the surface's stiffness (N/m) and damping (N·s/m).
+    /// Changes the surface's hardening (`None`: a linear spring), from the next step on.
+    pub fn set_surface_hardening(
+        &mut self,
+        hardening: Option<SpringHardening>,
+    ) -> Result<(), PlantError> {
+        check_hardening(hardening.as_ref())?;
+        if let Some(env) = self.environment.as_mut() {
+            env.config.hardening = hardening;
+        }
+        let material = self
+            .environment
+            .as_ref()
+            .map(|e| (e.config.stiffness_n_m, e.config.damping_n_s_m));
+        if let Some((k, c)) = material {
+            // Back to the first segment; the next step picks the one of its compression.
+            self.set_surface_material(k, c);
+        }
+        Ok(())
+    }
+
+    /// Changes the surface's stiffness (N/m, k₁ of a hardening spring) and damping (N·s/m).
     pub fn set_surface_material(&mut self, stiffness_n_m: f64, damping_n_s_m: f64) {
-        let gravity = Vector3::new(
-            self.world.gravity.x,
-            self.world.gravity.y,
-            self.world.gravity.z,
-        );
+        let gravity = self.gravity();
         let Some(env) = self.environment.as_mut() else {
             return;
         };
@@ -542,7 +592,28 @@ fn check_config(model: &RobotModel, config: &PlantConfig) -> Result<(), PlantErr
             config.dt_s
         )));
     }
-    Ok(())
+    check_hardening(
+        config
+            .environment
+            .as_ref()
+            .and_then(|e| e.hardening.as_ref()),
+    )
+}
+
+/// Rejects a hardening whose depth or stiffness is not a positive finite number.
+fn check_hardening(hardening: Option<&SpringHardening>) -> Result<(), PlantError> {
+    let Some(h) = hardening else {
+        return Ok(());
+    };
+    let positive = |v: f64| v > 0.0 && v.is_finite();
+    if positive(h.depth_m) && positive(h.stiffness_n_m) {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidValue(format!(
+            "environment hardening: depth ({} m) and stiffness ({} N/m) must be positive",
+            h.depth_m, h.stiffness_n_m
+        )))
+    }
 }
 
 fn sensor_joint_index(model: &RobotModel, s: &SensorJointConfig) -> Result<usize, PlantError> {

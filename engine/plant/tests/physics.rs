@@ -270,6 +270,7 @@ fn static_press_sensor_force_equals_environment_spring_force() {
         damping_n_s_m: 2000.0,
         mass_kg: 0.1,
         friction: 0.3,
+        hardening: None,
     });
     let mut plant = Plant::new(&model, &cfg).expect("plant");
     // Push down with 20 N; gravity adds the weight of slider and tool (1.57 kg).

@@ -85,6 +85,10 @@ mod tests {
         assert_eq!(suffix_unit("force_measured_n"), Some("N"));
         assert_eq!(suffix_unit("true_qd_j2_rad_s"), Some("rad/s"));
         assert_eq!(suffix_unit("tau_cmd_j1_nm"), Some("N·m"));
+        // Rate commands (`controller.command = "rate"`) land on the velocity axes.
+        assert_eq!(suffix_unit("rate_cmd_beam_joint_rad_s"), Some("rad/s"));
+        assert_eq!(suffix_unit("rate_cmd_slide_m_s"), Some("m/s"));
+        assert_eq!(quantity("rad/s"), "angular velocity");
         assert_eq!(suffix_unit("q_j2_rad"), Some("rad"));
         assert_eq!(suffix_unit("time_s"), Some("s"));
         assert_eq!(suffix_unit("true_in_contact"), None);

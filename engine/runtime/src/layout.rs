@@ -3,6 +3,7 @@
 use crate::host::instance::PluginChannel;
 use crate::recorder::{unit_suffix, Channel};
 use forcelab_model::{JointKind, RobotModel};
+use forcelab_sdk::CommandKind;
 
 /// Offsets of each group of columns in a row.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -13,7 +14,8 @@ pub struct Layout {
     pub n: usize,
     /// First column of the measured joint positions.
     pub q: usize,
-    /// First column of the commanded efforts.
+    /// First column of the commands: efforts (`tau_cmd_*`), or joint rates (`rate_cmd_*`) with
+    /// rate commands.
     pub tau_cmd: usize,
     /// First column of the applied (saturated) efforts.
     pub tau_applied: usize,
@@ -43,8 +45,14 @@ const TRUTH_TAIL: [(&str, &str); 5] = [
 pub const MEASURED_AXIS_VELOCITY: &str = "ctl_MezXVel_m_s";
 
 impl Layout {
-    /// Builds the column list for a robot, its references and the plugin's channels.
-    pub fn new(model: &RobotModel, references: &[String], plugin: &[PluginChannel]) -> Self {
+    /// Builds the column list for a robot, its references, the plugin's channels and what its
+    /// commands are (`tau_cmd_<joint>_nm`/`_n`, or `rate_cmd_<joint>_rad_s`/`_m_s` for rates).
+    pub fn new(
+        model: &RobotModel,
+        references: &[String],
+        plugin: &[PluginChannel],
+        command: CommandKind,
+    ) -> Self {
         let joints: Vec<(&str, bool)> = model
             .moving_joints()
             .map(|j| (j.name.as_str(), j.kind == JointKind::Prismatic))
@@ -61,7 +69,19 @@ impl Layout {
         let q = channels.len();
         per_joint(&mut channels, "q", ("rad", "rad"), ("m", "m"));
         let tau_cmd = channels.len();
-        per_joint(&mut channels, "tau_cmd", ("nm", "N*m"), ("n", "N"));
+        match command {
+            CommandKind::JointTorque => {
+                per_joint(&mut channels, "tau_cmd", ("nm", "N*m"), ("n", "N"));
+            }
+            CommandKind::JointRate => {
+                per_joint(
+                    &mut channels,
+                    "rate_cmd",
+                    ("rad_s", "rad/s"),
+                    ("m_s", "m/s"),
+                );
+            }
+        }
         let tau_applied = channels.len();
         per_joint(&mut channels, "tau_applied", ("nm", "N*m"), ("n", "N"));
         let wrench = channels.len();
@@ -114,8 +134,59 @@ impl Layout {
         (self.plugin..self.truth).find(|&i| self.channels[i].name == name)
     }
 
-    /// Name of the commanded-effort channel of joint `i`.
+    /// Name of the command channel of joint `i`.
     pub fn command_name(&self, i: usize) -> &str {
         &self.channels[self.tau_cmd + i].name
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcelab_model::{parse_urdf, LoadOptions};
+    use std::path::Path;
+
+    /// A base with one revolute and one prismatic joint.
+    const URDF: &str = r#"<robot name="two">
+  <link name="base"/>
+  <link name="arm"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="slider"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="hinge" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+  <joint name="slide" type="prismatic"><parent link="arm"/><child link="slider"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
+</robot>"#;
+
+    fn layout(command: CommandKind) -> Layout {
+        let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .model;
+        Layout::new(&model, &[], &[], command)
+    }
+
+    fn command_columns(l: &Layout) -> Vec<(&str, &str)> {
+        l.channels[l.tau_cmd..l.tau_cmd + l.n]
+            .iter()
+            .map(|c| (c.name.as_str(), c.unit.as_str()))
+            .collect()
+    }
+
+    #[test]
+    fn command_columns_follow_the_command_kind() {
+        let torque = layout(CommandKind::JointTorque);
+        assert_eq!(
+            command_columns(&torque),
+            [("tau_cmd_hinge_nm", "N*m"), ("tau_cmd_slide_n", "N")]
+        );
+        let rate = layout(CommandKind::JointRate);
+        assert_eq!(
+            command_columns(&rate),
+            [
+                ("rate_cmd_hinge_rad_s", "rad/s"),
+                ("rate_cmd_slide_m_s", "m/s")
+            ]
+        );
+        assert_eq!(rate.command_name(1), "rate_cmd_slide_m_s");
+        // The applied efforts stay efforts: the servo's torques.
+        assert_eq!(rate.channels[rate.tau_applied].name, "tau_applied_hinge_nm");
+        assert_eq!(rate.width(), torque.width());
     }
 }

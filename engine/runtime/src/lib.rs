@@ -10,6 +10,7 @@
 //! - [`truth`]: ground truth at physics-step resolution (contacts, bounces, peaks).
 //! - [`metrics`]: analyses of the recorded columns after a run (velocity lag, oscillation).
 //! - [`force_metrics`]: force-tracking figures (rise, overshoot, settling, steady state).
+//! - [`regime_metrics`]: the controller's regime switch after first contact (Chiu & Lee).
 //! - [`outputs`]: `summary.json` and `manifest.json`.
 
 pub mod actuation;
@@ -22,6 +23,7 @@ pub mod metrics;
 pub mod nominal;
 pub mod outputs;
 pub mod recorder;
+pub mod regime_metrics;
 pub mod run;
 pub mod sensing;
 pub mod setup;

@@ -81,6 +81,12 @@ pub struct Summary {
     pub settle_time_s: Option<f64>,
     /// Mean measured force over the last 20 % of the run, N.
     pub final_force_n: Option<f64>,
+    /// Time of the first tick at or after first contact at which the plugin's `regime` (else
+    /// `SHybrid`) channel is ≥ 0.5, s (null without that channel, a contact or a switch); see
+    /// [`crate::regime_metrics`].
+    pub regime_switch_time_s: Option<f64>,
+    /// `regime_switch_time_s − first_contact_time_s`: Chiu & Lee's intermediate period, s.
+    pub intermediate_period_s: Option<f64>,
 }
 
 impl Summary {
@@ -92,6 +98,12 @@ impl Summary {
         self.rms_force_error_n = m.rms_force_error_n;
         self.settle_time_s = m.settle_time_s;
         self.final_force_n = m.final_force_n;
+    }
+
+    /// Copies the regime-switch figures into their keys.
+    pub fn set_regime_figures(&mut self, f: &crate::regime_metrics::RegimeFigures) {
+        self.regime_switch_time_s = f.regime_switch_time_s;
+        self.intermediate_period_s = f.intermediate_period_s;
     }
 }
 

@@ -16,8 +16,9 @@ use crate::layout::{Layout, MEASURED_AXIS_VELOCITY};
 use crate::metrics::{scene_latency_s, scene_windows, VelocityProbe};
 use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, Summary};
 use crate::recorder::CsvRecorder;
+use crate::regime_metrics::{regime_channel, RegimeSwitch};
 use crate::sensing::Sensing;
-use crate::setup::{prepare, Prepared};
+use crate::setup::{prepare, spring_hardening, Prepared};
 use crate::truth::TruthTracker;
 use forcelab_plant::Plant;
 use forcelab_scene::{EventAction, Profile, Scene};
@@ -136,6 +137,9 @@ struct Simulation<'a> {
     stopped_early: bool,
     q_true: Vec<f64>,
     tool: Option<ToolTruth>,
+    /// Index of the plugin's regime flag among its channels (`regime`, else `SHybrid`).
+    regime_channel: Option<usize>,
+    regime: RegimeSwitch,
 }
 
 /// The tool link's true velocity along the surface's inward normal, and the velocity-lag probe
@@ -160,7 +164,12 @@ impl<'a> Simulation<'a> {
             .clone()
             .unwrap_or_else(|| PluginSearch::standard(&scene.dir));
         let (controller, plugin) = open_controller(scene, &prepared, &search)?;
-        let layout = Layout::new(&prepared.model, &prepared.references, controller.channels());
+        let layout = Layout::new(
+            &prepared.model,
+            &prepared.references,
+            controller.channels(),
+            prepared.robot.command_kind,
+        );
         let manifest = Manifest {
             forcelab_version: env!("CARGO_PKG_VERSION").into(),
             controller_abi: format!("{ABI_MAJOR}.{ABI_MINOR}"),
@@ -220,6 +229,8 @@ impl<'a> Simulation<'a> {
             stopped_early: false,
             q_true: vec![0.0; n],
             tool: tool_truth(&prepared, &plant, &layout),
+            regime_channel: regime_channel(controller.channels()),
+            regime: RegimeSwitch::default(),
             scene,
             prepared,
             plant,
@@ -290,7 +301,7 @@ impl<'a> Simulation<'a> {
         self.ticks += 1;
         let mut force_measured_n = f64::NAN;
         for s in 0..self.scene.timing.steps_per_tick {
-            self.apply_due_events();
+            self.apply_due_events()?;
             self.actuation
                 .before_step(self.plant.steps(), &mut self.plant);
             if s == 0 {
@@ -368,6 +379,10 @@ impl<'a> Simulation<'a> {
         self.row[l.refs..l.refs + self.refs.len()].copy_from_slice(&self.refs);
         let values = self.controller.channel_values();
         self.row[l.plugin..l.plugin + values.len()].copy_from_slice(values);
+        if let Some(c) = self.regime_channel {
+            let value = values.get(c).copied().unwrap_or(f64::NAN);
+            self.regime.tick(time_s, self.truth.first_contact_s, value);
+        }
         self.plant.joint_velocities(&mut self.qd);
         self.row[l.truth..l.truth + n].copy_from_slice(&self.qd);
         let contact = self.plant.contact();
@@ -428,7 +443,7 @@ impl<'a> Simulation<'a> {
         }
     }
 
-    fn apply_due_events(&mut self) {
+    fn apply_due_events(&mut self) -> Result<(), RunError> {
         let t = self.plant.steps() as f64 * self.plant.dt_s();
         while let Some(event) = self.scene.events.get(self.next_event) {
             if event.at_s > t + 1e-12 {
@@ -441,6 +456,7 @@ impl<'a> Simulation<'a> {
                     preset,
                     stiffness_n_m,
                     damping_n_s_m,
+                    hardening,
                 } => {
                     let base = preset.map(|p| p.material());
                     let current = self
@@ -456,6 +472,21 @@ impl<'a> Simulation<'a> {
                             .unwrap_or(c0);
                         self.plant.set_surface_material(k, c);
                     }
+                    // The event's hardening, else the new preset's (none for a linear one),
+                    // else the current one.
+                    let new_hardening = match (hardening, base) {
+                        (Some(h), _) => Some(Some(*h)),
+                        (None, Some(m)) => Some(m.hardening),
+                        (None, None) => None,
+                    };
+                    if let Some(h) = new_hardening {
+                        self.plant
+                            .set_surface_hardening(h.map(spring_hardening))
+                            .map_err(|source| RunError::Plant {
+                                file: self.scene.path.clone(),
+                                source,
+                            })?;
+                    }
                 }
                 EventAction::SetReference { name, profile } => {
                     if let Some(i) = self.prepared.references.iter().position(|r| r == name) {
@@ -464,6 +495,7 @@ impl<'a> Simulation<'a> {
                 }
             }
         }
+        Ok(())
     }
 
     fn check_blow_up(&mut self, time_s: f64) -> Result<(), RunError> {
@@ -521,6 +553,7 @@ impl<'a> Simulation<'a> {
             ..Summary::default()
         };
         self.velocity_lag(summary);
+        summary.set_regime_figures(&self.regime.figures(self.truth.first_contact_s));
         if self.force_ref.is_some() {
             let period_s = self.scene.timing.control_period_s;
             let first_contact = self.truth.first_contact_s;

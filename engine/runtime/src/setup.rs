@@ -173,8 +173,17 @@ fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunErr
             damping_n_s_m: e.material.damping_n_s_m,
             mass_kg: e.material.mass_kg,
             friction: e.friction,
+            hardening: e.material.hardening.map(spring_hardening),
         }),
     })
+}
+
+/// The plant's form of a scene hardening.
+pub fn spring_hardening(h: forcelab_scene::Hardening) -> forcelab_plant::SpringHardening {
+    forcelab_plant::SpringHardening {
+        depth_m: h.depth_m,
+        stiffness_n_m: h.stiffness_n_m,
+    }
 }
 
 fn sensor_config(

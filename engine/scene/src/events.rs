@@ -3,7 +3,7 @@
 use crate::model::{Event, EventAction, Reference};
 use crate::profile::read_profile;
 use crate::reader::{Bounds, Field, Result, Table};
-use crate::sections::{damping, preset, stiffness};
+use crate::sections::{damping, hardening, preset, stiffness};
 
 /// Reads `[references]`: one table per channel, sorted by name.
 pub(crate) fn read_references(field: &Field<'_>) -> Result<Vec<Reference>> {
@@ -101,15 +101,19 @@ fn read_set_environment(t: &mut Table<'_>, action: &Field<'_>) -> Result<EventAc
     let preset = t.opt_with("preset", preset)?;
     let stiffness_n_m = t.opt_with("stiffness_n_m", stiffness)?;
     let damping_n_s_m = t.opt_with("damping_n_s_m", damping)?;
-    if preset.is_none() && stiffness_n_m.is_none() && damping_n_s_m.is_none() {
+    let hardening = hardening(t)?;
+    if preset.is_none() && stiffness_n_m.is_none() && damping_n_s_m.is_none() && hardening.is_none()
+    {
         return Err(action.error(
-            "set_environment needs at least one of `preset`, `stiffness_n_m`, `damping_n_s_m`",
+            "set_environment needs at least one of `preset`, `stiffness_n_m`, `damping_n_s_m`, \
+             `hardening_depth_m` with `hardened_stiffness_n_m`",
         ));
     }
     Ok(EventAction::SetEnvironment {
         preset,
         stiffness_n_m,
         damping_n_s_m,
+        hardening,
     })
 }
 

@@ -28,8 +28,8 @@ use toml::de::DeTable;
 
 pub use error::SceneError;
 pub use model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Material, OutputSpec,
-    ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
+    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Hardening, Material,
+    OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
 };
 pub use profile::Profile;
 pub use realism::{

@@ -119,7 +119,8 @@ impl SensorSpec {
 pub enum Preset {
     /// Aluminium block: k 5e6 N/m, c 100 N·s/m, m 0.1 kg.
     Aluminium,
-    /// Bubble sheet: k 500 N/m, c 3 N·s/m, m 0.01 kg.
+    /// Bubble sheet: k 500 N/m, c 3 N·s/m, m 0.01 kg, hardening to the aluminium block's
+    /// 2e6 N/m beyond 3 mm of compression (sheet §3.5: 3 mm of a 4 mm layer).
     BubbleSheet,
     /// Soft spring: k 7.5 N/m, c 0.05 N·s/m, m 0.005 kg.
     SoftSpring,
@@ -148,6 +149,18 @@ impl Preset {
             stiffness_n_m,
             damping_n_s_m,
             mass_kg,
+            hardening: self.hardening(),
+        }
+    }
+
+    /// The preset's spring hardening, if its spring hardens.
+    pub fn hardening(self) -> Option<Hardening> {
+        match self {
+            Preset::BubbleSheet => Some(Hardening {
+                depth_m: 0.003,
+                stiffness_n_m: 2.0e6,
+            }),
+            Preset::Aluminium | Preset::SoftSpring | Preset::RubberPad => None,
         }
     }
 
@@ -176,6 +189,18 @@ pub struct Material {
     pub damping_n_s_m: f64,
     /// Effective surface mass, kg.
     pub mass_kg: f64,
+    /// Piecewise-linear hardening of the spring (`None`: linear).
+    pub hardening: Option<Hardening>,
+}
+
+/// A spring that hardens: stiffness k₁ (the material's) up to `depth_m` of compression x, then
+/// `stiffness_n_m`: force k₁·x for x ≤ x_h, k₁·x_h + k₂·(x − x_h) beyond (continuous).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hardening {
+    /// Compression at which the spring hardens (x_h), m (> 0).
+    pub depth_m: f64,
+    /// Stiffness beyond it (k₂), N/m (> 0).
+    pub stiffness_n_m: f64,
 }
 
 /// The block the tool touches.
@@ -264,6 +289,9 @@ pub enum EventAction {
         stiffness_n_m: Option<f64>,
         /// New damping, N·s/m.
         damping_n_s_m: Option<f64>,
+        /// New hardening (`hardening_depth_m` with `hardened_stiffness_n_m`); `None` keeps the
+        /// preset's when a preset is given, else the current one.
+        hardening: Option<Hardening>,
     },
     /// Replaces the profile of a reference channel.
     SetReference {

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 use toml::de::DeValue;
 
 use crate::model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, Material, OutputSpec, ParamValue, Preset,
-    RobotSpec, Safety, SensorSpec,
+    CommandKind, ControllerSpec, EnvironmentSpec, Hardening, Material, OutputSpec, ParamValue,
+    Preset, RobotSpec, Safety, SensorSpec,
 };
 use crate::reader::{Bounds, Ctx, Field, Result, Table};
 
@@ -107,6 +107,33 @@ pub(crate) fn damping(field: &Field<'_>) -> Result<f64> {
     field.number_in(Bounds::NON_NEGATIVE)
 }
 
+/// `hardening_depth_m` (m, > 0) and `hardened_stiffness_n_m` (N/m, > 0) of table `t`: both
+/// or neither.
+pub(crate) fn hardening(t: &mut Table<'_>) -> Result<Option<Hardening>> {
+    let depth = t.opt("hardening_depth_m");
+    let stiff = t.opt("hardened_stiffness_n_m");
+    let depth_m = |f: &Field<'_>| f.number_in(Bounds::POSITIVE);
+    match (depth, stiff) {
+        (None, None) => Ok(None),
+        (Some(d), Some(k)) => Ok(Some(Hardening {
+            depth_m: depth_m(&d)?,
+            stiffness_n_m: stiffness(&k)?,
+        })),
+        (Some(d), None) => {
+            depth_m(&d)?;
+            Err(d.error(
+                "`hardening_depth_m` needs `hardened_stiffness_n_m` too (give both or neither)",
+            ))
+        }
+        (None, Some(k)) => {
+            stiffness(&k)?;
+            Err(k.error(
+                "`hardened_stiffness_n_m` needs `hardening_depth_m` too (give both or neither)",
+            ))
+        }
+    }
+}
+
 /// Reads `[environment]`.
 pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
     let preset = t.req("preset").and_then(|f| preset(&f))?;
@@ -121,6 +148,7 @@ pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
         mass_kg: t
             .opt_with("mass_kg", |f| f.number_in(Bounds::POSITIVE))?
             .unwrap_or(base.mass_kg),
+        hardening: hardening(&mut t)?.or(base.hardening),
     };
     let env = EnvironmentSpec {
         preset,

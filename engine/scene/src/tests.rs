@@ -192,6 +192,7 @@ fn parses_a_full_example() {
         stiffness_n_m: 4e6,
         damping_n_s_m: 100.0,
         mass_kg: 0.2,
+        hardening: None,
     };
     assert_eq!(
         env,
@@ -593,8 +594,108 @@ fn reads_environment_events() {
         preset: Some(Preset::BubbleSheet),
         stiffness_n_m: None,
         damping_n_s_m: Some(2.0),
+        hardening: None,
     };
     assert_eq!(scene(&text).events[0].action, expected);
+
+    let text = with(
+        "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n\
+         [[events]]\nat_s = 1.0\naction = \"set_environment\"\nhardening_depth_m = 0.002\nhardened_stiffness_n_m = 1e6\n",
+    );
+    let expected = EventAction::SetEnvironment {
+        preset: None,
+        stiffness_n_m: None,
+        damping_n_s_m: None,
+        hardening: Some(Hardening {
+            depth_m: 0.002,
+            stiffness_n_m: 1e6,
+        }),
+    };
+    assert_eq!(scene(&text).events[0].action, expected);
+}
+
+/// The bubble sheet hardens by default (sheet §3.5); the keys override it or add hardening to
+/// any preset.
+#[test]
+fn reads_environment_hardening() {
+    let env = |preset: &str, extra: &str| {
+        let text = with(&format!(
+            "[environment]\npreset = \"{preset}\"\nsurface_point_m = [0, 0, 0]\n{extra}"
+        ));
+        scene(&text).environment.map(|e| e.material.hardening)
+    };
+    let sheet = Some(Hardening {
+        depth_m: 0.003,
+        stiffness_n_m: 2.0e6,
+    });
+    assert_eq!(env("bubble_sheet", ""), Some(sheet));
+    assert_eq!(Preset::BubbleSheet.material().hardening, sheet);
+    assert_eq!(env("aluminium", ""), Some(None));
+    for p in [Preset::Aluminium, Preset::SoftSpring, Preset::RubberPad] {
+        assert_eq!(p.hardening(), None, "{p:?}");
+    }
+    let own = "hardening_depth_m = 0.001\nhardened_stiffness_n_m = 3e5\n";
+    let expected = Some(Some(Hardening {
+        depth_m: 0.001,
+        stiffness_n_m: 3e5,
+    }));
+    assert_eq!(env("soft_spring", own), expected);
+    assert_eq!(env("bubble_sheet", own), expected);
+}
+
+#[test]
+fn rejects_bad_hardening() {
+    let env = "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n";
+    // Lines: [environment] is line 12, so the first extra key is on line 15.
+    assert_error(
+        &with(&format!("{env}hardening_depth_m = 0.003\n")),
+        15,
+        21,
+        "environment.hardening_depth_m",
+        "needs `hardened_stiffness_n_m` too",
+    );
+    assert_error(
+        &with(&format!("{env}hardened_stiffness_n_m = 2e6\n")),
+        15,
+        26,
+        "environment.hardened_stiffness_n_m",
+        "needs `hardening_depth_m` too",
+    );
+    assert_error(
+        &with(&format!(
+            "{env}hardening_depth_m = 0\nhardened_stiffness_n_m = 2e6\n"
+        )),
+        15,
+        21,
+        "environment.hardening_depth_m",
+        "must be > 0",
+    );
+    assert_error(
+        &with(&format!(
+            "{env}hardening_depth_m = 0.003\nhardened_stiffness_n_m = -1\n"
+        )),
+        16,
+        26,
+        "environment.hardened_stiffness_n_m",
+        "must be > 0",
+    );
+    assert_error(
+        &with(&format!("{env}hardened_stiffness_n_m = \"stiff\"\n")),
+        15,
+        26,
+        "environment.hardened_stiffness_n_m",
+        "expected a number",
+    );
+    let event = with(&format!(
+        "{env}[[events]]\nat_s = 1.0\naction = \"set_environment\"\nhardening_depth_m = 0.003\n"
+    ));
+    assert_error(
+        &event,
+        18,
+        21,
+        "events[0].hardening_depth_m",
+        "needs `hardened_stiffness_n_m` too",
+    );
 }
 
 #[test]
