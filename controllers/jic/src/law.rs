@@ -141,3 +141,89 @@ impl JicLaw {
         self.groups[usize::from(contact)].force(x, self.phi(x))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn design(sigma: f64) -> Design {
+        Design {
+            q_diag: crate::config::DEFAULT_Q,
+            sigma,
+            f_push: 2.0,
+            ..Design::seed()
+        }
+    }
+
+    fn states() -> Vec<State> {
+        (0..6)
+            .map(|k| State::from_fn(|i, _| ((k * 7 + i * 3) % 5) as f64 * 1e-3 - 2e-3))
+            .collect()
+    }
+
+    #[test]
+    fn weighted_law_is_the_core_probability_weighted_control() {
+        // σ = 0.02 /N: α̂ = ±56 N gives φ between 0.17 and 0.83, so the interpolation is exercised.
+        let rig = BeamRig::sheet(5.02659, 0.4);
+        let d = design(0.02);
+        let law = JicLaw::new(Law::Weighted, &rig, &d, true).unwrap();
+        for group in [false, true] {
+            let sol = solve(
+                &rig.group_problem(&d, group).unwrap(),
+                &SolveOptions::default(),
+            )
+            .unwrap();
+            for x in states() {
+                let phi = law.phi(&x);
+                let xd = DVector::from_column_slice(x.as_slice());
+                let expected = sol.control(&xd, &[1.0 - phi, phi]).unwrap()[0];
+                let u = law.force(&x, group);
+                assert!(
+                    (u - expected).abs() < 1e-9 * (1.0 + expected.abs()),
+                    "{u} vs {expected}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn expected_law_at_tiny_sigma_is_the_half_half_averaged_lqr() {
+        let rig = BeamRig::sheet(5.02659, 0.4);
+        let d = design(1e-11);
+        let law = JicLaw::new(Law::Expected, &rig, &d, true).unwrap();
+        for group in [false, true] {
+            let avg = rig
+                .group_problem(&d, group)
+                .unwrap()
+                .averaged(&[0.5, 0.5])
+                .unwrap();
+            let sol = solve(&avg, &SolveOptions::default()).unwrap();
+            for x in states() {
+                let xd = DVector::from_column_slice(x.as_slice());
+                let expected = sol.control(&xd, &[1.0]).unwrap()[0];
+                let u = law.force(&x, group);
+                assert!(
+                    (u - expected).abs() < 1e-6 * (1.0 + expected.abs()),
+                    "{u} vs {expected}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bias_off_removes_the_feedforward_only() {
+        let rig = BeamRig::sheet(5.02659, 0.4);
+        let d = design(1e-11);
+        let on = JicLaw::new(Law::Regime, &rig, &d, true).unwrap();
+        let off = JicLaw::new(Law::Regime, &rig, &d, false).unwrap();
+        let zero = State::zeros();
+        assert!(
+            on.force(&zero, true).abs() > 1.0,
+            "contact feed-forward drives f_d"
+        );
+        assert_eq!(off.force(&zero, true), 0.0);
+        let x = states()[3];
+        let k_on = on.force(&x, true) - on.force(&zero, true);
+        assert!((k_on - off.force(&x, true)).abs() < 1e-12);
+    }
+}
