@@ -6,6 +6,8 @@
 //! - [`force_torque`]: the Lord 15/50 wrist sensor (gauges, clock, delivery) and the host's
 //!   `sgtoft` conversion with end-effector weight compensation (eq. 28–33).
 //! - [`resolver`]: the 16-bit joint resolvers with last-bit flicker (§6.2).
+//! - [`strain_gauge`]: the Chiu & Lee beam rig's gauge bridge electronics (a 20 Hz low-pass
+//!   and a 12-bit ADC over ±10 N, parameter sheet §3.3).
 //! - [`actuator`]: torque amplifiers with limit, lag and ripple, and the Chiu & Lee PID rate
 //!   servo (a joint-rate command becomes a motor current).
 //! - [`latency`]: the delay between computing a command and applying it.
@@ -26,5 +28,6 @@ pub mod processor;
 pub mod resolver;
 pub mod rng;
 pub mod routines;
+pub mod strain_gauge;
 
 pub use error::DeviceError;

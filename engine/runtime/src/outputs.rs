@@ -27,6 +27,10 @@ pub struct Summary {
     pub real_time_factor: f64,
     /// Joint-ticks at which the commanded effort exceeded the URDF effort limit.
     pub torque_saturations: u64,
+    /// Force readings clipped at the sensor's range: ADC conversions (one per tick) of
+    /// `[sensors.strain_gauge]` that saturated, or ticks whose delivered `[sensors.force_torque]`
+    /// sample was flagged saturated; null with the ideal joint wrench.
+    pub force_sensor_saturations: Option<u64>,
     /// Largest true normal contact force, N.
     pub peak_contact_force_n: f64,
     /// Contact losses (bounces) after first contact, from the true contact state.

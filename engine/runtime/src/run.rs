@@ -540,6 +540,7 @@ impl<'a> Simulation<'a> {
                 0.0
             },
             torque_saturations: self.actuation.saturations(),
+            force_sensor_saturations: self.sensing.force_saturations(),
             processor: self.processor.as_ref().map(ProcessorAccount::report),
             stopped_early: self.stopped_early,
             peak_contact_force_n: self.truth.peak_contact_force_n,

@@ -1,7 +1,8 @@
 //! What the controller's sensors give at a tick (Volpe & Khosla §5–6): resolver angles, the
-//! strain-gauge F/T sensor on its own 416 Hz clock converted by the host's `sgtoft`, and the
-//! host's velocity service (eq. 27). Each detail is off (ideal) unless the scene's `[sensors]`
-//! asks for it.
+//! strain-gauge F/T sensor on its own 416 Hz clock converted by the host's `sgtoft`, or the
+//! beam rig's gauge bridge electronics (Chiu & Lee: low-pass at the physics rate, ADC at the
+//! tick), and the host's velocity service (eq. 27). Each detail is off (ideal) unless the
+//! scene's `[sensors]` asks for it.
 
 use crate::error::RunError;
 use crate::setup::Prepared;
@@ -10,10 +11,11 @@ use forcelab_devices::force_torque::{
     ToolLoad,
 };
 use forcelab_devices::resolver::{Resolver, ResolverConfig};
+use forcelab_devices::strain_gauge::{StrainGauge, StrainGaugeConfig};
 use forcelab_devices::DeviceError;
 use forcelab_model::{Dynamics, RobotModel};
 use forcelab_plant::Plant;
-use forcelab_scene::{ForceTorqueSpec, FtDelivery as SceneDelivery, Scene};
+use forcelab_scene::{ForceTorqueSpec, FtDelivery as SceneDelivery, Scene, StrainGaugeSpec};
 use forcelab_sdk::DifferencingVelocity;
 use nalgebra::{Isometry3, Vector3};
 
@@ -26,6 +28,16 @@ struct FtChain {
     dynamics: Dynamics,
     sensor_link: usize,
     gravity: Vector3<f64>,
+    /// Ticks whose delivered sample was flagged saturated.
+    saturated_ticks: u64,
+}
+
+/// The beam rig's gauge bridge: one force component of the sensor joint's wrench through the
+/// electronics.
+struct GaugeChain {
+    electronics: StrainGauge,
+    /// The wrench component the bridge reads (0, 1, 2: the sensor frame's x, y, z force).
+    axis: usize,
 }
 
 /// One tick's measurements.
@@ -47,6 +59,7 @@ pub struct Measurement<'a> {
 pub struct Sensing {
     resolvers: Vec<Resolver>,
     ft: Option<FtChain>,
+    gauge: Option<GaugeChain>,
     velocity: Option<DifferencingVelocity>,
     q_true: Vec<f64>,
     q: Vec<f64>,
@@ -81,6 +94,10 @@ impl Sensing {
             Some(ft) => Some(ft_chain(scene, prepared, ft)?),
             None => None,
         };
+        let gauge = match &spec.strain_gauge {
+            Some(g) => Some(gauge_chain(scene, prepared, g)?),
+            None => None,
+        };
         let velocity = spec.velocity.as_ref().map(|v| {
             let windows: Vec<usize> = (0..n)
                 .map(|i| v.windows.get(i).or(v.windows.last()).copied().unwrap_or(1))
@@ -90,6 +107,7 @@ impl Sensing {
         Ok(Self {
             resolvers,
             ft,
+            gauge,
             velocity,
             q_true: vec![0.0; n],
             q: vec![0.0; n],
@@ -101,10 +119,28 @@ impl Sensing {
         self.ft.is_some()
     }
 
-    /// Runs the sensor's own clock after a physics step ending at `time_s`.
+    /// Force-sensor readings clipped so far: ADC conversions of the `[sensors.strain_gauge]`
+    /// electronics that saturated, or ticks whose delivered `[sensors.force_torque]` sample was
+    /// flagged saturated; `None` with the ideal joint wrench.
+    pub fn force_saturations(&self) -> Option<u64> {
+        match (&self.ft, &self.gauge) {
+            (Some(ft), _) => Some(ft.saturated_ticks),
+            (None, Some(g)) => Some(g.electronics.saturations()),
+            (None, None) => None,
+        }
+    }
+
+    /// Runs the sensor's own clock, or the gauge electronics' analog filter, after a physics
+    /// step ending at `time_s`.
     pub fn after_step(&mut self, time_s: f64, plant: &Plant) {
-        if let (Some(ft), Some(w)) = (self.ft.as_mut(), plant.sensor_wrench()) {
+        let Some(w) = plant.sensor_wrench() else {
+            return;
+        };
+        if let Some(ft) = self.ft.as_mut() {
             ft.sensor.update(time_s, &w);
+        }
+        if let Some(g) = self.gauge.as_mut() {
+            g.electronics.step(w[g.axis]);
         }
     }
 
@@ -118,9 +154,10 @@ impl Sensing {
                 *q = r.measure(*t);
             }
         }
-        let (wrench, wrench_age_s, gauges) = match self.ft.as_mut() {
-            None => (plant.sensor_wrench(), 0.0, None),
-            Some(ft) => ft.read(time_s, &self.q),
+        let (wrench, wrench_age_s, gauges) = match (self.ft.as_mut(), self.gauge.as_mut()) {
+            (Some(ft), _) => ft.read(time_s, &self.q),
+            (None, Some(g)) => (g.read(plant), 0.0, None),
+            (None, None) => (plant.sensor_wrench(), 0.0, None),
         };
         let qd_est = self.velocity.as_mut().map(|v| v.update(&self.q));
         Measurement {
@@ -143,8 +180,55 @@ impl FtChain {
             sensor_rotation_world(&self.nominal, &mut self.dynamics, q, self.sensor_link);
         let gauges = delivered.sample.gauges;
         let wrench = self.sgtoft.convert(&gauges, &rotation, &self.gravity);
+        self.saturated_ticks += u64::from(delivered.sample.saturated);
         (Some(wrench), delivered.age_s, Some(gauges))
     }
+}
+
+impl GaugeChain {
+    /// The ADC conversion at the tick: the bridge's axis holds the reading, the other five
+    /// components (not measured) are 0. Before the first physics step the analog filter is
+    /// settled on the sensor joint's wrench (the rig was powered long before t = 0).
+    fn read(&mut self, plant: &Plant) -> Option<[f64; 6]> {
+        if !self.electronics.is_settled() {
+            let w = plant.sensor_wrench()?;
+            self.electronics.settle(w[self.axis]);
+        }
+        let mut wrench = [0.0; 6];
+        wrench[self.axis] = self.electronics.convert().value_n;
+        Some(wrench)
+    }
+}
+
+fn gauge_chain(
+    scene: &Scene,
+    prepared: &Prepared,
+    spec: &StrainGaugeSpec,
+) -> Result<GaugeChain, RunError> {
+    if prepared.sensor_link.is_none() {
+        return Err(RunError::Unsupported(format!(
+            "{}: `sensors.strain_gauge` needs a compliant sensor joint (`robot.sensor`)",
+            scene.path.display()
+        )));
+    }
+    let config = StrainGaugeConfig {
+        lowpass_hz: spec.lowpass_hz,
+        lowpass_order: spec.lowpass_order,
+        adc_bits: spec.adc_bits,
+        range_n: spec.range_n,
+        noise_n: spec.noise_n,
+    };
+    let electronics = StrainGauge::new(
+        config,
+        scene.timing.physics_dt_s,
+        scene.seed,
+        "strain_gauge",
+    )
+    .map_err(|e| device(scene, e))?;
+    Ok(GaugeChain {
+        electronics,
+        axis: spec.axis.min(2),
+    })
 }
 
 fn ft_chain(
@@ -205,6 +289,7 @@ fn ft_chain(
         gravity: nominal.gravity_m_s2,
         nominal,
         sensor_link,
+        saturated_ticks: 0,
     })
 }
 

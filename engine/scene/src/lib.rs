@@ -34,7 +34,7 @@ pub use model::{
 pub use profile::Profile;
 pub use realism::{
     ActuatorSpec, ForceTorqueSpec, FtDelivery, LatencySpec, ModelErrorSpec, ProcessorSpec,
-    RateServoSpec, ResolverSpec, SensorsSpec, VelocitySpec,
+    RateServoSpec, ResolverSpec, SensorsSpec, StrainGaugeSpec, VelocitySpec,
 };
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 
@@ -130,7 +130,9 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         .opt_with("safety", |f| read_safety(f.table()?))?
         .unwrap_or_default();
     let sensors = t
-        .opt_with("sensors", |f| realism::read_sensors(f.table()?))?
+        .opt_with("sensors", |f| {
+            realism::read_sensors(f.table()?, robot.sensor.is_some())
+        })?
         .unwrap_or_default();
     let actuators = t
         .opt_with("actuators", |f| realism::read_actuators(f.table()?))?

@@ -14,6 +14,9 @@ use crate::reader::{Bounds, Field, Result, Table};
 pub struct SensorsSpec {
     /// `[sensors.force_torque]`: the strain-gauge sensor model; `None` = ideal joint wrench.
     pub force_torque: Option<ForceTorqueSpec>,
+    /// `[sensors.strain_gauge]`: the beam rig's gauge bridge electronics; `None` = ideal joint
+    /// wrench (at most one of this and `force_torque`).
+    pub strain_gauge: Option<StrainGaugeSpec>,
     /// `[sensors.resolvers]`: joint angle quantisation; `None` = exact angles.
     pub resolvers: Option<ResolverSpec>,
     /// `[sensors.velocity]`: the host's eq. 27 velocity service; `None` = not offered.
@@ -73,6 +76,39 @@ impl Default for ForceTorqueSpec {
             tool_length_m: 0.041,
             calibration_error: 0.0,
             tool_frame: None,
+        }
+    }
+}
+
+/// `[sensors.strain_gauge]`: the Chiu & Lee beam rig's gauge bridge electronics (parameter
+/// sheet §3.3): one component of the sensor joint's wrench through an analog low-pass at the
+/// physics rate, noise, and an ADC sampled at the control tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrainGaugeSpec {
+    /// `lowpass_hz`: cut-off (−3 dB) of the bridge amplifier's low-pass, Hz (20).
+    pub lowpass_hz: f64,
+    /// `lowpass_order`: 1 (single pole) or 2 (Butterworth) (2).
+    pub lowpass_order: u32,
+    /// `adc_bits`: ADC resolution, bits (12).
+    pub adc_bits: u32,
+    /// `range_n`: the ADC spans ±range, N (10: 4.9 mN per count with 12 bits).
+    pub range_n: f64,
+    /// `noise_n`: standard deviation of the Gaussian noise before the ADC, N (0).
+    pub noise_n: f64,
+    /// `axis`: the wrench component the bridge reads, 0/1/2 = the sensor frame's x/y/z force
+    /// (1: the beam's swing direction).
+    pub axis: usize,
+}
+
+impl Default for StrainGaugeSpec {
+    fn default() -> Self {
+        Self {
+            lowpass_hz: 20.0,
+            lowpass_order: 2,
+            adc_bits: 12,
+            range_n: 10.0,
+            noise_n: 0.0,
+            axis: 1,
         }
     }
 }
@@ -220,10 +256,32 @@ pub struct ModelErrorSpec {
     pub link_mass_kg: BTreeMap<String, f64>,
 }
 
-/// Reads `[sensors]`.
-pub(crate) fn read_sensors(mut t: Table<'_>) -> Result<SensorsSpec> {
+/// Reads `[sensors]`; `has_sensor_joint` says whether the scene has a `[robot.sensor]`.
+pub(crate) fn read_sensors(mut t: Table<'_>, has_sensor_joint: bool) -> Result<SensorsSpec> {
+    let force_torque = t.opt_with("force_torque", |f| read_force_torque(f.table()?))?;
+    let gauge = t.opt("strain_gauge");
+    let strain_gauge = gauge
+        .as_ref()
+        .map(|f| read_strain_gauge(f.table()?))
+        .transpose()?;
+    if let Some(f) = gauge.as_ref() {
+        if force_torque.is_some() {
+            return Err(f.error(
+                "give at most one of `[sensors.force_torque]` (the Lord 15/50 wrist sensor) and \
+                 `[sensors.strain_gauge]` (the beam rig's gauge electronics): both read the \
+                 same sensor joint",
+            ));
+        }
+        if !has_sensor_joint {
+            return Err(f.error(
+                "needs a compliant sensor joint: add `[robot.sensor]` (the joint whose wrench \
+                 the gauge bridge reads)",
+            ));
+        }
+    }
     let spec = SensorsSpec {
-        force_torque: t.opt_with("force_torque", |f| read_force_torque(f.table()?))?,
+        force_torque,
+        strain_gauge,
         resolvers: t.opt_with("resolvers", |f| read_resolvers(f.table()?))?,
         velocity: t.opt_with("velocity", |f| read_velocity(f.table()?))?,
     };
@@ -308,6 +366,36 @@ fn read_force_torque(mut t: Table<'_>) -> Result<ForceTorqueSpec> {
             0.0,
         )?,
         tool_frame: t.opt_with("tool_frame", |f| Ok(f.nonempty_text()?.to_string()))?,
+    };
+    t.finish()?;
+    Ok(spec)
+}
+
+fn read_strain_gauge(mut t: Table<'_>) -> Result<StrainGaugeSpec> {
+    let d = StrainGaugeSpec::default();
+    let spec = StrainGaugeSpec {
+        lowpass_hz: number_or(
+            &mut t,
+            "lowpass_hz",
+            Bounds::POSITIVE.at_most(1e5),
+            d.lowpass_hz,
+        )?,
+        lowpass_order: t
+            .opt_with("lowpass_order", |f| small_integer(f, 1, 2))?
+            .map_or(d.lowpass_order, |v| v as u32),
+        adc_bits: t
+            .opt_with("adc_bits", |f| small_integer(f, 4, 24))?
+            .map_or(d.adc_bits, |v| v as u32),
+        range_n: number_or(&mut t, "range_n", Bounds::POSITIVE.at_most(1e6), d.range_n)?,
+        noise_n: number_or(
+            &mut t,
+            "noise_n",
+            Bounds::NON_NEGATIVE.at_most(1e6),
+            d.noise_n,
+        )?,
+        axis: t
+            .opt_with("axis", |f| small_integer(f, 0, 2))?
+            .map_or(d.axis, |v| v as usize),
     };
     t.finish()?;
     Ok(spec)

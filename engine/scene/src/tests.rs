@@ -1031,3 +1031,120 @@ fn rejects_bad_rate_servo_values() {
         "",
     );
 }
+
+/// `BASE` with a compliant sensor joint, then `tail`.
+fn with_sensor_joint(tail: &str) -> String {
+    let base = BASE.replace(
+        "urdf = \"robot.urdf\"\n",
+        "urdf = \"robot.urdf\"\n[robot.sensor]\njoint = \"gauge\"\n",
+    );
+    format!("{base}{tail}")
+}
+
+#[test]
+fn reads_the_strain_gauge_table_with_sheet_defaults() {
+    assert_eq!(scene(BASE).sensors.strain_gauge, None);
+    let s = scene(&with_sensor_joint("[sensors.strain_gauge]\n"));
+    let g = s.sensors.strain_gauge.expect("strain gauge");
+    assert_eq!(g, StrainGaugeSpec::default());
+    assert_eq!(
+        (
+            g.lowpass_hz,
+            g.lowpass_order,
+            g.adc_bits,
+            g.range_n,
+            g.noise_n,
+            g.axis
+        ),
+        (20.0, 2, 12, 10.0, 0.0, 1)
+    );
+    assert_eq!(s.sensors.force_torque, None);
+    let s = scene(&with_sensor_joint(
+        "[sensors.strain_gauge]\nlowpass_hz = 50\nlowpass_order = 1\nadc_bits = 16\n\
+         range_n = 20.0\nnoise_n = 0.01\naxis = 0\n",
+    ));
+    let g = s.sensors.strain_gauge.expect("strain gauge");
+    assert_eq!(
+        (
+            g.lowpass_hz,
+            g.lowpass_order,
+            g.adc_bits,
+            g.range_n,
+            g.noise_n,
+            g.axis
+        ),
+        (50.0, 1, 16, 20.0, 0.01, 0)
+    );
+}
+
+#[test]
+fn rejects_bad_strain_gauge_values() {
+    // `[robot.sensor]` takes lines 9–10: the table header is line 14, its first key line 15.
+    let bad = |key: &str| with_sensor_joint(&format!("[sensors.strain_gauge]\n{key}\n"));
+    assert_error(
+        &bad("lowpass_order = 3"),
+        15,
+        17,
+        "sensors.strain_gauge.lowpass_order",
+        "out of range",
+    );
+    assert_error(
+        &bad("lowpass_hz = 0"),
+        15,
+        14,
+        "sensors.strain_gauge.lowpass_hz",
+        "out of range",
+    );
+    assert_error(
+        &bad("adc_bits = 2"),
+        15,
+        12,
+        "sensors.strain_gauge.adc_bits",
+        "out of range",
+    );
+    assert_error(
+        &bad("range_n = -10"),
+        15,
+        11,
+        "sensors.strain_gauge.range_n",
+        "out of range",
+    );
+    assert_error(
+        &bad("noise_n = -0.1"),
+        15,
+        11,
+        "sensors.strain_gauge.noise_n",
+        "out of range",
+    );
+    assert_error(
+        &bad("axis = 3"),
+        15,
+        8,
+        "sensors.strain_gauge.axis",
+        "out of range",
+    );
+    assert_error(
+        &bad("cutoff_hz = 20"),
+        15,
+        1,
+        "sensors.strain_gauge.cutoff_hz",
+        "unknown key",
+    );
+}
+
+#[test]
+fn strain_gauge_excludes_the_lord_sensor_and_needs_a_sensor_joint() {
+    let both = with_sensor_joint("[sensors.force_torque]\n[sensors.strain_gauge]\n");
+    let e = error(&both);
+    assert_eq!(e.key_path, "sensors.strain_gauge", "{e}");
+    assert_eq!((e.line, e.column), (15, 1), "{e}");
+    assert!(e.message.contains("at most one of"), "{e}");
+    assert!(e.message.contains("[sensors.force_torque]"), "{e}");
+    // The other order in the file gives the same error.
+    let both = with_sensor_joint("[sensors.strain_gauge]\n[sensors.force_torque]\n");
+    assert_eq!(error(&both).key_path, "sensors.strain_gauge");
+    let e = error(&with("[sensors.strain_gauge]\n"));
+    assert_eq!(e.key_path, "sensors.strain_gauge", "{e}");
+    assert_eq!((e.line, e.column), (12, 1), "{e}");
+    assert!(e.message.contains("[robot.sensor]"), "{e}");
+}
