@@ -37,13 +37,39 @@ pub struct SwitchConfig {
     pub bidirectional: bool,
 }
 
+/// The frame `force_axis` is written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AxisFrame {
+    /// The world frame: a fixed axis (the default).
+    World,
+    /// The frame of `robot.tool_link`: the axis turns with the tool, measured at q every tick
+    /// (the compliance frame of hybrid control riding on the tool; for a robot that cannot
+    /// translate straight, such as a one-joint beam whose tip moves on an arc).
+    Tool,
+}
+
+impl AxisFrame {
+    /// The frame named by `force_axis_frame` (`"world"` or `"tool"`).
+    fn parse(name: &str) -> Result<Self, ControllerError> {
+        match name {
+            "world" => Ok(Self::World),
+            "tool" => Ok(Self::Tool),
+            other => Err(ControllerError::new(format!(
+                "parameter `force_axis_frame`: unknown frame `{other}`; expected world or tool"
+            ))),
+        }
+    }
+}
+
 /// Everything `explicit_force` reads from `[controller.params]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Config {
     /// The force control strategy.
     pub mode: Mode,
-    /// Unit force direction in the world frame (pushing along it is positive).
+    /// Unit force direction in `axis_frame` (pushing along it is positive).
     pub force_axis: Vector3<f64>,
+    /// The frame of `force_axis`.
+    pub axis_frame: AxisFrame,
     /// Reference force when the scene has no `force_n` reference channel, N.
     pub force_n: f64,
     /// Force gains and the impact schedule.
@@ -194,6 +220,7 @@ impl Config {
         Ok(Self {
             mode,
             force_axis: axis(p)?,
+            axis_frame: AxisFrame::parse(&p.string_or("force_axis_frame", "world")?)?,
             force_n: finite("force_n", p.number_or("force_n", 10.0)?)?,
             gains: force_gains(p)?,
             feedforward: p.bool_or("feedforward", mode.default_feedforward())?,
@@ -230,6 +257,7 @@ mod tests {
         let c = read(vec![]).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(c.mode, Mode::Integral);
         assert_eq!(c.force_axis, Vector3::new(0.0, 0.0, -1.0));
+        assert_eq!(c.axis_frame, AxisFrame::World);
         assert_eq!(
             (c.switch.on_n, c.switch.off_n, c.switch.rate_hz),
             (2.0, 1.0, 150.0)
@@ -245,9 +273,11 @@ mod tests {
             ("force_axis", ParamValue::Numbers(vec![0.0, 2.0, 0.0])),
             ("velocity_window", ParamValue::Number(3.0)),
             ("mode", ParamValue::Text("proportional".into())),
+            ("force_axis_frame", ParamValue::Text("tool".into())),
         ])
         .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(c.force_axis, Vector3::new(0.0, 1.0, 0.0));
+        assert_eq!(c.axis_frame, AxisFrame::Tool);
         assert_eq!(c.velocity_window, vec![3; 7]);
         assert!(c.feedforward);
     }
@@ -257,6 +287,7 @@ mod tests {
         let err = |k: &str, v| read(vec![(k, v)]).err().unwrap_or_default();
         assert!(err("force_axis", ParamValue::Numbers(vec![0.0; 3])).contains("non-zero"));
         assert!(err("force_axis", ParamValue::Numbers(vec![1.0])).contains("3 numbers"));
+        assert!(err("force_axis_frame", ParamValue::Text("base".into())).contains("world or tool"));
         assert!(err("impact_gain", ParamValue::Number(0.5)).contains("negative"));
         assert!(err("switch_off_n", ParamValue::Number(3.0)).contains("<= `switch_on_n`"));
         assert!(err("kfp", ParamValue::Number(-1.0)).contains("`kfp`: must be >= 0"));

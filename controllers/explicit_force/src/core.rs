@@ -10,7 +10,7 @@ use forcelab_sdk::{ControllerError, DifferencingVelocity, StepInput, StepOutput,
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use crate::cartesian::{impedance_wrench, joint_torques, twist, Pose, Services};
-use crate::config::Config;
+use crate::config::{AxisFrame, Config};
 use crate::law::{ForceLaw, Measured};
 use crate::switch::{HybridSwitch, Transition};
 
@@ -59,6 +59,8 @@ impl References {
 struct Sensed {
     pose: Pose,
     twist: Vector6<f64>,
+    /// The force axis in the world frame at this tick (fixed, or turned with the tool).
+    axis: Vector3<f64>,
     f_m: f64,
 }
 
@@ -76,8 +78,13 @@ pub struct Core {
     gravity: Vec<f64>,
     /// The tool pose held, measured at tick 0 (`None` before it).
     hold: Option<Pose>,
-    /// Distance the position setpoint has moved along the axis, m.
+    /// Distance the position setpoint has moved along the (world-frame) axis, m.
     approach_m: f64,
+    /// Displacement of the position setpoint along the turning axis (tool frame), m.
+    approach_path_m: Vector3<f64>,
+    /// The tool position of the last tick and the distance travelled along the turning axis
+    /// since tick 0 (`MezP` with a tool-frame axis), m.
+    travel: Option<(Vector3<f64>, f64)>,
     /// Time in force control since the last switch to it, s.
     t_force_s: f64,
     /// The last measured force in the world frame (held while no F/T sample exists), N.
@@ -101,6 +108,8 @@ impl Core {
             gravity: vec![0.0; n],
             hold: None,
             approach_m: 0.0,
+            approach_path_m: Vector3::zeros(),
+            travel: None,
             t_force_s: 0.0,
             force_world_n: Vector3::zeros(),
             cfg,
@@ -125,30 +134,63 @@ impl Core {
             let sensor = Pose::from_matrix(&s.link_pose(q, self.links.sensor)?);
             self.force_world_n = sensor.rotation * Vector3::new(w[0], w[1], w[2]);
         }
+        let axis = match self.cfg.axis_frame {
+            AxisFrame::World => self.cfg.force_axis,
+            AxisFrame::Tool => pose.rotation * self.cfg.force_axis,
+        };
         Ok(Sensed {
             pose,
             twist: twist(&self.jacobian, qd),
-            f_m: self.force_world_n.dot(&self.cfg.force_axis),
+            axis,
+            f_m: self.force_world_n.dot(&axis),
         })
+    }
+
+    /// The setpoint's displacement from the held position along the axis: `a·s` for a fixed
+    /// axis, the sum of the steps taken along the turning one for a tool-frame axis.
+    fn approach_offset(&self) -> Vector3<f64> {
+        match self.cfg.axis_frame {
+            AxisFrame::World => self.cfg.force_axis * self.approach_m,
+            AxisFrame::Tool => self.approach_path_m,
+        }
+    }
+
+    /// `MezP`: the tool position along a world-frame axis; along a tool-frame axis, the
+    /// distance travelled along it since tick 0 (`Σ a_k·(x_k − x_{k−1})`).
+    fn axial_position(&mut self, sensed: &Sensed) -> f64 {
+        let x = sensed.pose.position;
+        match self.cfg.axis_frame {
+            AxisFrame::World => x.dot(&sensed.axis),
+            AxisFrame::Tool => {
+                let (last, s) = self.travel.unwrap_or((x, 0.0));
+                let s = s + sensed.axis.dot(&(x - last));
+                self.travel = Some((x, s));
+                s
+            }
+        }
     }
 
     /// The commanded tool pose and velocity: the tick-0 pose, its position replaced by the
     /// `x_m`/`y_m`/`z_m` references where present, moved by the approach along the axis.
-    fn setpoint(&self, hold: &Pose, references: &[f64]) -> (Pose, Vector3<f64>) {
+    fn setpoint(
+        &self,
+        hold: &Pose,
+        references: &[f64],
+        axis: &Vector3<f64>,
+    ) -> (Pose, Vector3<f64>) {
         let mut position = hold.position;
         for (x, r) in position.iter_mut().zip(self.refs.position) {
             if let Some(v) = r.and_then(|i| references.get(i)) {
                 *x = *v;
             }
         }
-        let axis = self.cfg.force_axis;
         let velocity = if self.switch.in_force() {
             Vector3::zeros()
         } else {
             axis * self.cfg.approach_velocity_m_s
         };
         let pose = Pose {
-            position: position + axis * self.approach_m,
+            position: position + self.approach_offset(),
             rotation: hold.rotation,
         };
         (pose, velocity)
@@ -164,8 +206,13 @@ impl Core {
             Transition::ToPosition => {
                 // Resume the approach from where the tool is, not from the old setpoint.
                 self.approach_m = 0.0;
-                let (base, _) = self.setpoint(hold, references);
-                self.approach_m = (sensed.pose.position - base.position).dot(&self.cfg.force_axis);
+                self.approach_path_m = Vector3::zeros();
+                let (base, _) = self.setpoint(hold, references, &sensed.axis);
+                let offset = sensed.pose.position - base.position;
+                match self.cfg.axis_frame {
+                    AxisFrame::World => self.approach_m = offset.dot(&self.cfg.force_axis),
+                    AxisFrame::Tool => self.approach_path_m = offset,
+                }
             }
             Transition::Stay => {}
         }
@@ -180,7 +227,8 @@ impl Core {
         hold: &Pose,
         references: &[f64],
     ) -> (Vector6<f64>, f64) {
-        let (commanded, velocity_c) = self.setpoint(hold, references);
+        let axis = sensed.axis;
+        let (commanded, velocity_c) = self.setpoint(hold, references, &axis);
         let mut w = impedance_wrench(
             &self.cfg.position,
             &commanded,
@@ -188,10 +236,13 @@ impl Core {
             &sensed.pose,
             &sensed.twist,
         );
-        let axis = self.cfg.force_axis;
         let f_pos = Vector3::new(w[0], w[1], w[2]);
         if !self.switch.in_force() {
-            self.approach_m += self.cfg.approach_velocity_m_s * self.period_s;
+            let step_m = self.cfg.approach_velocity_m_s * self.period_s;
+            match self.cfg.axis_frame {
+                AxisFrame::World => self.approach_m += step_m,
+                AxisFrame::Tool => self.approach_path_m += axis * step_m,
+            }
             return (w, f_pos.dot(&axis));
         }
         let gains = self
@@ -233,14 +284,13 @@ impl Core {
         for (t, g) in tau.iter_mut().zip(&self.gravity) {
             *t += g;
         }
-        let axis = self.cfg.force_axis;
         let values = [
             f_c,
             sensed.f_m,
             m.filtered_n,
             m.fdot_n_s,
-            sensed.twist.fixed_rows::<3>(0).dot(&axis),
-            sensed.pose.position.dot(&axis),
+            sensed.twist.fixed_rows::<3>(0).dot(&sensed.axis),
+            self.axial_position(&sensed),
             f64::from(u8::from(self.switch.in_force())),
             force_cmd,
         ];
@@ -257,6 +307,8 @@ impl Core {
         self.velocity.reset();
         self.hold = None;
         self.approach_m = 0.0;
+        self.approach_path_m = Vector3::zeros();
+        self.travel = None;
         self.t_force_s = 0.0;
         self.force_world_n = Vector3::zeros();
     }

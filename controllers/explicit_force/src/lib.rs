@@ -15,7 +15,13 @@
 //! directions, and the axis itself in position mode, follow the first-order impedance (eq. 25)
 //! `Jᵀ(K_v Δẋ + K_p Δx)` around the tool pose measured at tick 0 (or the `x_m`, `y_m`, `z_m`
 //! references); in position mode the setpoint approaches the surface along `a` at
-//! `approach_velocity_m_s`. The switch to force control (§6.4) happens above `switch_on_n`, back
+//! `approach_velocity_m_s`. With `force_axis_frame = "tool"` the axis is written in the frame of
+//! `robot.tool_link` and turns with the tool (measured at q every tick): `f_m`, the selection and
+//! the approach use the turned axis, the approach setpoint advances along the current axis
+//! (`Σ a_k·v·T`), and `MezP` is the distance travelled along it; this drives a robot whose tool
+//! cannot move straight, e.g. the one-joint beam rig (set `kp_rot_nm_rad = kd_rot_nm_s_rad = 0`
+//! there: it cannot hold its orientation while it swings). The default `"world"` keeps a fixed
+//! axis. The switch to force control (§6.4) happens above `switch_on_n`, back
 //! below `switch_off_n` when `bidirectional`, evaluated every `round(control rate / switch_rate_hz)`
 //! ticks. Torques: `τ = Jᵀ(S a f + (I − S) f_pos) + g(q)` with the tool Jacobian and the model's
 //! gravity. `ẋ_m = J q̇`, with q̇ from the host's velocity service when the scene enables

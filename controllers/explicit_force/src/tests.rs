@@ -205,6 +205,60 @@ fn impact_mode_pushes_back_then_hands_over_to_integral_control() {
     assert!(close(&cmd[4..], &[10.0 - 60.0, 10.0 - 80.0]), "{cmd:?}");
 }
 
+/// The tool of the fake turned so that its x axis points along world +y (q[3] = π/2 about x)
+/// or world +x (q[4] = −π/2 about y).
+const Q_Y: [f64; 6] = [0.5, 0.0, 0.2, std::f64::consts::FRAC_PI_2, 0.0, 0.0];
+const Q_X: [f64; 6] = [0.5, 0.0, 0.2, 0.0, -std::f64::consts::FRAC_PI_2, 0.0];
+
+fn tool_axis(values: &[(&str, ParamValue)]) -> Core {
+    let mut all = vec![
+        ("force_axis", ParamValue::Numbers(vec![1.0, 0.0, 0.0])),
+        ("force_axis_frame", ParamValue::Text("tool".into())),
+    ];
+    all.extend(values.iter().cloned());
+    core(&all, &[])
+}
+
+#[test]
+fn tool_frame_axis_turns_with_the_tool_and_the_approach_follows_it() {
+    let mut c = tool_axis(&[]);
+    let still = Some(&[0.0; 6][..]);
+    // Tool x along world +y: the approach pushes along +y (K_v·v = 1 N), then the setpoint
+    // has moved 0.1 mm along +y (1000·1e-4 more).
+    let (tau, ch) = tick(&mut c, 0, &Q_Y, None, &[], still);
+    assert!(close(&tau[..3], &[0.0, 1.0, 3.0]), "{tau:?}");
+    assert_eq!(ch[5], 0.0);
+    let (tau, _) = tick(&mut c, 1, &Q_Y, None, &[], still);
+    assert!(close(&tau[..3], &[0.0, 1.1, 3.0]), "{tau:?}");
+    // Turned to world +x: the 0.2 mm already travelled along +y stays a position error, the
+    // approach now runs along +x.
+    let (tau, _) = tick(&mut c, 2, &Q_X, None, &[], still);
+    assert!(close(&tau[..3], &[1.0, 0.2, 3.0]), "{tau:?}");
+    let (tau, _) = tick(&mut c, 3, &Q_X, None, &[], still);
+    assert!(close(&tau[..3], &[1.1, 0.2, 3.0]), "{tau:?}");
+    // MezP: the distance travelled along the turning axis (3 mm along +x, not the 1 mm along y).
+    let moved = [0.503, 0.001, 0.2, 0.0, -std::f64::consts::FRAC_PI_2, 0.0];
+    let (_, ch) = tick(&mut c, 4, &moved, None, &[], still);
+    assert!((ch[5] - 0.003).abs() < 1e-12, "{ch:?}");
+}
+
+#[test]
+fn tool_frame_axis_measures_and_pushes_along_the_turned_axis() {
+    let mut c = tool_axis(&[]);
+    // 5 N along the sensor's x, which points along world +y: f_m = 5 > 2 N, eq. 1 gives
+    // 10 + 0.5·(10 − 5) = 12.5 N along +y.
+    let (tau, ch) = tick(&mut c, 0, &Q_Y, Some(5.0), &[], Some(&[0.0; 6]));
+    assert!(close(&tau[..3], &[0.0, 12.5, 3.0]), "{tau:?}");
+    assert!(close(&[ch[1], ch[6], ch[7]], &[5.0, 1.0, 12.5]), "{ch:?}");
+    // The same tool pointing down gives the world-frame result of `[0, 0, −1]`.
+    let mut c = tool_axis(&[]);
+    let (tau, _) = tick(&mut c, 0, &Q, Some(5.0), &[], None);
+    assert!(
+        close(&tau, &[0.0, 0.0, -12.5 + 3.0, 0.0, 0.0, 0.0]),
+        "{tau:?}"
+    );
+}
+
 #[test]
 fn create_names_what_is_missing() {
     let create = |robot: &RobotInfo, values: &[(&str, ParamValue)]| {
