@@ -320,7 +320,10 @@ impl Base {
         force.insert("value".into(), Value::Float(f_d));
         if preset == "soft_spring" {
             let duration = scene.get("duration_s").and_then(as_number).unwrap_or(0.0);
-            scene.insert("duration_s".into(), Value::Float(duration.max(SPRING_DURATION_S)));
+            scene.insert(
+                "duration_s".into(),
+                Value::Float(duration.max(SPRING_DURATION_S)),
+            );
         }
         let params = table_mut(table_mut(&mut scene, "controller")?, "params")?;
         if params.contains_key("f_d_n") {

@@ -3,10 +3,10 @@
 use forcelab_sdk::{ControllerError, Params};
 use jic_core::rig::{Design, N_STATES};
 
-/// Which law turns the estimate into the control force (README §3).
+/// Which law turns the estimate into the control force (README §9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Law {
-    /// The paper's route (seed A6–A15, jic_core README §5.1): the LQR of the φ-averaged system
+    /// The paper's route (seed A6–A15, README §5.1): the LQR of the φ-averaged system
     /// of the measured θ-group, φ = φ(α̂; σ); at the paper's σ a constant gain.
     Expected,
     /// The probability-weighted law (U) on the coupled solution (R) of the θ-group:
@@ -16,7 +16,7 @@ pub enum Law {
     Regime,
 }
 
-/// Which state estimate feeds the law (README §2).
+/// Which state estimate feeds the law (README §11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ObserverKind {
     /// Full order, eqs. (7)–(8): the seven physical states with L_f / L_c switched by θ.
@@ -85,7 +85,7 @@ fn choice<T: Copy>(name: &str, value: &str, options: &[(&str, T)]) -> Result<T, 
         })
 }
 
-/// Default diag(Q) on [x_r, x_s, ẋ_r, ẋ_s, x_e, ẋ_e, z, ξ] in SI units (README §4).
+/// Default diag(Q) on [x_r, x_s, ẋ_r, ẋ_s, x_e, ẋ_e, z, ξ] in SI units (README §10).
 pub const DEFAULT_Q: [f64; N_STATES] = [1.0, 1.0, 10.0, 1e-3, 1e-6, 1e-9, 1e-6, 1.0];
 
 impl Config {

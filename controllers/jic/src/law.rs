@@ -1,4 +1,4 @@
-//! The control force from the estimate (jic_core README §4–§5): per measured θ-group a table
+//! The control force from the estimate (README §4–§5): per measured θ-group a table
 //! of gains (K, k) over the regime probability φ, interpolated linearly at φ(α̂; σ), and
 //! u = −(K x̂ + k). The three [`Law`]s differ only in how the table is filled at create.
 

@@ -1,5 +1,5 @@
 //! jic: the Jump Impact Controller of Chiu & Lee on the beam rig's rate servo. The derivation
-//! is in `controllers/jic_core/README.md`, the plugin's choices in `controllers/jic/README.md`.
+//! and the plugin's choices are in `controllers/jic/README.md` (cited below as README §).
 //!
 //! At create it designs, from the rig's nominal model (`BeamRig::sheet`, SI units along the
 //! tip arc, x = L·(q − `expected_surface_rad`)), the law of each measured θ-group

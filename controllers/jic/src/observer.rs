@@ -1,4 +1,4 @@
-//! State estimation for the law (jic_core README §6, seed eqs. (7)–(8)): the full-order
+//! State estimation for the law (README §6 and §11, seed eqs. (7)–(8)): the full-order
 //! observer with gains L_f / L_c switched by the measured θ-group, the experiment's reduced
 //! 4th-order observer, or plain differencing. The observers are sampled: the model of the
 //! θ-group propagated exactly over one control period with the control force held

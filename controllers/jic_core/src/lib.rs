@@ -1,6 +1,6 @@
 //! Mathematical core of the Chiu & Lee Jump Impact Controller (JIC).
 //!
-//! The derivation is in this crate's `README.md`; every public item names the equation it
+//! The derivation is in `controllers/jic/README.md` (Part I); every public item names the equation it
 //! implements there.
 //!
 //! - [`jlq`]: [`JlqProblem`], [`solve`] — the coupled Riccati equations (R) (seed 12a–d), the
