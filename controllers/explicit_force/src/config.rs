@@ -88,38 +88,6 @@ pub struct Config {
     pub velocity_window: Vec<usize>,
 }
 
-fn finite(name: &str, x: f64) -> Result<f64, ControllerError> {
-    if x.is_finite() {
-        Ok(x)
-    } else {
-        Err(ControllerError::new(format!(
-            "parameter `{name}`: expected a finite number, found {x}"
-        )))
-    }
-}
-
-fn non_negative(p: &mut Params, name: &str, default: f64) -> Result<f64, ControllerError> {
-    let x = finite(name, p.number_or(name, default)?)?;
-    if x >= 0.0 {
-        Ok(x)
-    } else {
-        Err(ControllerError::new(format!(
-            "parameter `{name}`: must be >= 0, found {x}"
-        )))
-    }
-}
-
-fn positive(p: &mut Params, name: &str, default: f64) -> Result<f64, ControllerError> {
-    let x = non_negative(p, name, default)?;
-    if x > 0.0 {
-        Ok(x)
-    } else {
-        Err(ControllerError::new(format!(
-            "parameter `{name}`: must be > 0, found {x}"
-        )))
-    }
-}
-
 fn axis(p: &mut Params) -> Result<Vector3<f64>, ControllerError> {
     let v = p.numbers("force_axis")?.unwrap_or(vec![0.0, 0.0, -1.0]);
     let bad = |why: &str| ControllerError::new(format!("parameter `force_axis`: {why}"));
@@ -165,7 +133,7 @@ fn windows(p: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError> {
 }
 
 fn impact(p: &mut Params) -> Result<ImpactSchedule, ControllerError> {
-    let gain = finite("impact_gain", p.number_or("impact_gain", -0.5)?)?;
+    let gain = p.finite_or("impact_gain", -0.5)?;
     if gain >= 0.0 {
         return Err(ControllerError::new(format!(
             "parameter `impact_gain`: the impact phase uses a negative proportional gain, found {gain}"
@@ -173,33 +141,33 @@ fn impact(p: &mut Params) -> Result<ImpactSchedule, ControllerError> {
     }
     Ok(ImpactSchedule {
         gain,
-        impact_duration_s: non_negative(p, "impact_duration_s", 0.15)?,
-        blend_duration_s: non_negative(p, "blend_duration_s", 0.15)?,
+        impact_duration_s: p.non_negative_or("impact_duration_s", 0.15)?,
+        blend_duration_s: p.non_negative_or("blend_duration_s", 0.15)?,
     })
 }
 
 fn force_gains(p: &mut Params) -> Result<ForceGains, ControllerError> {
     Ok(ForceGains {
-        kfp: non_negative(p, "kfp", 0.5)?,
-        kfi_1_s: non_negative(p, "kfi_1_s", 22.5)?,
-        kfd_s: non_negative(p, "kfd_s", 0.0)?,
-        kv_n_s_m: non_negative(p, "kv_n_s_m", 0.0)?,
+        kfp: p.non_negative_or("kfp", 0.5)?,
+        kfi_1_s: p.non_negative_or("kfi_1_s", 22.5)?,
+        kfd_s: p.non_negative_or("kfd_s", 0.0)?,
+        kv_n_s_m: p.non_negative_or("kv_n_s_m", 0.0)?,
         impact: impact(p)?,
     })
 }
 
 fn position(p: &mut Params) -> Result<PositionGains, ControllerError> {
     Ok(PositionGains {
-        kp_n_m: non_negative(p, "kp_pos_n_m", 20000.0)?,
-        kd_n_s_m: non_negative(p, "kd_pos_n_s_m", 150.0)?,
-        kp_nm_rad: non_negative(p, "kp_rot_nm_rad", 50.0)?,
-        kd_nm_s_rad: non_negative(p, "kd_rot_nm_s_rad", 0.3)?,
+        kp_n_m: p.non_negative_or("kp_pos_n_m", 20000.0)?,
+        kd_n_s_m: p.non_negative_or("kd_pos_n_s_m", 150.0)?,
+        kp_nm_rad: p.non_negative_or("kp_rot_nm_rad", 50.0)?,
+        kd_nm_s_rad: p.non_negative_or("kd_rot_nm_s_rad", 0.3)?,
     })
 }
 
 fn switch(p: &mut Params) -> Result<SwitchConfig, ControllerError> {
-    let on_n = finite("switch_on_n", p.number_or("switch_on_n", 2.0)?)?;
-    let off_n = finite("switch_off_n", p.number_or("switch_off_n", 1.0)?)?;
+    let on_n = p.finite_or("switch_on_n", 2.0)?;
+    let off_n = p.finite_or("switch_off_n", 1.0)?;
     if off_n > on_n {
         return Err(ControllerError::new(format!(
             "parameters `switch_off_n` ({off_n}) must be <= `switch_on_n` ({on_n})"
@@ -208,7 +176,7 @@ fn switch(p: &mut Params) -> Result<SwitchConfig, ControllerError> {
     Ok(SwitchConfig {
         on_n,
         off_n,
-        rate_hz: positive(p, "switch_rate_hz", 150.0)?,
+        rate_hz: p.positive_or("switch_rate_hz", 150.0)?,
         bidirectional: p.bool_or("bidirectional", true)?,
     })
 }
@@ -221,15 +189,12 @@ impl Config {
             mode,
             force_axis: axis(p)?,
             axis_frame: AxisFrame::parse(&p.string_or("force_axis_frame", "world")?)?,
-            force_n: finite("force_n", p.number_or("force_n", 10.0)?)?,
+            force_n: p.finite_or("force_n", 10.0)?,
             gains: force_gains(p)?,
             feedforward: p.bool_or("feedforward", mode.default_feedforward())?,
-            filter_a_rad_s: positive(p, "filter_a_rad_s", 10.0)?,
+            filter_a_rad_s: p.positive_or("filter_a_rad_s", 10.0)?,
             position: position(p)?,
-            approach_velocity_m_s: finite(
-                "approach_velocity_m_s",
-                p.number_or("approach_velocity_m_s", 0.002)?,
-            )?,
+            approach_velocity_m_s: p.finite_or("approach_velocity_m_s", 0.002)?,
             switch: switch(p)?,
             velocity_window: windows(p, n)?,
         })
@@ -290,7 +255,9 @@ mod tests {
         assert!(err("force_axis_frame", ParamValue::Text("base".into())).contains("world or tool"));
         assert!(err("impact_gain", ParamValue::Number(0.5)).contains("negative"));
         assert!(err("switch_off_n", ParamValue::Number(3.0)).contains("<= `switch_on_n`"));
-        assert!(err("kfp", ParamValue::Number(-1.0)).contains("`kfp`: must be >= 0"));
+        assert!(
+            err("kfp", ParamValue::Number(-1.0)).contains("`kfp`: expected a finite number >= 0")
+        );
         assert!(err("velocity_window", ParamValue::Numbers(vec![2.5])).contains("whole"));
         assert!(err("velocity_window", ParamValue::Text("x".into())).contains("or an array"));
         assert!(err("kfpp", ParamValue::Number(1.0)).starts_with("unknown parameter `kfpp`"));

@@ -61,16 +61,6 @@ pub struct Config {
     pub initial_estimate_rad: Option<f64>,
 }
 
-fn positive(name: &str, v: f64) -> Result<f64, ControllerError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(v)
-    } else {
-        Err(ControllerError::new(format!(
-            "parameter `{name}` must be finite and > 0, found {v}"
-        )))
-    }
-}
-
 fn choice<T: Copy>(name: &str, value: &str, options: &[(&str, T)]) -> Result<T, ControllerError> {
     options
         .iter()
@@ -102,11 +92,11 @@ impl Config {
                 ))
             })?;
         }
-        design.r = positive("r", p.number_or("r", 1.0)?)?;
-        design.sigma = positive("sigma", p.number_or("sigma", design.sigma)?)?;
-        design.alpha_hat_rate = p.number_or("alpha_hat_rate_n_s", design.alpha_hat_rate)?;
-        design.f_d = p.number_or("f_d_n", design.f_d)?;
-        design.f_push = p.number_or("free_push_n", 0.0)?;
+        design.r = p.positive_or("r", 1.0)?;
+        design.sigma = p.positive_or("sigma", design.sigma)?;
+        design.alpha_hat_rate = p.finite_or("alpha_hat_rate_n_s", design.alpha_hat_rate)?;
+        design.f_d = p.finite_or("f_d_n", design.f_d)?;
+        design.f_push = p.finite_or("free_push_n", 0.0)?;
         let law = choice(
             "law",
             &p.string_or("law", "expected")?,
@@ -134,18 +124,16 @@ impl Config {
             law,
             observer,
             bias,
-            filter_tau_s: positive("filter_tau_s", p.number_or("filter_tau_s", 0.02)?)?,
-            threshold_n: p.number_or("threshold_n", 0.1)?,
-            expected_surface_rad: p.number_or("expected_surface_rad", 0.0)?,
-            lever_m: positive("lever_m", p.number_or("lever_m", 0.40)?)?,
-            servo_gain_nm_s_rad: positive(
-                "servo_gain_nm_per_rad_s",
-                p.number_or("servo_gain_nm_per_rad_s", 0.06 * 30.0 * 0.75 * 3.7234)?,
-            )?,
-            force_sign: p.number_or("force_sign", 1.0)?,
-            max_rate_rad_s: positive("max_rate_rad_s", p.number_or("max_rate_rad_s", 3.0)?)?,
-            observer_w: positive("observer_w", p.number_or("observer_w", 1e3)?)?,
-            observer_v: positive("observer_v", p.number_or("observer_v", 1e-8)?)?,
+            filter_tau_s: p.positive_or("filter_tau_s", 0.02)?,
+            threshold_n: p.finite_or("threshold_n", 0.1)?,
+            expected_surface_rad: p.finite_or("expected_surface_rad", 0.0)?,
+            lever_m: p.positive_or("lever_m", 0.40)?,
+            servo_gain_nm_s_rad: p
+                .positive_or("servo_gain_nm_per_rad_s", 0.06 * 30.0 * 0.75 * 3.7234)?,
+            force_sign: p.finite_or("force_sign", 1.0)?,
+            max_rate_rad_s: p.positive_or("max_rate_rad_s", 3.0)?,
+            observer_w: p.positive_or("observer_w", 1e3)?,
+            observer_v: p.positive_or("observer_v", 1e-8)?,
             initial_estimate_rad: p.number("initial_estimate_rad")?,
         };
         p.finish()?;

@@ -108,6 +108,42 @@ impl Params {
         Ok(self.number(name)?.unwrap_or(default))
     }
 
+    /// A finite number parameter, `default` if the scene does not set it.
+    pub fn finite_or(&mut self, name: &str, default: f64) -> Result<f64, ControllerError> {
+        self.checked_or(name, default, "a finite number", f64::is_finite)
+    }
+
+    /// A finite number ≥ 0, `default` if the scene does not set it.
+    pub fn non_negative_or(&mut self, name: &str, default: f64) -> Result<f64, ControllerError> {
+        self.checked_or(name, default, "a finite number >= 0", |x| {
+            x.is_finite() && x >= 0.0
+        })
+    }
+
+    /// A finite number > 0, `default` if the scene does not set it.
+    pub fn positive_or(&mut self, name: &str, default: f64) -> Result<f64, ControllerError> {
+        self.checked_or(name, default, "a finite number > 0", |x| {
+            x.is_finite() && x > 0.0
+        })
+    }
+
+    fn checked_or(
+        &mut self,
+        name: &str,
+        default: f64,
+        expected: &str,
+        ok: impl Fn(f64) -> bool,
+    ) -> Result<f64, ControllerError> {
+        let x = self.number_or(name, default)?;
+        if ok(x) {
+            Ok(x)
+        } else {
+            Err(ControllerError::new(format!(
+                "parameter `{name}`: expected {expected}, found {x}"
+            )))
+        }
+    }
+
     /// One value per joint: a scalar broadcasts to all `n`, an array must have `n` entries;
     /// `default` for every joint if the scene does not set it.
     pub fn per_joint(
@@ -250,5 +286,22 @@ mod tests {
         assert!(p.number("flag").is_err());
         assert!(p.numbers("name").is_err());
         assert_eq!(p.finish(), Ok(()));
+    }
+
+    #[test]
+    fn checked_numbers_reject_out_of_range_values() {
+        let mut p = params(vec![
+            ("zero", ParamValue::Number(0.0)),
+            ("neg", ParamValue::Number(-1.0)),
+            ("nan", ParamValue::Number(f64::NAN)),
+        ]);
+        assert_eq!(p.non_negative_or("zero", 1.0), Ok(0.0));
+        assert_eq!(
+            p.positive_or("zero", 1.0).map_err(|e| e.to_string()),
+            Err("parameter `zero`: expected a finite number > 0, found 0".into())
+        );
+        assert!(p.non_negative_or("neg", 1.0).is_err());
+        assert!(p.finite_or("nan", 1.0).is_err());
+        assert_eq!(p.positive_or("absent", 2.5), Ok(2.5));
     }
 }
