@@ -2,7 +2,7 @@
 //! and the plugin's choices are in `controllers/jic/README.md` (cited below as README §).
 //!
 //! At create it designs, from the rig's nominal model (`BeamRig::sheet`, SI units along the
-//! tip arc, x = L·(q − `expected_surface_rad`)), the law of each measured θ-group
+//! tip arc, x = L·(q − `expected_surface_rad`), m_r from the host's joint inertia), the law of each measured θ-group
 //! ([`law`]) and the observer ([`observer`]). Each tick (T = the scene's control period):
 //!
 //! 1. θ = T(s) f_m: the gauge force (`wrench[1]`·`force_sign`) through the first-order filter
@@ -42,6 +42,19 @@ pub struct Jic {
     last_u_n: f64,
 }
 
+/// The design model: `BeamRig::sheet` with, where the host offers model services, the
+/// manipulator mass from the nominal model's joint inertia J at q = 0 (m_r = J/L² − m_s).
+fn nominal_rig(ctx: &CreateContext<'_>, cfg: &Config) -> Result<BeamRig, ControllerError> {
+    let rig = BeamRig::sheet(cfg.servo_gain_nm_s_rad, cfg.lever_m);
+    let Some(model) = ctx.model() else {
+        return Ok(rig);
+    };
+    let mut inertia = [0.0];
+    model.mass_matrix(&[0.0], &mut inertia)?;
+    rig.with_total_mass(inertia[0] / (cfg.lever_m * cfg.lever_m))
+        .map_err(|e| ControllerError::new(format!("nominal model: {e}")))
+}
+
 impl Controller for Jic {
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         if ctx.robot().command_kind != CommandKind::JointRate {
@@ -54,7 +67,7 @@ impl Controller for Jic {
         }
         let period_s = ctx.control_period_s();
         let cfg = Config::from_params(ctx.params())?;
-        let rig = BeamRig::sheet(cfg.servo_gain_nm_s_rad, cfg.lever_m);
+        let rig = nominal_rig(ctx, &cfg)?;
         let law = JicLaw::new(cfg.law, &rig, &cfg.design, cfg.bias)?;
         let initial_m = cfg
             .initial_estimate_rad

@@ -99,6 +99,22 @@ impl BeamRig {
         }
     }
 
+    /// The same rig with the manipulator mass taken from the total mass at the tip,
+    /// m_r = m_total − m_s (m_total = J/L² from the nominal model's joint inertia J).
+    pub fn with_total_mass(self, m_total_kg: f64) -> Result<Self, JicError> {
+        let m_r = m_total_kg - self.m_s;
+        if !(m_r.is_finite() && m_r > 0.0) {
+            return Err(JicError::Invalid {
+                what: "total tip mass".into(),
+                why: format!(
+                    "{m_total_kg} kg leaves no manipulator mass beside the sensor's {} kg",
+                    self.m_s
+                ),
+            });
+        }
+        Ok(Self { m_r, ..self })
+    }
+
     fn check(&self) -> Result<(), JicError> {
         let pos = [
             self.m_r, self.m_s, self.m_e, self.k_s, self.k_e, self.k_1, self.tau_z,

@@ -270,3 +270,11 @@ fn four_regime_problem_solves() {
     // Regime 1 → 2 jumps (rate 1/s) but regime 4 → 3 too: the group structure is symmetric.
     assert!(rel(&sol.gains[0], &sol.gains[3]) < 1e-9);
 }
+
+#[test]
+fn total_mass_sets_the_manipulator_mass() {
+    let rig = BeamRig::sheet(5.02659, 0.4).with_total_mass(0.25).unwrap();
+    assert!((rig.m_r - 0.188).abs() < 1e-12);
+    assert!((rig.b_r - 5.02659 / 0.16).abs() < 1e-12);
+    assert!(BeamRig::sheet(5.02659, 0.4).with_total_mass(0.05).is_err());
+}
