@@ -161,53 +161,46 @@ mod tests {
             .collect()
     }
 
-    #[test]
-    fn weighted_law_is_the_core_probability_weighted_control() {
-        // σ = 0.02 /N: α̂ = ±56 N gives φ between 0.17 and 0.83, so the interpolation is exercised.
+    /// Checks `law` against `reference(group problem, x̂, φ)` in both θ-groups, relative `tol`.
+    fn check_against(
+        law: Law,
+        sigma: f64,
+        tol: f64,
+        reference: impl Fn(&JlqProblem, &DVector<f64>, f64) -> f64,
+    ) {
         let rig = BeamRig::sheet(5.02659, 0.4);
-        let d = design(0.02);
-        let law = JicLaw::new(Law::Weighted, &rig, &d, true).unwrap();
+        let d = design(sigma);
+        let jic = JicLaw::new(law, &rig, &d, true).unwrap();
         for group in [false, true] {
-            let sol = solve(
-                &rig.group_problem(&d, group).unwrap(),
-                &SolveOptions::default(),
-            )
-            .unwrap();
+            let problem = rig.group_problem(&d, group).unwrap();
             for x in states() {
-                let phi = law.phi(&x);
                 let xd = DVector::from_column_slice(x.as_slice());
-                let expected = sol.control(&xd, &[1.0 - phi, phi]).unwrap()[0];
-                let u = law.force(&x, group);
+                let expected = reference(&problem, &xd, jic.phi(&x));
+                let u = jic.force(&x, group);
                 assert!(
-                    (u - expected).abs() < 1e-9 * (1.0 + expected.abs()),
-                    "{u} vs {expected}"
+                    (u - expected).abs() < tol * (1.0 + expected.abs()),
+                    "{law:?}: {u} vs {expected}"
                 );
             }
         }
     }
 
     #[test]
+    fn weighted_law_is_the_core_probability_weighted_control() {
+        // σ = 0.02 /N: α̂ = ±56 N gives φ between 0.17 and 0.83, so the interpolation is exercised.
+        check_against(Law::Weighted, 0.02, 1e-9, |problem, x, phi| {
+            let sol = solve(problem, &SolveOptions::default()).unwrap();
+            sol.control(x, &[1.0 - phi, phi]).unwrap()[0]
+        });
+    }
+
+    #[test]
     fn expected_law_at_tiny_sigma_is_the_half_half_averaged_lqr() {
-        let rig = BeamRig::sheet(5.02659, 0.4);
-        let d = design(1e-11);
-        let law = JicLaw::new(Law::Expected, &rig, &d, true).unwrap();
-        for group in [false, true] {
-            let avg = rig
-                .group_problem(&d, group)
-                .unwrap()
-                .averaged(&[0.5, 0.5])
-                .unwrap();
+        check_against(Law::Expected, 1e-11, 1e-6, |problem, x, _| {
+            let avg = problem.averaged(&[0.5, 0.5]).unwrap();
             let sol = solve(&avg, &SolveOptions::default()).unwrap();
-            for x in states() {
-                let xd = DVector::from_column_slice(x.as_slice());
-                let expected = sol.control(&xd, &[1.0]).unwrap()[0];
-                let u = law.force(&x, group);
-                assert!(
-                    (u - expected).abs() < 1e-6 * (1.0 + expected.abs()),
-                    "{u} vs {expected}"
-                );
-            }
-        }
+            sol.control(x, &[1.0]).unwrap()[0]
+        });
     }
 
     #[test]
