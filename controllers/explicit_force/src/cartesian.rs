@@ -1,7 +1,7 @@
 //! Cartesian quantities from the model services: poses, `ẋ = J q̇`, `τ = Jᵀ f`, and the
 //! first-order impedance (Cartesian PD) of Volpe & Khosla eq. 25.
 
-use nalgebra::{Matrix3, Rotation3, Vector3, Vector6};
+use nalgebra::{Vector3, Vector6};
 
 use crate::config::PositionGains;
 
@@ -25,14 +25,9 @@ pub fn joint_torques(jacobian: &[f64], wrench: &Vector6<f64>, tau: &mut [f64]) {
     }
 }
 
-/// Orientation error `R_c R_mᵀ` as a rotation vector (axis × angle, rad, world frame).
-pub fn orientation_error(commanded: &Matrix3<f64>, measured: &Matrix3<f64>) -> Vector3<f64> {
-    Rotation3::from_matrix(&(commanded * measured.transpose())).scaled_axis()
-}
-
 /// Eq. 25 without the Jacobian: the wrench `K_v Δẋ + K_p Δx` of the first-order impedance,
-/// with `Δx = x_c − x_m` (orientation error as a rotation vector) and `Δẋ = ẋ_c − ẋ_m`
-/// (commanded angular velocity zero).
+/// with `Δx = x_c − x_m` ([`Pose::error_to`]: orientation error as a rotation vector) and
+/// `Δẋ = ẋ_c − ẋ_m` (commanded angular velocity zero).
 pub fn impedance_wrench(
     g: &PositionGains,
     commanded: &Pose,
@@ -40,16 +35,18 @@ pub fn impedance_wrench(
     measured: &Pose,
     twist_m: &Vector6<f64>,
 ) -> Vector6<f64> {
-    let force = g.kp_n_m * (commanded.position - measured.position)
+    let error = measured.error_to(commanded);
+    let force = g.kp_n_m * error.fixed_rows::<3>(0)
         + g.kd_n_s_m * (velocity_c - twist_m.fixed_rows::<3>(0));
-    let moment = g.kp_nm_rad * orientation_error(&commanded.rotation, &measured.rotation)
-        - g.kd_nm_s_rad * twist_m.fixed_rows::<3>(3);
+    let moment =
+        g.kp_nm_rad * error.fixed_rows::<3>(3) - g.kd_nm_s_rad * twist_m.fixed_rows::<3>(3);
     Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::{Matrix3, Rotation3};
 
     #[test]
     fn twist_and_torques_are_transposes() {
@@ -88,18 +85,5 @@ mod tests {
         );
         let expected = Vector6::new(0.0, 0.0, -10.0 - 5.0, 0.0, 0.0, 0.5 - 2.0);
         assert!((w - expected).norm() < 1e-12, "{w}");
-    }
-
-    #[test]
-    fn pose_reads_column_major() {
-        let mut m = [0.0; 16];
-        m[0] = 1.0;
-        m[6] = 1.0; // R(2,1) = 1
-        m[9] = -1.0; // R(1,2) = −1
-        m[15] = 1.0;
-        m[12..15].copy_from_slice(&[0.5, 0.0, 0.2]);
-        let p = Pose::from_matrix(&m);
-        assert_eq!(p.position, Vector3::new(0.5, 0.0, 0.2));
-        assert_eq!(p.rotation * Vector3::y(), Vector3::z());
     }
 }
