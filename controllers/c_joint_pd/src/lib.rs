@@ -144,49 +144,9 @@ mod plugin_tests {
         }
         FL_OK
     }
-    unsafe extern "C" fn no2(_: *mut c_void, _: *const f64, _: *mut f64) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn no3(_: *mut c_void, _: *const f64, _: usize, _: *mut f64) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn no3b(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn no4(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: usize,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn no4b(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: *const f64,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-
     const MODEL: FlModel = FlModel {
-        struct_size: size_of::<FlModel>() as u32,
-        ctx: ptr::null_mut(),
-        link_pose: no3,
-        jacobian: no3,
-        jdot_qdot: no4,
-        mass_matrix: no2,
         gravity,
-        coriolis: no3b,
-        inverse_dynamics: no4b,
+        ..FlModel::UNAVAILABLE
     };
 
     fn descriptor(lib: &libloading::Library) -> FlDescriptor {

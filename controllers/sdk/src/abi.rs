@@ -115,6 +115,67 @@ pub struct FlModel {
         unsafe extern "C" fn(*mut c_void, *const f64, *const f64, *const f64, *mut f64) -> FlStatus,
 }
 
+impl FlModel {
+    /// A table whose every service fails with `FL_ERROR`, `struct_size` set and a null
+    /// context: the base of a fake host in tests, which overrides the services it needs
+    /// (`FlModel { gravity: my_gravity, ..FlModel::UNAVAILABLE }`).
+    pub const UNAVAILABLE: FlModel = FlModel {
+        struct_size: size_of::<FlModel>() as u32,
+        ctx: std::ptr::null_mut(),
+        link_pose: unavailable::link,
+        jacobian: unavailable::link,
+        jdot_qdot: unavailable::link_with_rate,
+        mass_matrix: unavailable::at_q,
+        gravity: unavailable::at_q,
+        coriolis: unavailable::with_rate,
+        inverse_dynamics: unavailable::with_acceleration,
+    };
+}
+
+/// The failing services of [`FlModel::UNAVAILABLE`], one per signature.
+mod unavailable {
+    use super::{FlStatus, FL_ERROR};
+    use std::ffi::c_void;
+
+    pub(super) unsafe extern "C" fn link(
+        _: *mut c_void,
+        _: *const f64,
+        _: usize,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+    pub(super) unsafe extern "C" fn link_with_rate(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: usize,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+    pub(super) unsafe extern "C" fn at_q(_: *mut c_void, _: *const f64, _: *mut f64) -> FlStatus {
+        FL_ERROR
+    }
+    pub(super) unsafe extern "C" fn with_rate(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+    pub(super) unsafe extern "C" fn with_acceleration(
+        _: *mut c_void,
+        _: *const f64,
+        _: *const f64,
+        _: *const f64,
+        _: *mut f64,
+    ) -> FlStatus {
+        FL_ERROR
+    }
+}
+
 /// Arguments of `create`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]

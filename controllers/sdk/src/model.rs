@@ -203,7 +203,6 @@ mod tests {
     use std::ffi::c_void;
 
     use super::*;
-    use crate::abi::FL_ERROR;
 
     unsafe extern "C" fn pose(
         _: *mut c_void,
@@ -218,50 +217,10 @@ mod tests {
         }
         FL_OK
     }
-    unsafe extern "C" fn jac(_: *mut c_void, _: *const f64, _: usize, _: *mut f64) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn jdqd(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: usize,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn two(_: *mut c_void, _: *const f64, _: *mut f64) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn three(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-    unsafe extern "C" fn four(
-        _: *mut c_void,
-        _: *const f64,
-        _: *const f64,
-        _: *const f64,
-        _: *mut f64,
-    ) -> FlStatus {
-        FL_ERROR
-    }
-
     fn model() -> Model {
         let raw = FlModel {
-            struct_size: std::mem::size_of::<FlModel>() as u32,
-            ctx: std::ptr::null_mut(),
             link_pose: pose,
-            jacobian: jac,
-            jdot_qdot: jdqd,
-            mass_matrix: two,
-            gravity: two,
-            coriolis: three,
-            inverse_dynamics: four,
+            ..FlModel::UNAVAILABLE
         };
         // SAFETY: the services above follow the contract for 1 joint and 2 links.
         unsafe { Model::from_raw(raw, 1, 2) }

@@ -92,33 +92,6 @@ unsafe extern "C" fn gravity(_: *mut c_void, q: *const f64, tau: *mut f64) -> Fl
     }
     FL_OK
 }
-unsafe extern "C" fn fail3(_: *mut c_void, _: *const f64, _: *mut f64) -> FlStatus {
-    FL_ERROR
-}
-unsafe extern "C" fn fail4(_: *mut c_void, _: *const f64, _: usize, _: *mut f64) -> FlStatus {
-    FL_ERROR
-}
-unsafe extern "C" fn fail5(
-    _: *mut c_void,
-    _: *const f64,
-    _: *const f64,
-    _: usize,
-    _: *mut f64,
-) -> FlStatus {
-    FL_ERROR
-}
-unsafe extern "C" fn fail4b(_: *mut c_void, _: *const f64, _: *const f64, _: *mut f64) -> FlStatus {
-    FL_ERROR
-}
-unsafe extern "C" fn fail5b(
-    _: *mut c_void,
-    _: *const f64,
-    _: *const f64,
-    _: *const f64,
-    _: *mut f64,
-) -> FlStatus {
-    FL_ERROR
-}
 
 /// A two-joint robot, its parameters and model, owned for the test.
 struct Host {
@@ -185,15 +158,8 @@ impl Host {
             _param_text: param_text,
             params: raw_params,
             model: FlModel {
-                struct_size: size_of::<FlModel>() as u32,
-                ctx: ptr::null_mut(),
-                link_pose: fail4,
-                jacobian: fail4,
-                jdot_qdot: fail5,
-                mass_matrix: fail3,
                 gravity,
-                coriolis: fail4b,
-                inverse_dynamics: fail5b,
+                ..FlModel::UNAVAILABLE
             },
             robot: unsafe { std::mem::zeroed() },
             args: unsafe { std::mem::zeroed() },
@@ -450,7 +416,7 @@ fn step_checks_the_sizes_it_was_created_for() {
 #[test]
 fn a_failing_model_service_is_an_error_of_step() {
     let mut host = Host::new(&[]);
-    host.model.gravity = fail3;
+    host.model.gravity = FlModel::UNAVAILABLE.gravity;
     host.args.model = &host.model;
     let (status, instance, _, _) = host.create(256);
     assert_eq!(status, FL_OK);
