@@ -5,11 +5,6 @@ use nalgebra::Vector3;
 
 use crate::law::{ForceGains, ImpactSchedule, Mode};
 
-/// Default n of eq. 27 per joint: 5 for joints 1–3, 3 for the wrist (Volpe & Khosla §6.1).
-const DEFAULT_WINDOWS: [f64; 6] = [5.0, 5.0, 5.0, 3.0, 3.0, 3.0];
-/// Largest accepted `velocity_window`, cycles.
-const MAX_WINDOW: f64 = 10_000.0;
-
 /// Gains of the first-order impedance (Cartesian PD, eq. 25) on the position-controlled
 /// directions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,35 +98,6 @@ fn axis(p: &mut Params) -> Result<Vector3<f64>, ControllerError> {
     }
 }
 
-/// `velocity_window`: a scalar for every joint, or an array truncated or extended (with its
-/// last value) to `n` joints.
-fn windows(p: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError> {
-    let values = match p.numbers("velocity_window") {
-        Ok(v) => v.unwrap_or_else(|| DEFAULT_WINDOWS.to_vec()),
-        Err(_) => vec![p
-            .number("velocity_window")
-            .map_err(|_| {
-                ControllerError::new(
-                    "parameter `velocity_window`: expected a number or an array of numbers",
-                )
-            })?
-            .unwrap_or(1.0)],
-    };
-    let last = values.last().copied().unwrap_or(1.0);
-    (0..n)
-        .map(|j| {
-            let w = values.get(j).copied().unwrap_or(last);
-            if w.fract() == 0.0 && (1.0..=MAX_WINDOW).contains(&w) {
-                Ok(w as usize)
-            } else {
-                Err(ControllerError::new(format!(
-                    "parameter `velocity_window`: expected whole numbers of cycles in 1..={MAX_WINDOW}, found {w}"
-                )))
-            }
-        })
-        .collect()
-}
-
 fn impact(p: &mut Params) -> Result<ImpactSchedule, ControllerError> {
     let gain = p.finite_or("impact_gain", -0.5)?;
     if gain >= 0.0 {
@@ -196,7 +162,7 @@ impl Config {
             position: position(p)?,
             approach_velocity_m_s: p.finite_or("approach_velocity_m_s", 0.002)?,
             switch: switch(p)?,
-            velocity_window: windows(p, n)?,
+            velocity_window: task_space::settings::windows(p, n)?,
         })
     }
 }
