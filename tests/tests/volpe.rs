@@ -25,18 +25,20 @@ fn run_volpe(scene: &str, label: &str, subs: &[(&str, &str)]) -> (Summary, PathB
     println!(
         "{label}: losses {}, rise {:?}, overshoot {:?}, sse {:?}, rms {:?}, settle {:?}, final {:?}",
         report.summary.contact_losses,
-        report.summary.rise_time_s,
-        report.summary.overshoot_rel,
-        report.summary.steady_state_error_rel,
-        report.summary.rms_force_error_n,
-        report.summary.settle_time_s,
-        report.summary.final_force_n
+        report.summary.force.rise_time_s,
+        report.summary.force.overshoot_rel,
+        report.summary.force.steady_state_error_rel,
+        report.summary.force.rms_force_error_n,
+        report.summary.force.settle_time_s,
+        report.summary.force.final_force_n
     );
     (report.summary, out, dir)
 }
 
 fn sse(s: &Summary) -> f64 {
-    s.steady_state_error_rel.expect("steady_state_error_rel")
+    s.force
+        .steady_state_error_rel
+        .expect("steady_state_error_rel")
 }
 
 /// Standard deviation of `force_measured_n` over `from_s ≤ t < to_s`.
@@ -78,7 +80,10 @@ fn integral_tracks_and_proportional_keeps_an_error_and_overshoots_with_gain() {
         sse(&p05),
         sse(&integral)
     );
-    let (o05, o10) = (p05.overshoot_rel.expect("o"), p10.overshoot_rel.expect("o"));
+    let (o05, o10) = (
+        p05.force.overshoot_rel.expect("o"),
+        p10.force.overshoot_rel.expect("o"),
+    );
     assert!(o10 > o05 + 0.2, "overshoot {o05} at K_fp 0.5, {o10} at 1.0");
 }
 

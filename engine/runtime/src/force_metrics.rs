@@ -27,7 +27,7 @@ pub const FINAL_FRACTION: f64 = 0.2;
 pub const SETTLE_BAND: f64 = 0.05;
 
 /// The force-tracking figures (see the module docs for each).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct ForceMetrics {
     /// 10 → 90 % rise time of the last reference step, s.
     pub rise_time_s: Option<f64>,

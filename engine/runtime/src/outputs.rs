@@ -2,7 +2,9 @@
 //! and writing them.
 
 use crate::error::RunError;
+use crate::force_metrics::ForceMetrics;
 use crate::recorder::Channel;
+use crate::regime_metrics::RegimeFigures;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -70,45 +72,15 @@ pub struct Summary {
     pub velocity_loop_delay_expected_s: Option<f64>,
     /// n·T: the paper's "three to five cycles" figure, s.
     pub velocity_lag_paper_s: Option<f64>,
-    /// 10 → 90 % rise time of the last `force_n` reference step after first contact (the
-    /// contact itself when the reference does not change), s. The force-tracking keys are null
-    /// without a `force_n` reference or a contact; see [`crate::force_metrics`].
-    pub rise_time_s: Option<f64>,
-    /// Peak of the measured force beyond that step's target, relative to the step size (≥ 0).
-    pub overshoot_rel: Option<f64>,
-    /// Mean of (reference − measured)/reference over the last 20 % of the run.
-    pub steady_state_error_rel: Option<f64>,
-    /// RMS of reference − measured force from first contact on, N.
-    pub rms_force_error_n: Option<f64>,
-    /// Time from the last step until the force stays within ±5 % of the step around the
-    /// reference, s (null if it does not).
-    pub settle_time_s: Option<f64>,
-    /// Mean measured force over the last 20 % of the run, N.
-    pub final_force_n: Option<f64>,
-    /// Time of the first tick at or after first contact at which the plugin's `regime` (else
-    /// `SHybrid`) channel is ≥ 0.5, s (null without that channel, a contact or a switch); see
+    /// The force-tracking keys `rise_time_s`, `overshoot_rel`, `steady_state_error_rel`,
+    /// `rms_force_error_n`, `settle_time_s`, `final_force_n` (null without a `force_n`
+    /// reference or a contact); see [`crate::force_metrics`].
+    #[serde(flatten)]
+    pub force: ForceMetrics,
+    /// The keys `regime_switch_time_s` and `intermediate_period_s`; see
     /// [`crate::regime_metrics`].
-    pub regime_switch_time_s: Option<f64>,
-    /// `regime_switch_time_s − first_contact_time_s`: Chiu & Lee's intermediate period, s.
-    pub intermediate_period_s: Option<f64>,
-}
-
-impl Summary {
-    /// Copies the force-tracking figures into their keys.
-    pub fn set_force_metrics(&mut self, m: &crate::force_metrics::ForceMetrics) {
-        self.rise_time_s = m.rise_time_s;
-        self.overshoot_rel = m.overshoot_rel;
-        self.steady_state_error_rel = m.steady_state_error_rel;
-        self.rms_force_error_n = m.rms_force_error_n;
-        self.settle_time_s = m.settle_time_s;
-        self.final_force_n = m.final_force_n;
-    }
-
-    /// Copies the regime-switch figures into their keys.
-    pub fn set_regime_figures(&mut self, f: &crate::regime_metrics::RegimeFigures) {
-        self.regime_switch_time_s = f.regime_switch_time_s;
-        self.intermediate_period_s = f.intermediate_period_s;
-    }
+    #[serde(flatten)]
+    pub regime: RegimeFigures,
 }
 
 /// `manifest.json`: what exactly was run.

@@ -36,7 +36,7 @@ pub fn regime_channel(channels: &[PluginChannel]) -> Option<usize> {
 }
 
 /// The two figures (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct RegimeFigures {
     /// Time of the first tick at or after first contact in the contact regime, s.
     pub regime_switch_time_s: Option<f64>,

@@ -554,11 +554,11 @@ impl<'a> Simulation<'a> {
             ..Summary::default()
         };
         self.velocity_lag(summary);
-        summary.set_regime_figures(&self.regime.figures(self.truth.first_contact_s));
+        summary.regime = self.regime.figures(self.truth.first_contact_s);
         if self.force_ref.is_some() {
             let period_s = self.scene.timing.control_period_s;
             let first_contact = self.truth.first_contact_s;
-            summary.set_force_metrics(&force_metrics(&self.force_series, period_s, first_contact));
+            summary.force = force_metrics(&self.force_series, period_s, first_contact);
         }
     }
 
