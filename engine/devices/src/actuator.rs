@@ -222,7 +222,12 @@ impl RateServo {
             ));
         }
         positive(SERVO, "max_rate_rad_s", config.max_rate_rad_s)?;
-        Ok(Self {
+        Ok(Self::at_rest(config))
+    }
+
+    /// The servo of a checked `config`, before its first sample.
+    fn at_rest(config: RateServoConfig) -> Self {
+        Self {
             period_s: 1.0 / config.servo_rate_hz,
             torque_per_amp: config.torque_per_amp(),
             config,
@@ -235,7 +240,7 @@ impl RateServo {
             current_a: 0.0,
             output_nm: 0.0,
             saturated: false,
-        })
+        }
     }
 
     /// The configuration.
@@ -317,20 +322,7 @@ impl Actuator for RateServo {
     }
 
     fn reset(&mut self) {
-        *self = Self {
-            config: self.config,
-            period_s: self.period_s,
-            torque_per_amp: self.torque_per_amp,
-            steps: 0,
-            dt_s: 0.0,
-            base_s: 0.0,
-            next_index: 0,
-            integral: 0.0,
-            last_error: None,
-            current_a: 0.0,
-            output_nm: 0.0,
-            saturated: false,
-        };
+        *self = Self::at_rest(self.config);
     }
 }
 
