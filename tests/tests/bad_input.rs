@@ -311,6 +311,8 @@ fn plugin_error_status_stops_the_run_and_keeps_the_log() {
 
 #[test]
 fn plugin_fatal_status_stops_the_run_and_keeps_the_log() {
+    // `ControllerError::fatal` is documented (controllers/sdk/src/controller.rs) as `FL_FATAL`;
+    // the host reports that status as "returned Fatal".
     let dir = TempDir::new("fatal");
     let err = run_fails(&dir, &scene("s", &beam_urdf(), &faults("fatal", "")));
     assert_contains(
@@ -319,21 +321,10 @@ fn plugin_fatal_status_stops_the_run_and_keeps_the_log() {
             "controller `test_faults` returned",
             "in step at tick 10",
             "test_faults: deliberate fatal error at tick 10",
+            "controller `test_faults` returned Fatal in step at tick 10",
         ],
     );
     assert_kept_log(&dir.join("out"), 10, 1e-3);
-}
-
-#[test]
-fn sdk_fatal_error_reaches_the_host_as_fl_fatal() {
-    // `ControllerError::fatal` is documented (controllers/sdk/src/controller.rs) as `FL_FATAL`;
-    // the host reports that status as "returned Fatal".
-    let dir = TempDir::new("fatal_status");
-    let err = run_fails(&dir, &scene("s", &beam_urdf(), &faults("fatal", "")));
-    assert_contains(
-        &err,
-        &["controller `test_faults` returned Fatal in step at tick 10"],
-    );
 }
 
 #[test]
