@@ -1,97 +1,16 @@
-//! The subcommands.
+//! The `run` and `check` subcommands.
 
+use crate::plot_cmd::plot_run;
+use crate::progress::{Both, Progress};
 use crate::video::{VideoOverrides, VideoRecorder, VideoReport, VideoTarget};
 use anyhow::{bail, Context, Result};
 use forcelab_render::RenderError;
-use forcelab_runtime::{
-    output_dir, run_scene, RunError, RunObserver, RunOptions, RunReport, StepView,
-};
+use forcelab_runtime::{output_dir, run_scene, RunError, RunOptions, RunReport};
 use forcelab_scene::Scene;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-/// A progress bar on a terminal only: over simulated time, or over video frames when filming
-/// (the frame count is set by the [`VideoRecorder`], the simulated time shown as a message).
-pub(crate) struct Progress {
-    bar: Option<ProgressBar>,
-    frames: bool,
-}
-
-impl Progress {
-    /// A bar over `duration_s` of simulated time.
-    pub(crate) fn new(duration_s: f64, quiet: bool) -> Self {
-        let len = (duration_s * 1000.0).round() as u64;
-        let template = "{bar:40} {pos}/{len} ms simulated  {elapsed} [{eta} left]";
-        Self {
-            bar: Self::bar(len, template, quiet),
-            frames: false,
-        }
-    }
-
-    /// A bar over `frames` video frames.
-    fn frames(frames: u64, quiet: bool) -> Self {
-        let template = "{bar:40} {pos}/{len} frames  {msg}  {elapsed} [{eta} left]";
-        Self {
-            bar: Self::bar(frames, template, quiet),
-            frames: true,
-        }
-    }
-
-    fn bar(len: u64, template: &str, quiet: bool) -> Option<ProgressBar> {
-        (!quiet && std::io::stderr().is_terminal()).then(|| {
-            let bar = ProgressBar::new(len);
-            bar.set_style(
-                ProgressStyle::with_template(template)
-                    .unwrap_or_else(|_| ProgressStyle::default_bar()),
-            );
-            bar
-        })
-    }
-
-    /// Removes the bar.
-    pub(crate) fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
-        }
-    }
-}
-
-impl RunObserver for Progress {
-    fn progress(&mut self, sim_time_s: f64, _duration_s: f64) {
-        let Some(bar) = &self.bar else {
-            return;
-        };
-        let ms = (sim_time_s * 1000.0).round() as u64;
-        if self.frames {
-            bar.set_message(format!("{ms} ms simulated"));
-        } else {
-            bar.set_position(ms);
-        }
-    }
-}
 
 /// What `run_scene` returns.
 type RunResult = Result<RunReport, RunError>;
-
-/// Two observers, in turn.
-pub(crate) struct Both<'a>(pub &'a mut dyn RunObserver, pub &'a mut dyn RunObserver);
-
-impl RunObserver for Both<'_> {
-    fn progress(&mut self, sim_time_s: f64, duration_s: f64) {
-        self.0.progress(sim_time_s, duration_s);
-        self.1.progress(sim_time_s, duration_s);
-    }
-
-    fn after_step(&mut self, view: &StepView<'_>) {
-        self.0.after_step(view);
-        self.1.after_step(view);
-    }
-
-    fn should_stop(&self) -> bool {
-        self.0.should_stop() || self.1.should_stop()
-    }
-}
 
 /// What `forcelab run` films, if anything.
 #[derive(Debug, Clone, Default)]
@@ -122,7 +41,7 @@ pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool, video: VideoArg
     let (result, video) = run_filmed(&scene, &options, quiet, recorder);
     // A failed run keeps its partial log: plot that too.
     if dir.join("log.csv").is_file() {
-        if let Err(e) = crate::plot_cmd::plot_run(&dir) {
+        if let Err(e) = plot_run(&dir) {
             eprintln!("warning: no plot.png: {e:#}");
         }
     }
@@ -162,7 +81,7 @@ fn run_filmed(
         return (result, None);
     };
     let mut progress = Progress::frames(recorder.expected_frames(scene.duration_s), quiet);
-    recorder.set_bar(progress.bar.clone());
+    recorder.set_bar(progress.bar());
     let result = run_scene(scene, options, &mut Both(&mut progress, &mut recorder));
     progress.finish();
     (result, Some(recorder.finish()))
@@ -184,6 +103,7 @@ fn report_video(video: Result<VideoReport, RenderError>) -> Result<()> {
     Ok(())
 }
 
+/// Prints the run's summary lines.
 fn print_report(name: &str, report: &RunReport) {
     let s = &report.summary;
     say!(

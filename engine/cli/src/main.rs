@@ -5,6 +5,8 @@ mod output;
 mod bench;
 mod commands;
 mod plot_cmd;
+mod progress;
+mod still;
 mod video;
 
 use clap::{Parser, Subcommand};
@@ -140,7 +142,7 @@ fn main() -> ExitCode {
             size,
             out,
             quiet,
-        } => video::render_still(&video::StillRequest {
+        } => still::render_still(&still::StillRequest {
             scene,
             at_s: at,
             png,

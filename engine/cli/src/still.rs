@@ -1,0 +1,143 @@
+//! `forcelab render SCENE PNG --at T`: runs a scene headless up to a simulated instant and
+//! writes one PNG image of it.
+
+use crate::progress::{Both, Progress};
+use crate::video::adapter::{render_settings, Look, TIME_SLACK};
+use crate::video::args::VideoOverrides;
+use anyhow::{bail, Context, Result};
+use forcelab_render::{write_png, RenderError, RenderSettings, Renderer};
+use forcelab_runtime::{run_scene, RunObserver, RunOptions, StepView};
+use forcelab_scene::Scene;
+use std::path::PathBuf;
+
+/// The observer of `forcelab render`: one frame at the first step at or after `at_s`.
+struct Still {
+    /// Simulated time of the image, s.
+    at_s: f64,
+    /// The renderer's settings.
+    settings: RenderSettings,
+    /// How the scene is drawn.
+    look: Look,
+    /// The PNG to write.
+    path: PathBuf,
+    /// Simulated time of the frame written and the adapter, once done.
+    result: Option<Result<(f64, String), RenderError>>,
+}
+
+impl Still {
+    /// Renders the step of `view` and writes the PNG; returns its time and the adapter.
+    fn shoot(&self, view: &StepView<'_>) -> Result<(f64, String), RenderError> {
+        let geometry = self.look.geometry(view)?;
+        let mut renderer = Renderer::new(&geometry, &self.settings)?;
+        let frame = self.look.poser(view).frame(view);
+        let rgba = renderer.render(&frame)?;
+        write_png(&self.path, self.settings.width, self.settings.height, rgba)?;
+        Ok((view.time_s, renderer.adapter_info()))
+    }
+}
+
+impl RunObserver for Still {
+    fn after_step(&mut self, view: &StepView<'_>) {
+        if self.result.is_none() && view.time_s + TIME_SLACK * self.at_s.max(1.0) >= self.at_s {
+            self.result = Some(self.shoot(view));
+        }
+    }
+
+    /// The run ends at the tick after the image.
+    fn should_stop(&self) -> bool {
+        self.result.is_some()
+    }
+}
+
+/// What `forcelab render` needs.
+#[derive(Debug, Clone)]
+pub struct StillRequest {
+    /// The scene file.
+    pub scene: PathBuf,
+    /// Simulated time of the image, s.
+    pub at_s: f64,
+    /// The PNG to write.
+    pub png: PathBuf,
+    /// Where the run's outputs go (default: a temporary directory, removed afterwards).
+    pub out: Option<PathBuf>,
+    /// `--size`.
+    pub size: Option<(u32, u32)>,
+    /// No progress bar.
+    pub quiet: bool,
+}
+
+/// `forcelab render SCENE --at T OUT.png`: runs the scene headless and writes the instant `T`.
+pub fn render_still(request: &StillRequest) -> Result<()> {
+    let scene = forcelab_scene::load_scene(&request.scene)?;
+    if request.at_s > scene.duration_s {
+        bail!(
+            "--at {} s is past the end of {} ({} s)",
+            request.at_s,
+            request.scene.display(),
+            scene.duration_s
+        );
+    }
+    let overrides = VideoOverrides {
+        size: request.size,
+        ..VideoOverrides::default()
+    };
+    let mut still = Still {
+        at_s: request.at_s,
+        settings: render_settings(&overrides.apply(&scene)),
+        look: Look::of(&scene),
+        path: request.png.clone(),
+        result: None,
+    };
+    let temp = request
+        .out
+        .is_none()
+        .then(|| std::env::temp_dir().join(format!("forcelab-render-{}", std::process::id())));
+    let options = RunOptions {
+        out_dir: request.out.clone().or_else(|| temp.clone()),
+        search: None,
+    };
+    let run = run_with_progress(&scene, &options, request.quiet, &mut still);
+    if let Some(dir) = &temp {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+    report_still(request, still.result, run)
+}
+
+/// Runs `scene` with a progress bar over simulated time and `observer`.
+fn run_with_progress(
+    scene: &Scene,
+    options: &RunOptions,
+    quiet: bool,
+    observer: &mut dyn RunObserver,
+) -> Result<(), forcelab_runtime::RunError> {
+    let mut progress = Progress::new(scene.duration_s, quiet);
+    let result = run_scene(scene, options, &mut Both(&mut progress, observer));
+    progress.finish();
+    result.map(|_| ())
+}
+
+/// Prints the image's line, or turns what went wrong into the command's error.
+fn report_still(
+    request: &StillRequest,
+    still: Option<Result<(f64, String), RenderError>>,
+    run: Result<(), forcelab_runtime::RunError>,
+) -> Result<()> {
+    let png = request.png.display();
+    match still {
+        Some(Ok((t, adapter))) => {
+            say!("{png}: the scene at t = {t:.6} s ({adapter})");
+            if let Err(e) = run {
+                eprintln!("warning: the run failed after the image was taken: {e}");
+            }
+            Ok(())
+        }
+        Some(Err(e)) => Err(e).with_context(|| format!("cannot render {png}")),
+        None => Err(match run {
+            Err(e) => anyhow::Error::new(e).context(format!(
+                "the run stopped before t = {} s; no image",
+                request.at_s
+            )),
+            Ok(()) => anyhow::anyhow!("no physics step reached t = {} s; no image", request.at_s),
+        }),
+    }
+}

@@ -1,0 +1,163 @@
+//! From the scene to the renderer: the [`RenderSettings`] of a `[video]` table, the frame
+//! count of a run, and the [`Look`] and [`Poser`] that turn a physics step into a frame.
+
+use forcelab_plant::Plant;
+use forcelab_render::{
+    BlockSpec, CameraSpec, FrameState, Overlays, RenderError, RenderSettings, SceneGeometry,
+};
+use forcelab_runtime::StepView;
+use forcelab_scene::{Preset, Scene, VideoSpec};
+use nalgebra::{Isometry3, Vector3};
+
+/// Relative slack when comparing a step's time with a requested instant.
+pub(crate) const TIME_SLACK: f64 = 1e-9;
+
+/// The renderer's settings for a `[video]` table.
+pub fn render_settings(spec: &VideoSpec) -> RenderSettings {
+    RenderSettings {
+        width: spec.width_px,
+        height: spec.height_px,
+        background: spec.background_rgba.map(|v| v as f32),
+        camera: CameraSpec {
+            eye_m: spec.camera_eye_m,
+            target_m: spec.camera_target_m,
+            up: spec.camera_up,
+            fov_deg: spec.camera_fov_deg,
+        },
+        overlays: Overlays {
+            force_arrow: spec.overlay_force_arrow,
+            force_arrow_m_per_n: spec.force_arrow_m_per_n,
+            time: spec.overlay_time,
+            force_trace: spec.overlay_force_trace,
+            ..Overlays::default()
+        },
+        msaa: spec.msaa,
+    }
+}
+
+/// Frames a video of `duration_s` simulated seconds holds: frame 0 at t = 0, then every
+/// `speed / fps` seconds up to the end.
+pub fn expected_frames(duration_s: f64, spec: &VideoSpec) -> u64 {
+    let interval = spec.speed / spec.fps;
+    (duration_s / interval * (1.0 + TIME_SLACK)).floor() as u64 + 1
+}
+
+/// What the scene says about drawing: the block's colour and the link the force arrow starts at.
+#[derive(Debug, Clone)]
+pub(crate) struct Look {
+    /// The environment block's colour, RGBA.
+    block_rgba: [f32; 4],
+    /// The link the force arrow starts at (the tool link, else the first contact link).
+    force_link: Option<String>,
+}
+
+impl Look {
+    /// The look of `scene`.
+    pub(crate) fn of(scene: &Scene) -> Self {
+        let preset = scene.environment.as_ref().map(|e| e.preset);
+        Self {
+            block_rgba: block_colour(preset),
+            force_link: scene
+                .robot
+                .tool_link
+                .clone()
+                .or_else(|| scene.robot.contact_links.first().cloned()),
+        }
+    }
+
+    /// The scene geometry of the model and the plant's environment block.
+    pub(crate) fn geometry(&self, view: &StepView<'_>) -> Result<SceneGeometry, RenderError> {
+        let block = view.plant.environment().map(|env| BlockSpec {
+            // The plant's collider: thickness (size_m.z) along the body x = the normal.
+            size_m: [env.size_m.z, env.size_m.x, env.size_m.y],
+            rgba: self.block_rgba,
+        });
+        SceneGeometry::from_model(view.model, block)
+    }
+
+    /// The [`Poser`] for the model of `view`.
+    pub(crate) fn poser(&self, view: &StepView<'_>) -> Poser {
+        Poser {
+            links: view.model.links.len(),
+            force_link: self
+                .force_link
+                .as_deref()
+                .and_then(|name| view.model.link_index(name)),
+        }
+    }
+}
+
+/// The block's colour for an environment preset (aluminium when there is none).
+fn block_colour(preset: Option<Preset>) -> [f32; 4] {
+    match preset {
+        Some(Preset::BubbleSheet) => [0.72, 0.84, 0.93, 1.0],
+        Some(Preset::SoftSpring) => [0.88, 0.78, 0.42, 1.0],
+        Some(Preset::RubberPad) => [0.25, 0.25, 0.27, 1.0],
+        Some(Preset::Aluminium) | None => [0.66, 0.69, 0.74, 1.0],
+    }
+}
+
+/// Copies what one frame shows out of the plant.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Poser {
+    /// Links of the model.
+    links: usize,
+    /// Index of the link the force arrow starts at.
+    force_link: Option<usize>,
+}
+
+impl Poser {
+    /// The frame state at the step of `view`.
+    pub(crate) fn frame(&self, view: &StepView<'_>) -> FrameState {
+        let plant: &Plant = view.plant;
+        let block_pose = plant.surface_pose();
+        let point = |l| {
+            plant
+                .link_pose(l)
+                .map(|p: Isometry3<f64>| p.translation.vector.into())
+        };
+        FrameState {
+            time_s: view.time_s,
+            link_poses: (0..self.links)
+                .map(|l| plant.link_pose(l).unwrap_or_else(Isometry3::identity))
+                .collect(),
+            block_pose,
+            force_n: if view.force_measured_n.is_finite() {
+                view.force_measured_n
+            } else {
+                0.0
+            },
+            force_point_m: self.force_link.and_then(point),
+            // Pushing into the surface: −n, the body's −x.
+            force_dir: block_pose.map(|p| (p.rotation * -Vector3::x()).into()),
+        }
+    }
+}
+
+/// Unit tests of this module.
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A default `[video]` table gives the renderer's default settings.
+    #[test]
+    fn scene_defaults_are_the_renderer_defaults() {
+        assert_eq!(
+            render_settings(&VideoSpec::default()),
+            RenderSettings::default()
+        );
+    }
+
+    /// The frame count follows duration, fps and speed.
+    #[test]
+    fn frame_count_follows_duration_fps_and_speed() {
+        let spec = |fps, speed| VideoSpec {
+            fps,
+            speed,
+            ..VideoSpec::default()
+        };
+        assert_eq!(expected_frames(2.0, &spec(30.0, 1.0)), 61);
+        assert_eq!(expected_frames(0.01, &spec(30.0, 0.05)), 7);
+        assert_eq!(expected_frames(2.5, &spec(30.0, 1.0)), 76);
+    }
+}
