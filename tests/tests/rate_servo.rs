@@ -4,7 +4,7 @@
 //! calibrated force F = K_t·N·η·K_p·ω_c / L; before contact the gauge reading rings from the
 //! plant alone (the scene has no sensor noise model).
 
-use forcelab_runtime::setup::prepare;
+use forcelab_runtime::prepare;
 use forcelab_sdk::CommandKind;
 use forcelab_tests::{mean_std, repo_path, run_scene_file, toml_path, Csv, TempDir};
 

@@ -39,9 +39,9 @@ mod layout_tests {
         let entries = unsafe { std::slice::from_raw_parts(entries, n) };
         entries
             .iter()
-            // SAFETY: the names are string literals.
             .map(|e| {
                 (
+                    // SAFETY: the names are NUL-terminated string literals of the C table.
                     unsafe { CStr::from_ptr(e.name) }
                         .to_string_lossy()
                         .into_owned(),

@@ -35,8 +35,6 @@
 //! column `ctl_force_cmd_n`: the force commanded along the axis, by the force law or the
 //! impedance). Parameters: see `controllers/README.md`.
 
-#![warn(missing_docs)]
-
 pub mod cartesian;
 pub mod config;
 pub mod core;

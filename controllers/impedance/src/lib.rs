@@ -32,7 +32,6 @@
 //! Log channels: `MezP_tool_x|y|z` (m, measured tool position), `RefP_tool_x|y|z` (m,
 //! commanded), `MezXVel_tool_x|y|z` (m/s), `pos_err` (m, `|x_c − x_m|`), `MezForc` (N, the
 //! measured force along −z, i.e. pushing down). Parameters: see `controllers/README.md`.
-#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod config;

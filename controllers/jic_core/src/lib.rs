@@ -9,7 +9,6 @@
 //! - [`rig`]: the beam-rig collision model of Fig. 1 (eqs. (1)–(5)) as a two-regime jump system.
 //! - [`observer`]: observer gains L_f, L_c from the dual Riccati equation (O).
 //! - [`discrete`]: zero-order-hold discretisation for the 18 ms sampled controller (D).
-#![warn(missing_docs)]
 
 pub mod discrete;
 mod error;

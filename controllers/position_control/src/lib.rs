@@ -28,7 +28,6 @@
 //! Log channels: `MezP_tool_x|y|z` (m, measured tool position), `RefP_tool_x|y|z` (m,
 //! commanded: `x_c`, or `F(θ_c)` in the joint modes), `MezXVel_tool_x|y|z` (m/s), `pos_err`
 //! (m, `|x_c − x_m|`). Parameters: see `controllers/README.md`.
-#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod config;

@@ -62,7 +62,6 @@
 //! export_controller!(Hold);
 //! # fn main() {}
 //! ```
-#![warn(missing_docs)]
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 

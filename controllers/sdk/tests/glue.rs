@@ -117,17 +117,17 @@ impl Host {
     fn new(params: &[(&str, Value)]) -> Box<Self> {
         let joint_names: Vec<CString> = ["j0", "j1"]
             .iter()
-            .map(|s| CString::new(*s).unwrap())
+            .map(|s| CString::new(*s).expect("no NUL"))
             .collect();
         let link_names: Vec<CString> = ["base", "tcp"]
             .iter()
-            .map(|s| CString::new(*s).unwrap())
+            .map(|s| CString::new(*s).expect("no NUL"))
             .collect();
         let mut param_text = Vec::new();
         let raw_params = params
             .iter()
             .map(|(name, value)| {
-                let name = CString::new(*name).unwrap();
+                let name = CString::new(*name).expect("no NUL");
                 let mut p = FlParam {
                     name: name.as_ptr(),
                     kind: FL_PARAM_NUMBER,
@@ -140,7 +140,7 @@ impl Host {
                     Value::Number(x) => p.number = *x,
                     Value::Bool(b) => (p.kind, p.number) = (FL_PARAM_BOOL, f64::from(u8::from(*b))),
                     Value::Text(s) => {
-                        let text = CString::new(*s).unwrap();
+                        let text = CString::new(*s).expect("no NUL");
                         (p.kind, p.text) = (FL_PARAM_STRING, text.as_ptr());
                         param_text.push(text);
                     }
@@ -161,7 +161,10 @@ impl Host {
                 gravity,
                 ..FlModel::UNAVAILABLE
             },
+            // SAFETY: FlRobot is a plain C struct (integers, floats, raw pointers): all-zero is
+            // a valid value, overwritten below.
             robot: unsafe { std::mem::zeroed() },
+            // SAFETY: FlCreateArgs is a plain C struct as well; filled in below.
             args: unsafe { std::mem::zeroed() },
         });
         host.robot = FlRobot {

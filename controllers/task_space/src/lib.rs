@@ -9,7 +9,6 @@
 //!   service) and the log channels.
 //! - [`setup`]: the create-time checks (torque commands, tool frame, model services).
 //! - [`fake`]: a fake six-joint model for unit tests of controllers built on these blocks.
-#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod cartesian;

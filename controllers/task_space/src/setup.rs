@@ -3,7 +3,7 @@
 
 use forcelab_sdk::{CommandKind, ControllerError, CreateContext, Model};
 
-/// A create error of `plugin`: "<plugin> needs <what>".
+/// A create error of `plugin`: "`<plugin>` needs `<what>`".
 pub fn requirement(plugin: &str, what: &str) -> ControllerError {
     ControllerError::new(format!("{plugin} needs {what}"))
 }

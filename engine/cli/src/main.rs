@@ -1,5 +1,8 @@
 //! `forcelab`: run, check and inspect force-control co-simulation scenes.
 
+// The clap doc comments are the `--help` text, where `<scene name>` is plain text.
+#![allow(rustdoc::invalid_html_tags)]
+
 #[macro_use]
 mod output;
 mod bench;

@@ -3,7 +3,8 @@
 //! DMC1000 rate servo of Chiu & Lee). Coulomb and viscous friction stay in the plant's joints,
 //! which integrate them implicitly.
 
-use crate::error::{non_negative, positive, DeviceError};
+use crate::bounds::Bounds;
+use crate::error::DeviceError;
 
 const DEVICE: &str = "torque_actuator";
 const SERVO: &str = "rate_servo";
@@ -20,48 +21,57 @@ pub trait Actuator {
     fn reset(&mut self);
 }
 
-/// Settings of a torque-mode amplifier and motor.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TorqueActuatorConfig {
-    /// Command limit, N·m (the `to320s()` check of Fig. 3).
-    pub effort_limit: f64,
-    /// First-order amplifier lag time constant, s; 0 = none.
+/// Settings of a torque-mode amplifier (`[actuators]` of a scene); `Default` is ideal: no lag,
+/// no ripple.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AmplifierConfig {
+    /// `lag_time_constant_s`: first-order amplifier lag time constant, s, 0…10 (0 = none).
     pub lag_time_constant_s: f64,
-    /// Relative torque ripple amplitude a in τ·(1 + a·sin(p·q)).
+    /// `ripple_fraction`: relative torque ripple amplitude a in τ·(1 + a·sin(p·q)), 0…1 (0).
     pub ripple_fraction: f64,
-    /// Ripple cycles per revolution p.
+    /// `ripple_cycles_per_rev`: ripple cycles per revolution p, ≥ 0 (0).
     pub ripple_cycles_per_rev: f64,
+}
+
+impl AmplifierConfig {
+    /// Checks every field against its range (the only range checks of the amplifier).
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        Bounds::NON_NEGATIVE.at_most(10.0).check(
+            DEVICE,
+            "lag_time_constant_s",
+            self.lag_time_constant_s,
+        )?;
+        Bounds::UNIT.check(DEVICE, "ripple_fraction", self.ripple_fraction)?;
+        Bounds::NON_NEGATIVE.check(DEVICE, "ripple_cycles_per_rev", self.ripple_cycles_per_rev)?;
+        Ok(())
+    }
 }
 
 /// Saturation → first-order lag (exact discretisation) → position-dependent ripple.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueActuator {
-    config: TorqueActuatorConfig,
+    config: AmplifierConfig,
+    effort_limit: f64,
     state: f64,
     saturated: bool,
 }
 
 impl TorqueActuator {
-    /// Validates the configuration.
-    pub fn new(config: TorqueActuatorConfig) -> Result<Self, DeviceError> {
-        // +∞ is a valid limit: a URDF joint without an effort attribute is unlimited.
-        if config.effort_limit.is_nan() || config.effort_limit <= 0.0 {
+    /// The amplifier `config` of a joint whose command limit is `effort_limit` (N·m or N; the
+    /// `to320s()` check of Fig. 3; +∞: a URDF joint without an effort attribute is unlimited).
+    pub fn new(config: AmplifierConfig, effort_limit: f64) -> Result<Self, DeviceError> {
+        if effort_limit.is_nan() || effort_limit <= 0.0 {
             return Err(DeviceError::invalid(
                 DEVICE,
                 "effort_limit",
-                config.effort_limit,
+                effort_limit,
                 "must be > 0 (or +inf for no limit)",
             ));
         }
-        non_negative(DEVICE, "lag_time_constant_s", config.lag_time_constant_s)?;
-        non_negative(DEVICE, "ripple_fraction", config.ripple_fraction)?;
-        non_negative(
-            DEVICE,
-            "ripple_cycles_per_rev",
-            config.ripple_cycles_per_rev,
-        )?;
+        config.validate()?;
         Ok(Self {
             config,
+            effort_limit,
             state: 0.0,
             saturated: false,
         })
@@ -71,7 +81,7 @@ impl TorqueActuator {
 impl Actuator for TorqueActuator {
     /// y ← u + (y − u)·exp(−dt/τ) after clipping u at ±limit; returns y·(1 + a·sin(p·q)).
     fn apply(&mut self, command: f64, q: f64, _qd: f64, dt_s: f64) -> f64 {
-        let limit = self.config.effort_limit;
+        let limit = self.effort_limit;
         let u = command.clamp(-limit, limit);
         self.saturated = command.abs() > limit;
         let tau = self.config.lag_time_constant_s;
@@ -136,6 +146,26 @@ pub struct RateServoConfig {
 }
 
 impl RateServoConfig {
+    /// Checks every field against its range, the only range checks of the servo: every gain
+    /// and limit finite, K_p > 0 (the standstill torque is K_p's), K_i, K_d ≥ 0, 0 < η ≤ 1.
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        let positive = |max: f64| Bounds::POSITIVE.at_most(max);
+        positive(1e6).check(SERVO, "kp_a_s_rad", self.kp_a_s_rad)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e9)
+            .check(SERVO, "ki_a_rad", self.ki_a_rad)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e3)
+            .check(SERVO, "kd_a_s2_rad", self.kd_a_s2_rad)?;
+        positive(1e6).check(SERVO, "servo_rate_hz", self.servo_rate_hz)?;
+        positive(1e4).check(SERVO, "current_limit_a", self.current_limit_a)?;
+        positive(1e3).check(SERVO, "torque_constant_nm_a", self.torque_constant_nm_a)?;
+        positive(1e5).check(SERVO, "gear_ratio", self.gear_ratio)?;
+        positive(1.0).check(SERVO, "efficiency", self.efficiency)?;
+        positive(1e4).check(SERVO, "max_rate_rad_s", self.max_rate_rad_s)?;
+        Ok(())
+    }
+
     /// Inertia about the beam rig's pivot, kg·m² (sheet §3.3, the reflected rotor included).
     pub const BEAM_RIG_INERTIA_KG_M2: f64 = 0.040;
     /// Rate-loop bandwidth of the sheet (§3.3), Hz.
@@ -202,26 +232,9 @@ pub struct RateServo {
 }
 
 impl RateServo {
-    /// Validates the configuration: every gain and limit finite, K_p > 0 (the standstill
-    /// torque is K_p's), K_i, K_d ≥ 0, 0 < η ≤ 1.
+    /// Validates the configuration (see [`RateServoConfig::validate`]).
     pub fn new(config: RateServoConfig) -> Result<Self, DeviceError> {
-        positive(SERVO, "kp_a_s_rad", config.kp_a_s_rad)?;
-        non_negative(SERVO, "ki_a_rad", config.ki_a_rad)?;
-        non_negative(SERVO, "kd_a_s2_rad", config.kd_a_s2_rad)?;
-        positive(SERVO, "servo_rate_hz", config.servo_rate_hz)?;
-        positive(SERVO, "current_limit_a", config.current_limit_a)?;
-        positive(SERVO, "torque_constant_nm_a", config.torque_constant_nm_a)?;
-        positive(SERVO, "gear_ratio", config.gear_ratio)?;
-        positive(SERVO, "efficiency", config.efficiency)?;
-        if config.efficiency > 1.0 {
-            return Err(DeviceError::invalid(
-                SERVO,
-                "efficiency",
-                config.efficiency,
-                "must be <= 1",
-            ));
-        }
-        positive(SERVO, "max_rate_rad_s", config.max_rate_rad_s)?;
+        config.validate()?;
         Ok(Self::at_rest(config))
     }
 
@@ -331,13 +344,12 @@ mod tests {
     use super::*;
 
     fn actuator(limit: f64, tau: f64, ripple: f64) -> TorqueActuator {
-        TorqueActuator::new(TorqueActuatorConfig {
-            effort_limit: limit,
+        let config = AmplifierConfig {
             lag_time_constant_s: tau,
             ripple_fraction: ripple,
             ripple_cycles_per_rev: 8.0,
-        })
-        .expect("valid")
+        };
+        TorqueActuator::new(config, limit).expect("valid")
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The error type of every device constructor and fallible device call.
 
+use crate::bounds::Bounds;
 use thiserror::Error;
 
 /// What went wrong in a device model; every message names the device, the value and the limit.
@@ -14,8 +15,8 @@ pub enum DeviceError {
         parameter: &'static str,
         /// The value given.
         value: f64,
-        /// The admissible range or the reason it is rejected.
-        reason: &'static str,
+        /// The admissible range or the reason it is rejected (`must be > 0 and ≤ 1000`).
+        reason: String,
     },
     /// A routine name that is not in the processor's cost table.
     #[error("unknown routine `{name}`; the cost table has: {known}")]
@@ -69,13 +70,13 @@ impl DeviceError {
         device: &'static str,
         parameter: &'static str,
         value: f64,
-        reason: &'static str,
+        reason: impl Into<String>,
     ) -> Self {
         Self::InvalidParameter {
             device,
             parameter,
             value,
-            reason,
+            reason: reason.into(),
         }
     }
 }
@@ -86,16 +87,7 @@ pub(crate) fn non_negative(
     parameter: &'static str,
     value: f64,
 ) -> Result<f64, DeviceError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(DeviceError::invalid(
-            device,
-            parameter,
-            value,
-            "must be finite and >= 0",
-        ))
-    }
+    Bounds::NON_NEGATIVE.check(device, parameter, value)
 }
 
 /// Checks that `value` is finite and > 0.
@@ -104,32 +96,5 @@ pub(crate) fn positive(
     parameter: &'static str,
     value: f64,
 ) -> Result<f64, DeviceError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(DeviceError::invalid(
-            device,
-            parameter,
-            value,
-            "must be finite and > 0",
-        ))
-    }
-}
-
-/// Checks that `value` is a probability in [0, 1].
-pub(crate) fn probability(
-    device: &'static str,
-    parameter: &'static str,
-    value: f64,
-) -> Result<f64, DeviceError> {
-    if (0.0..=1.0).contains(&value) {
-        Ok(value)
-    } else {
-        Err(DeviceError::invalid(
-            device,
-            parameter,
-            value,
-            "must be a probability in [0, 1]",
-        ))
-    }
+    Bounds::POSITIVE.check(device, parameter, value)
 }

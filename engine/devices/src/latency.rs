@@ -1,25 +1,33 @@
 //! The delay between computing a command at a control tick and applying it to the plant
 //! (Fig. 4: the MC3200 computes, the 68020 transfers, the 320s apply).
 
+use crate::bounds::Bounds;
 use crate::error::{non_negative, positive, DeviceError};
 
+/// Device name in errors.
+const DEVICE: &str = "latency";
 /// Tolerance, in steps, for rounding ties upward despite floating-point error.
 const ROUND_EPS: f64 = 1e-9;
 
-/// How the latency is specified.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// When the command computed at a tick is applied (the latency keys of a scene's `[timing]`,
+/// at most one of them); `Default` is at once.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum LatencySpec {
-    /// A fixed time, s.
+    /// At once (no latency key).
+    #[default]
+    None,
+    /// `latency_s`: a fixed time, s, 0…T.
     Fixed {
         /// Latency, s.
         seconds: f64,
     },
-    /// A fraction of the control period.
+    /// `latency_fraction`: a fraction of the control period, 0…1.
     FractionOfPeriod {
         /// Fraction of the period (1 = one full period).
         fraction: f64,
     },
-    /// The controller's measured wall time per tick, times `scale`.
+    /// `latency_wall_time_scale`: the controller's measured wall time per tick, times `scale`
+    /// (≥ 0), capped at one period.
     MeasuredWallTime {
         /// Scale on the measured time (processor speed ratio).
         scale: f64,
@@ -27,28 +35,72 @@ pub enum LatencySpec {
 }
 
 impl LatencySpec {
+    /// Checks the value against its range for control period `period_s`; the parameter named
+    /// in an error is the scene key.
+    pub fn validate(&self, period_s: f64) -> Result<(), DeviceError> {
+        match *self {
+            Self::None => Ok(()),
+            Self::Fixed { seconds } => Bounds::NON_NEGATIVE
+                .at_most(period_s)
+                .check(DEVICE, "latency_s", seconds)
+                .map(drop),
+            Self::FractionOfPeriod { fraction } => Bounds::UNIT
+                .check(DEVICE, "latency_fraction", fraction)
+                .map(drop),
+            Self::MeasuredWallTime { scale } => Bounds::NON_NEGATIVE
+                .check(DEVICE, "latency_wall_time_scale", scale)
+                .map(drop),
+        }
+    }
+
     /// The latency in physics steps of `dt_s`: the nearest whole number of steps to the latency
-    /// time, ties (to within 1e-9 step) rounded up.
+    /// time, ties (to within 1e-9 step) rounded up; 0 for [`LatencySpec::None`].
     pub fn steps(
         &self,
         dt_s: f64,
         period_s: f64,
         measured_wall_s: f64,
     ) -> Result<usize, DeviceError> {
-        const DEVICE: &str = "latency";
         positive(DEVICE, "dt_s", dt_s)?;
         let seconds = match *self {
-            Self::Fixed { seconds } => non_negative(DEVICE, "seconds", seconds)?,
+            Self::None => 0.0,
+            Self::Fixed { seconds } => non_negative(DEVICE, "latency_s", seconds)?,
             Self::FractionOfPeriod { fraction } => {
-                non_negative(DEVICE, "fraction", fraction)?
+                non_negative(DEVICE, "latency_fraction", fraction)?
                     * positive(DEVICE, "period_s", period_s)?
             }
             Self::MeasuredWallTime { scale } => {
-                non_negative(DEVICE, "scale", scale)?
+                non_negative(DEVICE, "latency_wall_time_scale", scale)?
                     * non_negative(DEVICE, "measured_wall_s", measured_wall_s)?
             }
         };
         Ok((seconds / dt_s + 0.5 + ROUND_EPS).floor() as usize)
+    }
+
+    /// The latency a command actually waits, s (whole physics steps of `dt_s`); `None` for a
+    /// wall-time latency, which varies per tick.
+    pub fn applied_s(&self, dt_s: f64, period_s: f64) -> Option<f64> {
+        match self {
+            Self::MeasuredWallTime { .. } => None,
+            fixed => fixed
+                .steps(dt_s, period_s, 0.0)
+                .ok()
+                .map(|steps| steps as f64 * dt_s),
+        }
+    }
+
+    /// The most steps a command can wait: the fixed latency, or one period (`steps_per_tick`)
+    /// for a wall-time latency, which is capped there.
+    pub fn max_steps(
+        &self,
+        dt_s: f64,
+        period_s: f64,
+        steps_per_tick: u32,
+    ) -> Result<usize, DeviceError> {
+        match self {
+            Self::MeasuredWallTime { .. } => Ok(steps_per_tick as usize),
+            fixed => fixed.steps(dt_s, period_s, 0.0),
+        }
     }
 }
 
@@ -209,6 +261,6 @@ mod tests {
         assert!(err
             .expect_err("negative")
             .to_string()
-            .contains("seconds = -1"));
+            .contains("latency_s = -1"));
     }
 }

@@ -2,6 +2,7 @@
 //! that sit between the plant and a controller, after Volpe & Khosla, *Computational
 //! considerations in the implementation of force control strategies* (1994).
 //!
+//! - [`bounds`]: the admissible interval of a configuration value (every `validate()`).
 //! - [`rng`]: one ChaCha stream per device, seeded from (scene seed, device name).
 //! - [`force_torque`]: the Lord 15/50 wrist sensor (gauges, clock, delivery) and the host's
 //!   `sgtoft` conversion with end-effector weight compensation (eq. 28–33).
@@ -17,10 +18,10 @@
 //! Nothing here allocates in the per-step or per-tick functions; every random draw comes from a
 //! device's own stream, so runs are byte-reproducible.
 
-#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 pub mod actuator;
+pub mod bounds;
 pub mod error;
 pub mod force_torque;
 pub mod latency;
@@ -30,4 +31,5 @@ pub mod rng;
 pub mod routines;
 pub mod strain_gauge;
 
+pub use bounds::Bounds;
 pub use error::DeviceError;

@@ -306,6 +306,61 @@ pub struct Budget {
     pub max_rate_hz: f64,
 }
 
+/// The processor set a scene's `[processor] model` names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ProcessorSet {
+    /// `"cmu_dd_arm_ii"`: the Mercury MC3200 and the Ironics M68020 of the paper.
+    #[default]
+    CmuDdArmII,
+}
+
+impl ProcessorSet {
+    /// Every set, in documentation order.
+    pub const ALL: [ProcessorSet; 1] = [ProcessorSet::CmuDdArmII];
+
+    /// The name used in scenes and in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::CmuDdArmII => "cmu_dd_arm_ii",
+        }
+    }
+
+    /// The set called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The processors and costs of this set.
+    pub fn model(self) -> ProcessorModel {
+        match self {
+            Self::CmuDdArmII => ProcessorModel::default(),
+        }
+    }
+}
+
+/// `[processor]` of a scene: which processors a run is budgeted on and what each tick charges.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ProcessorConfig {
+    /// `model`: the processor set (`"cmu_dd_arm_ii"`).
+    pub model: ProcessorSet,
+    /// `routines`: routines charged every tick besides what the plugin declares and the
+    /// services charge; each must be in the set's cost table.
+    pub routines: Vec<String>,
+    /// `force_sensing`: whether the F/T interrupt load applies; `None` = when a force sensor
+    /// model is on.
+    pub force_sensing: Option<bool>,
+}
+
+impl ProcessorConfig {
+    /// Checks that every routine is in the cost table ([`DeviceError::UnknownRoutine`]).
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        let costs = self.model.model().costs;
+        self.routines
+            .iter()
+            .try_for_each(|r| costs.index(r).map(drop))
+    }
+}
+
 /// The processors and the routine costs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProcessorModel {
@@ -450,10 +505,19 @@ impl TickCharges {
     /// Charges one run of `routine`; returns its cost, µs. (The error path allocates.)
     pub fn charge(&mut self, routine: &str) -> Result<f64, DeviceError> {
         let i = self.table.index(routine)?;
-        self.counts[i] += 1;
-        let cost = self.table.rows[i].cost_us;
-        self.total_us += cost;
-        Ok(cost)
+        Ok(self.charge_row(i))
+    }
+
+    /// Charges one run of the routine in row `row` of the table (from [`CostTable::index`]);
+    /// returns its cost, µs (0 for a row the table does not have).
+    pub fn charge_row(&mut self, row: usize) -> f64 {
+        let (Some(count), Some(entry)) = (self.counts.get_mut(row), self.table.rows.get(row))
+        else {
+            return 0.0;
+        };
+        *count += 1;
+        self.total_us += entry.cost_us;
+        entry.cost_us
     }
 
     /// Total charged this tick, µs.

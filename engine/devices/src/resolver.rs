@@ -1,7 +1,8 @@
 //! The joint resolvers of the DD Arm II: 16-bit absolute position per turn with last-bit
 //! flicker (Volpe & Khosla §6.1–6.2: 2·(2π/2¹⁶) ≈ 96 µrad typical fluctuation).
 
-use crate::error::{probability, DeviceError};
+use crate::bounds::Bounds;
+use crate::error::DeviceError;
 use crate::rng::device_rng;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -16,6 +17,15 @@ pub struct ResolverConfig {
     pub bits: u32,
     /// Probability that a reading is one count off (either way); 0 disables flicker.
     pub flicker_probability: f64,
+}
+
+impl ResolverConfig {
+    /// Checks every field against its range: 4 to 32 bits, a probability for the flicker.
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        Bounds::integers(4, 32).check(DEVICE, "bits", f64::from(self.bits))?;
+        Bounds::UNIT.check(DEVICE, "flicker_probability", self.flicker_probability)?;
+        Ok(())
+    }
 }
 
 impl Default for ResolverConfig {
@@ -38,17 +48,10 @@ pub struct Resolver {
 impl Resolver {
     /// A resolver whose flicker draws come from stream `device` of scene seed `seed`.
     pub fn new(config: ResolverConfig, seed: u64, device: &str) -> Result<Self, DeviceError> {
-        if !(1..=52).contains(&config.bits) {
-            return Err(DeviceError::invalid(
-                DEVICE,
-                "bits",
-                f64::from(config.bits),
-                "must be in 1..=52",
-            ));
-        }
+        config.validate()?;
         Ok(Self {
             step_rad: TAU / 2f64.powi(config.bits as i32),
-            flicker: probability(DEVICE, "flicker_probability", config.flicker_probability)?,
+            flicker: config.flicker_probability,
             rng: device_rng(seed, device),
         })
     }

@@ -194,7 +194,7 @@ pub struct RoutineKernels {
     jac: Matrix6<f64>,
     jac_inv: Matrix6<f64>,
     x_m: Isometry3<f64>,
-    sensor_rot: UnitQuaternion<f64>,
+    world_from_sensor: UnitQuaternion<f64>,
     f_m: Vector6<f64>,
     gravity: [f64; DOF],
     tau: [f64; DOF],
@@ -230,7 +230,7 @@ impl RoutineKernels {
         let poses = dynamics.link_poses(&model, &[0.0; DOF]);
         let (x_m, sensor_pose) = (poses[tcp], poses[sensor]);
         let config = SgtoftConfig {
-            tool_frame: sensor_pose.inverse() * x_m,
+            sensor_from_tool: sensor_pose.inverse() * x_m,
             ..SgtoftConfig::default()
         };
         let sgtoft = Sgtoft::new(
@@ -263,7 +263,7 @@ impl RoutineKernels {
             jac: Matrix6::zeros(),
             jac_inv: Matrix6::identity(),
             x_m,
-            sensor_rot: sensor_pose.rotation,
+            world_from_sensor: sensor_pose.rotation,
             f_m: Vector6::zeros(),
             gravity: [0.0; DOF],
             tau: [0.0; DOF],
@@ -336,7 +336,7 @@ impl RoutineKernels {
         let g = self.model.gravity_m_s2;
         let w = self
             .sgtoft
-            .convert(&self.state.gauges, &self.sensor_rot, &g);
+            .convert(&self.state.gauges, &self.world_from_sensor, &g);
         let r = self.x_m.rotation;
         let f = r * Vector3::new(w[0], w[1], w[2]);
         let t = r * Vector3::new(w[3], w[4], w[5]);
@@ -360,7 +360,7 @@ impl RoutineKernels {
     fn fkj(&mut self) {
         let poses = self.dynamics.link_poses(&self.model, &self.state.q);
         self.x_m = poses[self.tcp];
-        self.sensor_rot = poses[self.sensor].rotation;
+        self.world_from_sensor = poses[self.sensor].rotation;
         self.dynamics
             .jacobian(&self.model, &self.state.q, self.tcp, &mut self.jac_buf);
         self.jac.copy_from(&self.jac_buf);

@@ -19,7 +19,8 @@
 //!
 //! Nothing allocates after construction.
 
-use crate::error::{non_negative, positive, DeviceError};
+use crate::bounds::Bounds;
+use crate::error::{positive, DeviceError};
 use crate::rng::device_rng;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -41,6 +42,29 @@ pub struct StrainGaugeConfig {
     pub range_n: f64,
     /// Standard deviation of the Gaussian noise added before the ADC, N (0).
     pub noise_n: f64,
+    /// The wrench component the bridge reads: 0/1/2 = the sensor frame's x/y/z force (1: the
+    /// beam's swing direction).
+    pub axis: usize,
+}
+
+impl StrainGaugeConfig {
+    /// Checks every field against its range (the only range checks of this device; the scene
+    /// reader reports a failure at the key of the same name).
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        Bounds::POSITIVE
+            .at_most(1e5)
+            .check(DEVICE, "lowpass_hz", self.lowpass_hz)?;
+        Bounds::integers(1, 2).check(DEVICE, "lowpass_order", f64::from(self.lowpass_order))?;
+        Bounds::integers(4, 24).check(DEVICE, "adc_bits", f64::from(self.adc_bits))?;
+        Bounds::POSITIVE
+            .at_most(1e6)
+            .check(DEVICE, "range_n", self.range_n)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e6)
+            .check(DEVICE, "noise_n", self.noise_n)?;
+        Bounds::integers(0, 2).check(DEVICE, "axis", self.axis as f64)?;
+        Ok(())
+    }
 }
 
 impl Default for StrainGaugeConfig {
@@ -51,6 +75,7 @@ impl Default for StrainGaugeConfig {
             adc_bits: 12,
             range_n: 10.0,
             noise_n: 0.0,
+            axis: 1,
         }
     }
 }
@@ -226,7 +251,7 @@ impl StrainGauge {
         seed: u64,
         device: &str,
     ) -> Result<Self, DeviceError> {
-        non_negative(DEVICE, "noise_n", config.noise_n)?;
+        config.validate()?;
         Ok(Self {
             filter: LowPass::new(config.lowpass_hz, config.lowpass_order, physics_dt_s)?,
             adc: Adc::new(config.adc_bits, config.range_n)?,

@@ -4,9 +4,8 @@
 //! - [`urdf`]: the loader ([`load_urdf`], [`parse_urdf`]), strict about what the physics needs.
 //! - [`kinematics`]: joint transforms and forward kinematics.
 //! - [`dynamics`]: the allocation-free [`Dynamics`] workspace (Jacobians, CRBA, RNEA, energies).
+//! - [`wrench`]: [`Wrench`], the typed force and torque that crosses crates.
 //! - [`error`]: [`ModelError`], with file, line and element in every message.
-
-#![warn(missing_docs)]
 
 pub mod dynamics;
 pub mod error;
@@ -14,8 +13,10 @@ pub mod kinematics;
 pub mod robot;
 mod spatial;
 pub mod urdf;
+pub mod wrench;
 
 pub use dynamics::Dynamics;
 pub use error::{Location, ModelError};
 pub use robot::*;
 pub use urdf::{load_urdf, parse_urdf, LoadOptions, LoadedModel};
+pub use wrench::Wrench;

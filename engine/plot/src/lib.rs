@@ -11,7 +11,6 @@
 //! SVG by the output file's extension, drawn with plotters and a bundled DejaVu Sans font (no system
 //! fonts or libraries). `NaN` cells are gaps in the lines.
 
-#![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
 mod error;

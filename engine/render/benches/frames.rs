@@ -66,5 +66,10 @@ fn frames(c: &mut Criterion) {
     bench_size(c, 1280, 720);
 }
 
-criterion_group!(benches, frames);
-criterion_main!(benches);
+// criterion_group! defines an undocumented `pub fn benches`.
+#[allow(missing_docs)]
+mod group {
+    use super::*;
+    criterion_group!(benches, frames);
+}
+criterion_main!(group::benches);

@@ -10,8 +10,6 @@
 //! Backends: `WGPU_BACKEND` (e.g. `vulkan`, `gl`) if set, else Vulkan then GL, then the fallback
 //! adapter. Without a GPU, Mesa's lavapipe (`mesa-vulkan-drivers`) or llvmpipe (EGL) work.
 
-#![warn(missing_docs)]
-
 mod adapter;
 mod camera;
 mod clock;

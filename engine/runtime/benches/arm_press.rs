@@ -38,5 +38,10 @@ fn arm_press(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(out);
 }
 
-criterion_group!(benches, arm_press);
-criterion_main!(benches);
+// criterion_group! defines an undocumented `pub fn benches`.
+#[allow(missing_docs)]
+mod group {
+    use super::*;
+    criterion_group!(benches, arm_press);
+}
+criterion_main!(group::benches);

@@ -5,13 +5,11 @@
 //! the rate error at its own clock, current limit, K_t·N·η), which replaces the amplifier.
 
 use crate::error::RunError;
-use forcelab_devices::actuator::{
-    Actuator, RateServo, RateServoConfig, TorqueActuator, TorqueActuatorConfig,
-};
-use forcelab_devices::latency::{CommandDelay, LatencySpec as DeviceLatency};
+use forcelab_devices::actuator::{Actuator, RateServo, TorqueActuator};
+use forcelab_devices::latency::{CommandDelay, LatencySpec};
 use forcelab_model::RobotModel;
 use forcelab_plant::Plant;
-use forcelab_scene::{CommandKind, LatencySpec, Scene};
+use forcelab_scene::{CommandKind, Scene};
 
 /// One joint's actuator: a torque amplifier or a rate servo.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,68 +61,36 @@ impl Actuation {
     /// Builds one actuator per joint (amplifier or rate servo, after `controller.command`)
     /// and the command queue.
     pub fn new(scene: &Scene, model: &RobotModel) -> Result<Self, RunError> {
-        let spec = &scene.actuators;
-        let err = |e| RunError::Device {
-            file: scene.path.clone(),
-            source: e,
-        };
         let rate = scene.controller.command == CommandKind::JointRate;
-        let servo = spec.rate_servo.unwrap_or_default();
-        let servo_config = RateServoConfig {
-            kp_a_s_rad: servo.kp_a_s_rad,
-            ki_a_rad: servo.ki_a_rad,
-            kd_a_s2_rad: servo.kd_a_s2_rad,
-            servo_rate_hz: servo.servo_rate_hz,
-            current_limit_a: servo.current_limit_a,
-            torque_constant_nm_a: servo.torque_constant_nm_a,
-            gear_ratio: servo.gear_ratio,
-            efficiency: servo.efficiency,
-            max_rate_rad_s: servo.max_rate_rad_s,
-        };
+        let servo = scene.actuators.rate_servo.unwrap_or_default();
+        let amplifier = scene.actuators.amplifier;
         let actuators = model
             .moving_joints()
-            .map(|j| {
-                if rate {
-                    RateServo::new(servo_config).map(JointActuator::Rate)
-                } else {
-                    TorqueActuator::new(TorqueActuatorConfig {
-                        effort_limit: j.effort_limit,
-                        lag_time_constant_s: spec.lag_time_constant_s,
-                        ripple_fraction: spec.ripple_fraction,
-                        ripple_cycles_per_rev: spec.ripple_cycles_per_rev,
-                    })
-                    .map(JointActuator::Torque)
-                }
+            .map(|j| match rate {
+                true => RateServo::new(servo).map(JointActuator::Rate),
+                false => TorqueActuator::new(amplifier, j.effort_limit).map(JointActuator::Torque),
             })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(err)?;
+            .collect::<Result<Vec<_>, _>>()?;
         // The limit a command is counted as saturating against: the joint's effort, or the
         // servo's speed-command limit for rate commands.
         let limits = model
             .moving_joints()
-            .map(|j| {
-                if rate {
-                    servo.max_rate_rad_s
-                } else {
-                    j.effort_limit
-                }
+            .map(|j| match rate {
+                true => servo.max_rate_rad_s,
+                false => j.effort_limit,
             })
             .collect();
-        let (dt_s, period_s) = (scene.timing.physics_dt_s, scene.timing.control_period_s);
-        let max_steps = match scene.timing.latency {
-            LatencySpec::None => 0,
-            // A measured latency is capped at one period.
-            LatencySpec::MeasuredWallTime { .. } => scene.timing.steps_per_tick as usize,
-            fixed => device_latency(fixed)
-                .map_or(Ok(0), |l| l.steps(dt_s, period_s, 0.0))
-                .map_err(err)?,
-        };
+        let timing = &scene.timing;
+        let (dt_s, period_s) = (timing.physics_dt_s, timing.control_period_s);
+        let max_steps = timing
+            .latency
+            .max_steps(dt_s, period_s, timing.steps_per_tick)?;
         let n = model.dof;
         Ok(Self {
             limits,
             actuators,
             delay: CommandDelay::new(n, max_steps),
-            latency: scene.timing.latency,
+            latency: timing.latency,
             period_s,
             dt_s,
             applied: vec![0.0; n],
@@ -142,15 +108,10 @@ impl Actuation {
                 self.saturations += 1;
             }
         }
-        let latency = match self.latency {
-            LatencySpec::None => 0,
-            spec => device_latency(spec)
-                .map_or(Ok(0), |l| l.steps(self.dt_s, self.period_s, wall_s))
-                .unwrap_or(0),
-        };
-        self.delay
-            .push_delayed(step, latency as u64, commands)
-            .map_err(|e| RunError::Unsupported(format!("command queue: {e}")))
+        // The queue caps a wall-time latency at its length (one period).
+        let latency = self.latency.steps(self.dt_s, self.period_s, wall_s)?;
+        self.delay.push_delayed(step, latency as u64, commands)?;
+        Ok(())
     }
 
     /// Sets the plant's joint efforts for physics step `step`.
@@ -173,16 +134,5 @@ impl Actuation {
     /// limit for rate commands).
     pub fn saturations(&self) -> u64 {
         self.saturations
-    }
-}
-
-fn device_latency(spec: LatencySpec) -> Option<DeviceLatency> {
-    match spec {
-        LatencySpec::None => None,
-        LatencySpec::Fixed { seconds } => Some(DeviceLatency::Fixed { seconds }),
-        LatencySpec::FractionOfPeriod { fraction } => {
-            Some(DeviceLatency::FractionOfPeriod { fraction })
-        }
-        LatencySpec::MeasuredWallTime { scale } => Some(DeviceLatency::MeasuredWallTime { scale }),
     }
 }

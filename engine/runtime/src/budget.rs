@@ -5,8 +5,9 @@
 
 use crate::error::RunError;
 use crate::host::ServiceUse;
-use forcelab_devices::processor::{Budget, ProcessorModel, TickCharges, M68020_OVERHEAD_US};
-use forcelab_scene::{ProcessorSpec, Scene};
+use forcelab_devices::processor::{
+    Budget, ProcessorConfig, ProcessorModel, ProcessorSet, TickCharges, M68020_OVERHEAD_US,
+};
 use serde::Serialize;
 
 /// One processor in the summary.
@@ -41,13 +42,22 @@ pub struct ProcessorReport {
     pub max_feasible_rate_hz: f64,
 }
 
+/// The routine the host's `sgtoft` conversion is charged as.
+const SGTOFT: &str = "sgtoft";
+
 /// The per-run accumulator.
 pub struct ProcessorAccount {
     model: ProcessorModel,
-    name: String,
+    set: ProcessorSet,
     rate_hz: f64,
     force_sensing: bool,
     fixed_routines: Vec<String>,
+    /// Cost-table rows of `fixed_routines`.
+    fixed_rows: Vec<usize>,
+    /// Cost-table rows of [`ServiceUse::ROUTINES`].
+    service_rows: [usize; 3],
+    /// Cost-table row of `sgtoft`.
+    sgtoft_row: usize,
     charges: TickCharges,
     last: (ServiceUse, bool),
     ticks: u64,
@@ -58,32 +68,41 @@ pub struct ProcessorAccount {
 }
 
 impl ProcessorAccount {
-    /// Starts the account; `declared` are the plugin's routines, `ft_modelled` whether the
-    /// strain-gauge sensor (and so its interrupts and `sgtoft`) is on.
+    /// Starts the account for the scene's `[processor]` at `rate_hz`; `declared` are the
+    /// plugin's routines (an unknown one is an error), `ft_modelled` whether the strain-gauge
+    /// sensor (and so its interrupts and `sgtoft`) is on.
     pub fn new(
-        scene: &Scene,
-        spec: &ProcessorSpec,
+        config: &ProcessorConfig,
+        rate_hz: f64,
         declared: &[String],
         ft_modelled: bool,
     ) -> Result<Self, RunError> {
-        let model = ProcessorModel::default();
+        let model = config.model.model();
         let mut fixed_routines: Vec<String> =
-            declared.iter().chain(&spec.routines).cloned().collect();
+            declared.iter().chain(&config.routines).cloned().collect();
         fixed_routines.dedup();
-        for r in &fixed_routines {
-            model.costs.cost_us(r).map_err(|e| RunError::Device {
-                file: scene.path.clone(),
-                source: e,
-            })?;
-        }
+        let row = |name: &str| model.costs.index(name);
+        let fixed_rows = fixed_routines
+            .iter()
+            .map(|r| row(r))
+            .collect::<Result<Vec<_>, _>>()?;
+        let [fkj, gravcomp, invdynamics] = ServiceUse::ROUTINES;
+        let service_rows = [row(fkj)?, row(gravcomp)?, row(invdynamics)?];
+        let sgtoft_row = row(SGTOFT)?;
+        let force_sensing = config.force_sensing.unwrap_or(ft_modelled);
+        // The budget of an empty tick: an error of the model shows here, before the run.
+        model.evaluate_us(rate_hz, 0.0, force_sensing)?;
         let n = model.processors.len();
         Ok(Self {
             charges: TickCharges::new(&model.costs),
             model,
-            name: spec.model.clone(),
-            rate_hz: scene.timing.control_rate_hz,
-            force_sensing: spec.force_sensing.unwrap_or(ft_modelled),
+            set: config.model,
+            rate_hz,
+            force_sensing,
             fixed_routines,
+            fixed_rows,
+            service_rows,
+            sgtoft_row,
             last: (ServiceUse::default(), false),
             ticks: 0,
             saturated_ticks: 0,
@@ -94,27 +113,27 @@ impl ProcessorAccount {
     }
 
     /// Charges one tick (allocation-free).
-    pub fn tick(&mut self, services: ServiceUse, ft_modelled: bool) {
+    pub fn tick(&mut self, services: ServiceUse, ft_modelled: bool) -> Result<(), RunError> {
         self.charges.reset();
-        // Names were checked at construction or come from the cost table itself.
-        for r in &self.fixed_routines {
-            let _ = self.charges.charge(r);
+        for row in &self.fixed_rows {
+            self.charges.charge_row(*row);
         }
-        if self.fixed_routines.is_empty() {
-            for r in services.routines() {
-                let _ = self.charges.charge(r);
+        if self.fixed_rows.is_empty() {
+            for (row, used) in self.service_rows.iter().zip(services.used()) {
+                if used {
+                    self.charges.charge_row(*row);
+                }
             }
             if ft_modelled {
-                let _ = self.charges.charge("sgtoft");
+                self.charges.charge_row(self.sgtoft_row);
             }
             self.last = (services, ft_modelled);
         }
-        if let Ok(budget) =
+        let budget =
             self.model
-                .evaluate_charges(self.rate_hz, &self.charges, self.force_sensing)
-        {
-            self.add(&budget);
-        }
+                .evaluate_charges(self.rate_hz, &self.charges, self.force_sensing)?;
+        self.add(&budget);
+        Ok(())
     }
 
     /// The routines charged at the last tick.
@@ -125,7 +144,7 @@ impl ProcessorAccount {
         let (services, ft) = self.last;
         services
             .routines()
-            .chain(ft.then_some("sgtoft"))
+            .chain(ft.then_some(SGTOFT))
             .map(str::to_string)
             .collect()
     }
@@ -144,7 +163,7 @@ impl ProcessorAccount {
     pub fn report(&self) -> ProcessorReport {
         let ticks = self.ticks.max(1) as f64;
         ProcessorReport {
-            model: self.name.clone(),
+            model: self.set.name().to_string(),
             force_sensing: self.force_sensing,
             routines: self.last_routines(),
             main_loop_overhead_us_calibrated: M68020_OVERHEAD_US,

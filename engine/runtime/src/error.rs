@@ -7,24 +7,13 @@ use thiserror::Error;
 /// Why a run could not start, or why it stopped.
 #[derive(Debug, Error)]
 pub enum RunError {
-    /// The scene file is malformed or invalid.
+    /// The scene file is malformed or invalid, or names something the robot does not have
+    /// (located at the key either way).
     #[error(transparent)]
     Scene(#[from] forcelab_scene::SceneError),
     /// The URDF is malformed or invalid.
     #[error(transparent)]
     Model(#[from] forcelab_model::ModelError),
-    /// The scene names something the robot does not have.
-    #[error("{}:{line}: `{key_path}`: {message}", .file.display())]
-    SceneMismatch {
-        /// The scene file.
-        file: PathBuf,
-        /// 1-based line of the key (0 if unknown).
-        line: usize,
-        /// Dotted key path.
-        key_path: String,
-        /// What is wrong.
-        message: String,
-    },
     /// The plant could not be built.
     #[error("{}: cannot build the plant: {source}", .file.display())]
     Plant {
@@ -64,17 +53,9 @@ pub enum RunError {
         /// What exceeded its bound.
         what: String,
     },
-    /// A device model rejected its configuration.
-    #[error("{}: {source}", .file.display())]
-    Device {
-        /// The scene file.
-        file: PathBuf,
-        /// The device's error.
-        source: forcelab_devices::DeviceError,
-    },
-    /// The scene asks for something this version cannot do yet.
-    #[error("{0}")]
-    Unsupported(String),
+    /// A device model failed at run time (its configuration was checked with the scene).
+    #[error("device model: {0}")]
+    Device(#[from] forcelab_devices::DeviceError),
 }
 
 impl RunError {

@@ -1,48 +1,108 @@
-//! The columns of `log.csv`: which channel sits where in a row.
+//! The columns of `log.csv`: named groups of columns ([`Columns`]), and the [`Row`] they are
+//! written into, one group at a time.
 
 use crate::host::instance::PluginChannel;
 use crate::recorder::{unit_suffix, Channel};
 use forcelab_model::{JointKind, RobotModel};
 use forcelab_sdk::CommandKind;
 
-/// Offsets of each group of columns in a row.
+/// One column of a row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Column(usize);
+
+/// A run of consecutive columns of a row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Group {
+    /// First column.
+    pub start: usize,
+    /// Number of columns.
+    pub len: usize,
+}
+
+impl Group {
+    /// The `i`-th column of the group, if it has one.
+    pub fn column(self, i: usize) -> Option<Column> {
+        (i < self.len).then_some(Column(self.start + i))
+    }
+
+    fn range(self) -> std::ops::Range<usize> {
+        self.start..self.start + self.len
+    }
+}
+
+/// The ground-truth columns, after everything the controller saw.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TruthColumns {
+    /// True joint velocities (`true_qd_<joint>_rad_s`, `_m_s`).
+    pub qd: Group,
+    /// `true_contact_force_n`.
+    pub contact_force_n: Column,
+    /// `true_env_deflection_m`.
+    pub env_deflection_m: Column,
+    /// `true_in_contact` (0/1).
+    pub in_contact: Column,
+    /// `true_kinetic_energy_j`.
+    pub kinetic_energy_j: Column,
+    /// `true_tool_vel_m_s`.
+    pub tool_velocity_m_s: Column,
+}
+
+/// Where each group of columns sits in a row, in column order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Columns {
+    /// `time_s`.
+    pub time_s: Column,
+    /// Measured joint positions (`q_<joint>_rad`, `_m`).
+    pub q: Group,
+    /// The commands: efforts (`tau_cmd_*`), or joint rates (`rate_cmd_*`) with rate commands.
+    pub command: Group,
+    /// The applied (saturated) efforts (`tau_applied_*`).
+    pub applied: Group,
+    /// The measured wrench (`ft_fx_n` … `ft_tz_nm`).
+    pub wrench: Group,
+    /// `ft_sample_age_s`.
+    pub wrench_age_s: Column,
+    /// `force_measured_n`.
+    pub force_measured_n: Column,
+    /// The references (`ref_<name>`), in the scene's order.
+    pub references: Group,
+    /// The plugin's channels (`ctl_<name>_<unit>`), in declaration order.
+    pub plugin: Group,
+    /// The ground truth.
+    pub truth: TruthColumns,
+}
+
+/// The channels of `log.csv` and where each group sits.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Layout {
     /// All channels, in column order.
     pub channels: Vec<Channel>,
     /// Number of joints.
     pub n: usize,
-    /// First column of the measured joint positions.
-    pub q: usize,
-    /// First column of the commands: efforts (`tau_cmd_*`), or joint rates (`rate_cmd_*`) with
-    /// rate commands.
-    pub tau_cmd: usize,
-    /// First column of the applied (saturated) efforts.
-    pub tau_applied: usize,
-    /// First column of the measured wrench (6 columns, then the sample age).
-    pub wrench: usize,
-    /// Column of the measured normal force.
-    pub force_measured: usize,
-    /// First column of the references.
-    pub refs: usize,
-    /// First column of the plugin's channels.
-    pub plugin: usize,
-    /// First column of the ground truth.
-    pub truth: usize,
+    /// The groups of columns.
+    pub columns: Columns,
 }
 
-/// Names of the ground-truth columns after the true joint velocities.
-const TRUTH_TAIL: [(&str, &str); 5] = [
-    ("true_contact_force_n", "N"),
-    ("true_env_deflection_m", "m"),
-    ("true_in_contact", ""),
-    ("true_kinetic_energy_j", "J"),
-    ("true_tool_vel_m_s", "m/s"),
-];
+/// Appends channels and hands back where they went.
+struct Builder {
+    channels: Vec<Channel>,
+}
 
-/// Name of the plugin channel holding the controller's measured Cartesian velocity along its
-/// force axis, compared with `true_tool_vel_m_s` by [`crate::metrics`].
-pub const MEASURED_AXIS_VELOCITY: &str = "ctl_MezXVel_m_s";
+impl Builder {
+    fn column(&mut self, name: &str, unit: &str) -> Column {
+        self.channels.push(Channel::new(name, unit));
+        Column(self.channels.len() - 1)
+    }
+
+    fn group(&mut self, channels: impl IntoIterator<Item = Channel>) -> Group {
+        let start = self.channels.len();
+        self.channels.extend(channels);
+        Group {
+            start,
+            len: self.channels.len() - start,
+        }
+    }
+}
 
 impl Layout {
     /// Builds the column list for a robot, its references, the plugin's channels and what its
@@ -57,70 +117,64 @@ impl Layout {
             .moving_joints()
             .map(|j| (j.name.as_str(), j.kind == JointKind::Prismatic))
             .collect();
-        let n = joints.len();
-        let mut channels = vec![Channel::new("time_s", "s")];
-        let per_joint =
-            |channels: &mut Vec<Channel>, prefix: &str, rot: (&str, &str), lin: (&str, &str)| {
-                for (name, prismatic) in &joints {
+        let per_joint = |prefix: &str, rot: (&str, &str), lin: (&str, &str)| {
+            joints
+                .iter()
+                .map(|(name, prismatic)| {
                     let (suffix, unit) = if *prismatic { lin } else { rot };
-                    channels.push(Channel::new(format!("{prefix}_{name}_{suffix}"), unit));
-                }
-            };
-        let q = channels.len();
-        per_joint(&mut channels, "q", ("rad", "rad"), ("m", "m"));
-        let tau_cmd = channels.len();
-        match command {
-            CommandKind::JointTorque => {
-                per_joint(&mut channels, "tau_cmd", ("nm", "N*m"), ("n", "N"));
-            }
-            CommandKind::JointRate => {
-                per_joint(
-                    &mut channels,
-                    "rate_cmd",
-                    ("rad_s", "rad/s"),
-                    ("m_s", "m/s"),
-                );
-            }
-        }
-        let tau_applied = channels.len();
-        per_joint(&mut channels, "tau_applied", ("nm", "N*m"), ("n", "N"));
-        let wrench = channels.len();
-        for axis in ["fx", "fy", "fz"] {
-            channels.push(Channel::new(format!("ft_{axis}_n"), "N"));
-        }
-        for axis in ["tx", "ty", "tz"] {
-            channels.push(Channel::new(format!("ft_{axis}_nm"), "N*m"));
-        }
-        channels.push(Channel::new("ft_sample_age_s", "s"));
-        let force_measured = channels.len();
-        channels.push(Channel::new("force_measured_n", "N"));
-        let refs = channels.len();
-        channels.extend(
+                    Channel::new(format!("{prefix}_{name}_{suffix}"), unit)
+                })
+                .collect::<Vec<_>>()
+        };
+        let mut b = Builder {
+            channels: Vec::new(),
+        };
+        let time_s = b.column("time_s", "s");
+        let q = b.group(per_joint("q", ("rad", "rad"), ("m", "m")));
+        let command = b.group(match command {
+            CommandKind::JointTorque => per_joint("tau_cmd", ("nm", "N*m"), ("n", "N")),
+            CommandKind::JointRate => per_joint("rate_cmd", ("rad_s", "rad/s"), ("m_s", "m/s")),
+        });
+        let applied = b.group(per_joint("tau_applied", ("nm", "N*m"), ("n", "N")));
+        let forces = ["fx", "fy", "fz"].map(|a| Channel::new(format!("ft_{a}_n"), "N"));
+        let torques = ["tx", "ty", "tz"].map(|a| Channel::new(format!("ft_{a}_nm"), "N*m"));
+        let wrench = b.group(forces.into_iter().chain(torques));
+        let wrench_age_s = b.column("ft_sample_age_s", "s");
+        let force_measured_n = b.column("force_measured_n", "N");
+        let references = b.group(
             references
                 .iter()
                 .map(|r| Channel::new(format!("ref_{r}"), "")),
         );
-        let plugin_start = channels.len();
-        channels.extend(plugin.iter().map(|c| {
+        let plugin = b.group(plugin.iter().map(|c| {
             Channel::new(
                 format!("ctl_{}{}", c.name, unit_suffix(&c.unit)),
                 c.unit.clone(),
             )
         }));
-        let truth = channels.len();
-        per_joint(&mut channels, "true_qd", ("rad_s", "rad/s"), ("m_s", "m/s"));
-        channels.extend(TRUTH_TAIL.iter().map(|(n, u)| Channel::new(*n, *u)));
+        let truth = TruthColumns {
+            qd: b.group(per_joint("true_qd", ("rad_s", "rad/s"), ("m_s", "m/s"))),
+            contact_force_n: b.column("true_contact_force_n", "N"),
+            env_deflection_m: b.column("true_env_deflection_m", "m"),
+            in_contact: b.column("true_in_contact", ""),
+            kinetic_energy_j: b.column("true_kinetic_energy_j", "J"),
+            tool_velocity_m_s: b.column("true_tool_vel_m_s", "m/s"),
+        };
         Self {
-            channels,
-            n,
-            q,
-            tau_cmd,
-            tau_applied,
-            wrench,
-            force_measured,
-            refs,
-            plugin: plugin_start,
-            truth,
+            channels: b.channels,
+            n: joints.len(),
+            columns: Columns {
+                time_s,
+                q,
+                command,
+                applied,
+                wrench,
+                wrench_age_s,
+                force_measured_n,
+                references,
+                plugin,
+                truth,
+            },
         }
     }
 
@@ -129,14 +183,80 @@ impl Layout {
         self.channels.len()
     }
 
-    /// Column of the plugin channel called `name` (full column name), if the plugin has it.
-    pub fn plugin_column(&self, name: &str) -> Option<usize> {
-        (self.plugin..self.truth).find(|&i| self.channels[i].name == name)
+    /// The channels of `group`.
+    pub fn group_channels(&self, group: Group) -> &[Channel] {
+        self.channels.get(group.range()).unwrap_or(&[])
     }
 
-    /// Name of the command channel of joint `i`.
+    /// Column of the plugin channel called `name` (full column name), if the plugin has it.
+    pub fn plugin_column(&self, name: &str) -> Option<Column> {
+        let g = self.columns.plugin;
+        let i = self.group_channels(g).iter().position(|c| c.name == name)?;
+        g.column(i)
+    }
+
+    /// Column of the reference channel `name` (`ref_<name>`), if the scene has it.
+    pub fn reference(&self, name: &str) -> Option<Column> {
+        let g = self.columns.references;
+        let i = self
+            .group_channels(g)
+            .iter()
+            .position(|c| c.name.strip_prefix("ref_") == Some(name))?;
+        g.column(i)
+    }
+
+    /// Name of the command channel of joint `i` (empty for a joint the robot lacks).
     pub fn command_name(&self, i: usize) -> &str {
-        &self.channels[self.tau_cmd + i].name
+        self.group_channels(self.columns.command)
+            .get(i)
+            .map_or("", |c| c.name.as_str())
+    }
+}
+
+/// One row of `log.csv` being filled, a group of columns at a time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    values: Vec<f64>,
+}
+
+impl Row {
+    /// A row of `layout`'s width, all zeros.
+    pub fn new(layout: &Layout) -> Self {
+        Self {
+            values: vec![0.0; layout.width()],
+        }
+    }
+
+    /// Sets one column.
+    pub fn set(&mut self, column: Column, value: f64) {
+        if let Some(v) = self.values.get_mut(column.0) {
+            *v = value;
+        }
+    }
+
+    /// Sets the columns of `group` from `values` (one per column).
+    pub fn set_group(&mut self, group: Group, values: &[f64]) {
+        debug_assert_eq!(group.len, values.len());
+        if let Some(slots) = self.values.get_mut(group.range()) {
+            for (slot, v) in slots.iter_mut().zip(values) {
+                *slot = *v;
+            }
+        }
+    }
+
+    /// The value of one column.
+    pub fn get(&self, column: Column) -> f64 {
+        self.values.get(column.0).copied().unwrap_or(f64::NAN)
+    }
+
+    /// The values of `group`.
+    pub fn group(&self, group: Group) -> &[f64] {
+        self.values.get(group.range()).unwrap_or(&[])
+    }
+
+    /// All values, in column order.
+    pub fn values(&self) -> &[f64] {
+        &self.values
     }
 }
 
@@ -163,7 +283,7 @@ mod tests {
     }
 
     fn command_columns(l: &Layout) -> Vec<(&str, &str)> {
-        l.channels[l.tau_cmd..l.tau_cmd + l.n]
+        l.group_channels(l.columns.command)
             .iter()
             .map(|c| (c.name.as_str(), c.unit.as_str()))
             .collect()
@@ -186,7 +306,71 @@ mod tests {
         );
         assert_eq!(rate.command_name(1), "rate_cmd_slide_m_s");
         // The applied efforts stay efforts: the servo's torques.
-        assert_eq!(rate.channels[rate.tau_applied].name, "tau_applied_hinge_nm");
+        assert_eq!(
+            rate.group_channels(rate.columns.applied)[0].name,
+            "tau_applied_hinge_nm"
+        );
         assert_eq!(rate.width(), torque.width());
+    }
+
+    #[test]
+    fn groups_are_named_and_rows_are_written_by_group() {
+        let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .model;
+        let plugin = [PluginChannel {
+            name: "MezXVel".into(),
+            unit: "m/s".into(),
+        }];
+        let l = Layout::new(
+            &model,
+            &["force_n".into()],
+            &plugin,
+            CommandKind::JointTorque,
+        );
+        let names: Vec<&str> = l.channels.iter().map(|c| c.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "time_s",
+                "q_hinge_rad",
+                "q_slide_m",
+                "tau_cmd_hinge_nm",
+                "tau_cmd_slide_n",
+                "tau_applied_hinge_nm",
+                "tau_applied_slide_n",
+                "ft_fx_n",
+                "ft_fy_n",
+                "ft_fz_n",
+                "ft_tx_nm",
+                "ft_ty_nm",
+                "ft_tz_nm",
+                "ft_sample_age_s",
+                "force_measured_n",
+                "ref_force_n",
+                "ctl_MezXVel_m_s",
+                "true_qd_hinge_rad_s",
+                "true_qd_slide_m_s",
+                "true_contact_force_n",
+                "true_env_deflection_m",
+                "true_in_contact",
+                "true_kinetic_energy_j",
+                "true_tool_vel_m_s",
+            ]
+        );
+        let reference = l.reference("force_n").expect("reference");
+        let velocity = l.plugin_column("ctl_MezXVel_m_s").expect("channel");
+        assert_eq!(l.reference("force"), None);
+        assert_eq!(l.plugin_column("MezXVel"), None);
+        let mut row = Row::new(&l);
+        row.set_group(l.columns.truth.qd, &[1.0, 2.0]);
+        row.set(l.columns.truth.tool_velocity_m_s, 3.0);
+        row.set(reference, 4.0);
+        assert_eq!(row.group(l.columns.truth.qd), [1.0, 2.0]);
+        assert_eq!(row.get(velocity), 0.0);
+        assert_eq!(row.values()[15], 4.0);
+        assert_eq!(row.values()[17..19], [1.0, 2.0]);
+        assert_eq!(row.values()[23], 3.0);
+        assert_eq!(l.columns.plugin.column(1), None);
     }
 }

@@ -1,36 +1,47 @@
-//! The forcelab runtime: runs a validated scene.
+//! The forcelab runtime: runs a validated scene ([`run_scene`], [`check_scene`]) and writes
+//! `log.csv`, [`Summary`] (`summary.json`) and [`Manifest`] (`manifest.json`). Everything else
+//! is internal; the modules, in the order of the data flow:
 //!
-//! - [`setup`]: scene + URDF → true and nominal models, plant configuration, robot description.
-//! - [`nominal`]: the scene's `[model_error]` applied to the controller's nominal model.
-//! - [`host`]: the controller plugin host (the only `unsafe` in the engine).
-//! - [`sensing`], [`actuation`], [`budget`]: the implementation details between plant and
+//! - `setup`: scene + URDF → true and nominal models, plant configuration, robot description.
+//! - `nominal`: the scene's `[model_error]` applied to the controller's nominal model.
+//! - `host`: the controller plugin host (the only `unsafe` in the engine).
+//! - `sensing`, `actuation`, `budget`: the implementation details between plant and
 //!   controller (sensor models, latency and amplifiers, processor budget).
-//! - [`run`]: the multi-rate loop (physics steps, control ticks, events).
-//! - [`layout`], [`recorder`]: the columns of `log.csv` and the CSV writer.
-//! - [`truth`]: ground truth at physics-step resolution (contacts, bounces, peaks).
-//! - [`metrics`]: analyses of the recorded columns after a run (velocity lag, oscillation).
-//! - [`force_metrics`]: force-tracking figures (rise, overshoot, settling, steady state).
-//! - [`regime_metrics`]: the controller's regime switch after first contact (Chiu & Lee).
-//! - [`outputs`]: `summary.json` and `manifest.json`.
+//! - `run`: the multi-rate loop (physics steps, control ticks), a scheduler over the parts.
+//! - `references`, `events`: the reference channels and the scene's timed events.
+//! - `layout`, `recorder`: the named column groups of `log.csv`, its rows and the CSV
+//!   writer.
+//! - `truth`: ground truth at physics-step resolution (contacts, bounces, peaks).
+//! - `metrics`: the figures of `summary.json`, one `Metric` per file (contact,
+//!   force tracking, regime switch, velocity lag).
+//! - `notes`: the plugin's Warning/Discard answers and messages.
+//! - `outputs`: `summary.json` and `manifest.json`.
 
-pub mod actuation;
-pub mod budget;
-pub mod error;
-pub mod force_metrics;
-pub mod host;
-pub mod layout;
-pub mod metrics;
-pub mod nominal;
-pub mod outputs;
-pub mod recorder;
-pub mod regime_metrics;
-pub mod run;
-pub mod sensing;
-pub mod setup;
-pub mod truth;
+mod actuation;
+mod budget;
+mod error;
+mod events;
+mod host;
+mod layout;
+mod metrics;
+mod nominal;
+mod notes;
+mod outputs;
+mod recorder;
+mod references;
+mod run;
+mod sensing;
+mod setup;
+mod truth;
 
+pub use budget::{ProcessorReport, ProcessorUse};
 pub use error::RunError;
-pub use outputs::{Manifest, Summary};
+pub use host::{HostError, PluginSearch};
+pub use metrics::force::ForceMetrics;
+pub use metrics::regime::RegimeFigures;
+pub use outputs::{Manifest, RunStatus, Summary};
+pub use recorder::Channel;
 pub use run::{
     check_scene, output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport, StepView,
 };
+pub use setup::{prepare, Prepared};

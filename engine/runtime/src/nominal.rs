@@ -21,7 +21,6 @@
 //! `joint_origin_rpy_rad = { j2 = [0.01745, 0.0, 0.0] }`.
 
 use crate::error::RunError;
-use crate::setup::key_line;
 use forcelab_model::RobotModel;
 use forcelab_scene::{ModelErrorSpec, Scene};
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
@@ -50,26 +49,11 @@ pub struct UnknownName {
 }
 
 impl UnknownName {
-    /// The scene-mismatch error, at the line of the name.
+    /// The scene error at the name (`model_error.<key>.<name>`), located where the scene
+    /// reader found it.
     fn into_run_error(self, scene: &Scene) -> RunError {
-        RunError::SceneMismatch {
-            file: scene.path.clone(),
-            line: error_line(&scene.text, self.key, &self.name),
-            key_path: format!("{TABLE}.{}.{}", self.key, self.name),
-            message: self.message,
-        }
-    }
-}
-
-/// 1-based line of `name` in `[model_error.<key>]`, or, when the names are an inline table,
-/// of `key =` in `[model_error]` (0 if not found).
-fn error_line(text: &str, key: &str, name: &str) -> usize {
-    let sub_table = format!("{TABLE}.{key}");
-    let header = format!("[{sub_table}]");
-    if text.lines().any(|l| l.trim() == header) {
-        key_line(text, &sub_table, name)
-    } else {
-        key_line(text, TABLE, key)
+        let key_path = format!("{TABLE}.{}.{}", self.key, self.name);
+        RunError::Scene(scene.error_at(&key_path, self.message))
     }
 }
 
@@ -273,10 +257,18 @@ mod tests {
 
     #[test]
     fn the_error_names_the_line_of_the_name() {
-        let inline = "name = \"x\"\n[model_error]\nmass_scale = 1.0\njoint_origin_rpy_rad = { j9 = [0.0, 0.0, 0.0] }\n";
-        assert_eq!(error_line(inline, "joint_origin_rpy_rad", "j9"), 4);
-        let table =
-            "[robot.initial_q]\nj9 = 1\n[model_error.link_mass_kg]\nlink2 = 3.0\nj9 = 1.0\n";
-        assert_eq!(error_line(table, "link_mass_kg", "j9"), 5);
+        let text = "name = \"x\"\nduration_s = 1.0\n[timing]\ncontrol_rate_hz = 100.0\n\
+                    [robot]\nurdf = \"r.urdf\"\n[controller]\nplugin = \"p\"\n\
+                    [model_error.link_mass_kg]\nlink2 = 3.0\nj9 = 1.0\n";
+        let scene = forcelab_scene::parse_scene(text, Path::new("x.toml")).expect("scene");
+        let e = nominal_model(&scene, &dd_arm()).expect_err("j9 is no link");
+        let RunError::Scene(e) = e else {
+            panic!("expected a scene error, got {e}");
+        };
+        assert_eq!(
+            (e.line, e.key_path.as_str()),
+            (11, "model_error.link_mass_kg.j9")
+        );
+        assert!(e.message.contains("no link `j9`"), "{}", e.message);
     }
 }

@@ -2,19 +2,67 @@
 //! and writing them.
 
 use crate::error::RunError;
-use crate::force_metrics::ForceMetrics;
+use crate::metrics::force::ForceMetrics;
+use crate::metrics::regime::RegimeFigures;
 use crate::recorder::Channel;
-use crate::regime_metrics::RegimeFigures;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
+
+/// How a run ended: `"ok"` or `"error"` in `summary.json`.
+#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum RunStatus {
+    /// The run reached its end (or its observer stopped it) without an error.
+    Ok,
+    /// The run could not start, or stopped at an error (`error` says which).
+    #[default]
+    Error,
+}
+
+impl RunStatus {
+    /// The status of a run that ended with `result`.
+    pub fn of<T, E>(result: &Result<T, E>) -> Self {
+        if result.is_ok() {
+            Self::Ok
+        } else {
+            Self::Error
+        }
+    }
+
+    /// The name written to `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Error => "error",
+        }
+    }
+}
+
+impl std::fmt::Display for RunStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<str> for RunStatus {
+    fn eq(&self, other: &str) -> bool {
+        self.as_str() == other
+    }
+}
+
+impl PartialEq<&str> for RunStatus {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
 
 /// `summary.json`: how the run went and what came out. A stable schema; later versions only
 /// add keys.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
 pub struct Summary {
     /// `"ok"` or `"error"`.
-    pub status: String,
+    pub status: RunStatus,
     /// The error message when `status` is `"error"`, else null.
     pub error: Option<String>,
     /// Simulated time reached, s.
@@ -56,7 +104,7 @@ pub struct Summary {
     pub processor: Option<crate::budget::ProcessorReport>,
     /// Lag of the plugin's `ctl_MezXVel_m_s` behind `true_tool_vel_m_s`, s (cross-correlation
     /// peak over 0…50 ms after first contact; null without that channel, a tool link, an
-    /// environment or a contact). See [`crate::metrics`].
+    /// environment or a contact). See `engine/runtime/SCHEMA.md`.
     pub velocity_lag_s: Option<f64>,
     /// Dominant frequency of the true contact force after first contact, Hz (null as above).
     pub oscillation_hz: Option<f64>,
@@ -74,11 +122,11 @@ pub struct Summary {
     pub velocity_lag_paper_s: Option<f64>,
     /// The force-tracking keys `rise_time_s`, `overshoot_rel`, `steady_state_error_rel`,
     /// `rms_force_error_n`, `settle_time_s`, `final_force_n` (null without a `force_n`
-    /// reference or a contact); see [`crate::force_metrics`].
+    /// reference or a contact); see `engine/runtime/SCHEMA.md`.
     #[serde(flatten)]
     pub force: ForceMetrics,
     /// The keys `regime_switch_time_s` and `intermediate_period_s`; see
-    /// [`crate::regime_metrics`].
+    /// `engine/runtime/SCHEMA.md`.
     #[serde(flatten)]
     pub regime: RegimeFigures,
 }
@@ -137,4 +185,40 @@ pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), RunError> 
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| RunError::io(path, std::io::Error::other(e)))?;
     std::fs::write(path, text + "\n").map_err(|e| RunError::io(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn status_is_written_as_before() {
+        let json = |status| serde_json::to_string(&status).unwrap_or_default();
+        assert_eq!(json(RunStatus::Ok), "\"ok\"");
+        assert_eq!(json(RunStatus::Error), "\"error\"");
+        assert_eq!(RunStatus::of(&Ok::<(), ()>(())), "ok");
+        assert_eq!(RunStatus::of(&Err::<(), ()>(())), RunStatus::Error);
+    }
+
+    #[test]
+    fn summary_keys_keep_their_order() {
+        let text = serde_json::to_string(&Summary::default()).unwrap_or_default();
+        // The default summary has no nested objects: every `"key":` is a top-level key.
+        let keys: Vec<&str> = text
+            .split('"')
+            .collect::<Vec<_>>()
+            .windows(2)
+            .filter(|w| w[1].starts_with(':'))
+            .map(|w| w[0])
+            .collect();
+        let expected = "status error sim_time_s physics_steps control_ticks wall_time_s \
+            real_time_factor torque_saturations force_sensor_saturations peak_contact_force_n \
+            contact_losses first_contact_time_s final_force_error_n controller_warnings \
+            controller_discards controller_messages model_warnings stopped_early processor \
+            velocity_lag_s oscillation_hz velocity_phase_deg velocity_window_n \
+            velocity_lag_expected_s velocity_loop_delay_expected_s velocity_lag_paper_s \
+            rise_time_s overshoot_rel steady_state_error_rel rms_force_error_n settle_time_s \
+            final_force_n regime_switch_time_s intermediate_period_s";
+        assert_eq!(keys, expected.split_whitespace().collect::<Vec<_>>());
+    }
 }

@@ -2,9 +2,11 @@
 //! streamed to disk. Values are written in Rust's shortest round-trip decimal form, so the
 //! same run gives the same bytes.
 
+use crate::error::RunError;
+use crate::layout::{Layout, Row};
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A recorded channel: one CSV column.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -82,6 +84,42 @@ impl CsvRecorder {
     /// Flushes everything written so far to disk.
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.out.flush()
+    }
+}
+
+/// `log.csv` of a run: its layout, the row of the current tick, and the file it streams to.
+pub struct RunLog {
+    /// The columns.
+    pub layout: Layout,
+    /// The row being filled.
+    pub row: Row,
+    csv: CsvRecorder,
+    path: PathBuf,
+}
+
+impl RunLog {
+    /// Creates `path` with the header line of `layout`.
+    pub fn create(path: PathBuf, layout: Layout) -> Result<Self, RunError> {
+        let csv =
+            CsvRecorder::create(&path, &layout.channels).map_err(|e| RunError::io(&path, e))?;
+        Ok(Self {
+            row: Row::new(&layout),
+            layout,
+            csv,
+            path,
+        })
+    }
+
+    /// Appends the row as it stands.
+    pub fn write_row(&mut self) -> Result<(), RunError> {
+        self.csv
+            .write_row(self.row.values())
+            .map_err(|e| RunError::io(&self.path, e))
+    }
+
+    /// Flushes everything written so far to disk.
+    pub fn flush(&mut self) -> Result<(), RunError> {
+        self.csv.flush().map_err(|e| RunError::io(&self.path, e))
     }
 }
 

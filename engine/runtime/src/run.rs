@@ -4,24 +4,27 @@
 //! tick k happens at t = k·T, right before the physics steps of its period. The command of
 //! tick k is held (zero-order hold) over those steps. Scene events take effect at the first
 //! physics step at or after their time.
+//!
+//! [`Simulation`] is only the scheduler: each job is a part with one interface (sensing,
+//! controller, actuation, processor budget, references and events, the log row, ground truth,
+//! the [`crate::metrics`], the controller's notes).
 
 use crate::actuation::Actuation;
 use crate::budget::ProcessorAccount;
 use crate::error::RunError;
-use crate::force_metrics::force_metrics;
-use crate::host::{
-    ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch, StepOutcome, TickInputs,
-};
-use crate::layout::{Layout, MEASURED_AXIS_VELOCITY};
-use crate::metrics::{scene_latency_s, scene_windows, VelocityProbe};
-use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, Summary};
-use crate::recorder::CsvRecorder;
-use crate::regime_metrics::{regime_channel, RegimeSwitch};
-use crate::sensing::Sensing;
-use crate::setup::{prepare, spring_hardening, Prepared};
-use crate::truth::TruthTracker;
+use crate::events::EventCursor;
+use crate::host::{ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch};
+use crate::layout::Layout;
+use crate::metrics::{standard_metrics, Metric, MetricSetup, RowView, RunEnd};
+use crate::notes::ControllerNotes;
+use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, RunStatus, Summary};
+use crate::recorder::RunLog;
+use crate::references::References;
+use crate::sensing::{Measurement, Sensing};
+use crate::setup::{prepare, Prepared};
+use crate::truth::{ToolAxis, TruthTracker};
 use forcelab_plant::Plant;
-use forcelab_scene::{EventAction, Profile, Scene};
+use forcelab_scene::Scene;
 use forcelab_sdk::abi::{ABI_MAJOR, ABI_MINOR};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -87,7 +90,8 @@ pub fn output_dir(scene: &Scene, options: &RunOptions) -> PathBuf {
 }
 
 /// Runs a scene to the end or to its first error. Whatever happens after the output directory
-/// exists, `summary.json` is written, and a run that started keeps the log it wrote so far.
+/// exists, `summary.json` is written, and a run that started keeps the log it wrote so far. An
+/// error while writing the outputs after a failed run is reported together with the run's.
 pub fn run_scene(
     scene: &Scene,
     options: &RunOptions,
@@ -101,54 +105,34 @@ pub fn run_scene(
         sim.finish(&mut summary);
         outcome
     });
-    summary.status = if result.is_ok() { "ok" } else { "error" }.into();
+    summary.status = RunStatus::of(&result);
     summary.error = result.as_ref().err().map(|e| e.to_string());
-    write_json(&out_dir.join("summary.json"), &summary)?;
-    result.map(|()| RunReport { out_dir, summary })
+    let written = write_json(&out_dir.join("summary.json"), &summary);
+    first_error(result, written).map(|()| RunReport { out_dir, summary })
 }
 
-/// The state of a run in progress.
+/// The state of a run in progress: the parts, and the scheduler's own counters.
 struct Simulation<'a> {
     scene: &'a Scene,
     prepared: Prepared,
     plant: Plant,
     controller: ControllerInstance,
-    layout: Layout,
-    recorder: CsvRecorder,
-    log_path: PathBuf,
     sensing: Sensing,
     actuation: Actuation,
     processor: Option<ProcessorAccount>,
-    row: Vec<f64>,
-    q: Vec<f64>,
-    qd: Vec<f64>,
-    refs: Vec<f64>,
-    profiles: Vec<Profile>,
-    next_event: usize,
+    references: References,
+    events: EventCursor,
+    log: RunLog,
     truth: TruthTracker,
+    tool: Option<ToolAxis>,
+    metrics: Vec<Box<dyn Metric>>,
+    notes: ControllerNotes,
     ticks: u64,
-    warnings: u64,
-    discards: u64,
-    messages: Vec<String>,
-    force_ref: Option<usize>,
-    force_series: Vec<(f64, f64)>,
-    wall: Instant,
     wall_time_s: f64,
     stopped_early: bool,
+    /// True joint positions and velocities (scratch, filled from the plant).
     q_true: Vec<f64>,
-    tool: Option<ToolTruth>,
-    /// Index of the plugin's regime flag among its channels (`regime`, else `SHybrid`).
-    regime_channel: Option<usize>,
-    regime: RegimeSwitch,
-}
-
-/// The tool link's true velocity along the surface's inward normal, and the velocity-lag probe
-/// when the plugin logs its measured velocity (`ctl_MezXVel_m_s`).
-struct ToolTruth {
-    link: usize,
-    inward: nalgebra::Vector3<f64>,
-    measured_column: Option<usize>,
-    probe: VelocityProbe,
+    qd_true: Vec<f64>,
 }
 
 impl<'a> Simulation<'a> {
@@ -188,11 +172,7 @@ impl<'a> Simulation<'a> {
             channels: layout.channels.clone(),
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
-        let log_path = out_dir.join("log.csv");
-        let recorder = CsvRecorder::create(&log_path, &layout.channels)
-            .map_err(|e| RunError::io(&log_path, e))?;
-        let n = layout.n;
-        let n_ticks = tick_count(scene);
+        let log = RunLog::create(out_dir.join("log.csv"), layout)?;
         let sensing = Sensing::new(scene, &prepared)?;
         let actuation = Actuation::new(scene, &prepared.model)?;
         let processor = scene
@@ -200,50 +180,49 @@ impl<'a> Simulation<'a> {
             .as_ref()
             .map(|p| {
                 ProcessorAccount::new(
-                    scene,
                     p,
+                    scene.timing.control_rate_hz,
                     controller.routines(),
                     sensing.models_force_sensor(),
                 )
             })
             .transpose()?;
+        let tool = ToolAxis::new(&prepared, &plant);
+        let metrics = standard_metrics(&MetricSetup {
+            scene,
+            model: &prepared.model,
+            layout: &log.layout,
+            plugin_channels: controller.channels(),
+            tool: tool.as_ref(),
+            ticks: usize::try_from(tick_count(scene)).unwrap_or(0),
+        });
+        let n = prepared.model.dof;
         Ok(Self {
-            sensing,
-            actuation,
-            processor,
-            row: vec![0.0; layout.width()],
-            q: vec![0.0; n],
-            qd: vec![0.0; n],
-            refs: vec![0.0; prepared.references.len()],
-            profiles: scene.references.iter().map(|r| r.profile.clone()).collect(),
-            force_ref: prepared.references.iter().position(|r| r == "force_n"),
-            force_series: Vec::with_capacity(n_ticks as usize),
-            next_event: 0,
+            references: References::new(scene),
+            events: EventCursor::default(),
             truth: TruthTracker::default(),
+            notes: ControllerNotes::default(),
             ticks: 0,
-            warnings: 0,
-            discards: 0,
-            messages: Vec::new(),
-            wall: Instant::now(),
             wall_time_s: 0.0,
             stopped_early: false,
             q_true: vec![0.0; n],
-            tool: tool_truth(&prepared, &plant, &layout),
-            regime_channel: regime_channel(controller.channels()),
-            regime: RegimeSwitch::default(),
+            qd_true: vec![0.0; n],
             scene,
             prepared,
             plant,
             controller,
-            layout,
-            recorder,
-            log_path,
+            sensing,
+            actuation,
+            processor,
+            log,
+            tool,
+            metrics,
         })
     }
 
     /// The loop over control ticks; on error the log written so far is flushed.
     fn run(&mut self, observer: &mut dyn RunObserver) -> Result<(), RunError> {
-        self.wall = Instant::now();
+        let wall = Instant::now();
         let n_ticks = tick_count(self.scene);
         let mut result = Ok(());
         for tick in 0..n_ticks {
@@ -260,53 +239,43 @@ impl<'a> Simulation<'a> {
                 break;
             }
         }
-        self.wall_time_s = self.wall.elapsed().as_secs_f64();
-        let flushed = self
-            .recorder
-            .flush()
-            .map_err(|e| RunError::io(&self.log_path, e));
-        result.and(flushed)
+        self.wall_time_s = wall.elapsed().as_secs_f64();
+        let flushed = self.log.flush();
+        first_error(result, flushed)
     }
 
+    /// One control tick: measure, step the controller, charge and command, then the physics
+    /// steps of the period (the tick's row is written at the first of them).
     fn tick(&mut self, tick: u64, observer: &mut dyn RunObserver) -> Result<(), RunError> {
         let time_s = tick as f64 * self.scene.timing.control_period_s;
         let first_step = self.plant.steps();
-        for (value, profile) in self.refs.iter_mut().zip(&self.profiles) {
-            *value = profile.value_at(time_s);
-        }
-        let m = self.sensing.measure(time_s, &self.plant);
-        let inputs = TickInputs {
-            tick,
-            time_s,
-            q: m.q,
-            wrench: m.wrench,
-            wrench_age_s: m.wrench_age_s,
-            gauges: m.gauges,
-            qd_est: m.qd_est,
-            references: &self.refs,
-        };
+        self.references.update(time_s);
+        let m = self
+            .sensing
+            .measure(tick, time_s, &self.plant, self.references.values());
         let started = Instant::now();
-        let outcome = self.controller.step(&inputs);
+        let outcome = self.controller.step(&m);
         let wall_s = started.elapsed().as_secs_f64();
-        self.q.copy_from_slice(m.q);
-        let (wrench, wrench_age_s) = (m.wrench, m.wrench_age_s);
-        self.note(tick, outcome?);
+        record_measurement(&mut self.log, &m);
+        let wrench = m.wrench;
+        self.notes.note(tick, outcome?);
         self.check_commands(tick, time_s)?;
         let services = self.controller.take_service_charges();
         if let Some(p) = self.processor.as_mut() {
-            p.tick(services, self.sensing.models_force_sensor());
+            p.tick(services, self.sensing.models_force_sensor())?;
         }
         self.actuation
             .command(first_step, self.controller.commands(), wall_s)?;
         self.ticks += 1;
         let mut force_measured_n = f64::NAN;
         for s in 0..self.scene.timing.steps_per_tick {
-            self.apply_due_events()?;
+            self.events
+                .apply_due(self.scene, &mut self.plant, &mut self.references)?;
             self.actuation
                 .before_step(self.plant.steps(), &mut self.plant);
             if s == 0 {
                 // The row's `true_in_contact` covers the period that just ended.
-                force_measured_n = self.record(time_s, wrench, wrench_age_s)?;
+                force_measured_n = self.record(wrench)?;
                 self.truth.begin_tick();
             }
             self.plant.step();
@@ -324,193 +293,70 @@ impl<'a> Simulation<'a> {
         Ok(())
     }
 
-    fn note(&mut self, tick: u64, outcome: StepOutcome) {
-        let message = match outcome {
-            StepOutcome::Ok => return,
-            StepOutcome::Warning(m) => {
-                self.warnings += 1;
-                m
-            }
-            StepOutcome::Discard(m) => {
-                self.discards += 1;
-                m
-            }
-        };
-        if self.messages.len() < 20 {
-            self.messages.push(format!("tick {tick}: {message}"));
-        }
-    }
-
     fn check_commands(&self, tick: u64, time_s: f64) -> Result<(), RunError> {
-        match self
-            .controller
-            .commands()
-            .iter()
-            .position(|c| !c.is_finite())
-        {
+        let commands = self.controller.commands();
+        match commands.iter().position(|c| !c.is_finite()) {
             None => Ok(()),
             Some(i) => Err(RunError::NonFiniteCommand {
-                channel: self.layout.command_name(i).to_string(),
-                value: self.controller.commands()[i],
+                channel: self.log.layout.command_name(i).to_string(),
+                value: commands[i],
                 tick,
                 time_s,
             }),
         }
     }
 
-    /// Writes the row of this tick; returns the measured normal force.
-    fn record(
-        &mut self,
-        time_s: f64,
-        wrench: Option<[f64; 6]>,
-        wrench_age_s: f64,
-    ) -> Result<f64, RunError> {
-        let l = &self.layout;
-        let n = l.n;
-        self.row[0] = time_s;
-        self.row[l.q..l.q + n].copy_from_slice(&self.q);
-        self.row[l.tau_cmd..l.tau_cmd + n].copy_from_slice(self.controller.commands());
-        self.row[l.tau_applied..l.tau_applied + n].copy_from_slice(self.actuation.applied());
-        let w = wrench.unwrap_or([f64::NAN; 6]);
-        self.row[l.wrench..l.wrench + 6].copy_from_slice(&w);
-        self.row[l.wrench + 6] = wrench_age_s;
-        let measured = self.measured_normal_force(wrench);
-        self.row[l.force_measured] = measured;
-        self.row[l.refs..l.refs + self.refs.len()].copy_from_slice(&self.refs);
-        let values = self.controller.channel_values();
-        self.row[l.plugin..l.plugin + values.len()].copy_from_slice(values);
-        if let Some(c) = self.regime_channel {
-            let value = values.get(c).copied().unwrap_or(f64::NAN);
-            self.regime.tick(time_s, self.truth.first_contact_s, value);
-        }
-        self.plant.joint_velocities(&mut self.qd);
-        self.row[l.truth..l.truth + n].copy_from_slice(&self.qd);
+    /// Completes the row of this tick (commands, plugin channels, ground truth), shows it to
+    /// the metrics and writes it; returns the measured normal force.
+    fn record(&mut self, wrench: Option<[f64; 6]>) -> Result<f64, RunError> {
+        let c = self.log.layout.columns;
+        let measured = measured_normal_force(&self.plant, self.prepared.sensor_link, wrench);
+        self.plant.joint_velocities(&mut self.qd_true);
+        self.plant.joint_positions(&mut self.q_true);
         let contact = self.plant.contact();
-        let tail = l.truth + n;
-        self.row[tail] = contact.normal_force_n;
-        self.row[tail + 1] = contact.env_deflection_m;
-        self.row[tail + 2] = f64::from(u8::from(self.truth.contact_in_tick));
-        self.row[tail + 3] = self.plant.kinetic_energy_j();
-        self.row[tail + 4] = self.tool_velocity();
-        self.probe_velocity();
-        if let Some(r) = self.force_ref {
-            self.force_series.push((self.refs[r], measured));
+        let tool_velocity_m_s = self
+            .tool
+            .as_ref()
+            .map_or(f64::NAN, |t| t.velocity_m_s(&self.plant));
+        let row = &mut self.log.row;
+        row.set_group(c.command, self.controller.commands());
+        row.set_group(c.applied, self.actuation.applied());
+        row.set(c.force_measured_n, measured);
+        row.set_group(c.plugin, self.controller.channel_values());
+        row.set_group(c.truth.qd, &self.qd_true);
+        row.set(c.truth.contact_force_n, contact.normal_force_n);
+        row.set(c.truth.env_deflection_m, contact.env_deflection_m);
+        let in_contact = f64::from(u8::from(self.truth.contact_in_tick));
+        row.set(c.truth.in_contact, in_contact);
+        row.set(c.truth.kinetic_energy_j, self.plant.kinetic_energy_j());
+        row.set(c.truth.tool_velocity_m_s, tool_velocity_m_s);
+        let view = RowView::new(&c, row, self.truth.first_contact_s, &self.q_true);
+        for metric in &mut self.metrics {
+            metric.tick(&view);
         }
-        self.recorder
-            .write_row(&self.row)
-            .map_err(|e| RunError::io(&self.log_path, e))?;
+        self.log.write_row()?;
         Ok(measured)
     }
 
-    /// True velocity of the tool link origin along the inward normal, m/s (NaN without both).
-    fn tool_velocity(&self) -> f64 {
-        self.tool
-            .as_ref()
-            .and_then(|t| Some(self.plant.link_velocity(t.link)?.0.dot(&t.inward)))
-            .unwrap_or(f64::NAN)
-    }
-
-    /// Adds the row just filled to the velocity-lag window once contact was made.
-    fn probe_velocity(&mut self) {
-        let Some(tool) = self.tool.as_mut() else {
-            return;
-        };
-        let Some(column) = tool.measured_column else {
-            return;
-        };
-        if self.truth.first_contact_s.is_none() {
-            return;
-        }
-        let tail = self.layout.truth + self.layout.n;
-        let sample = [self.row[column], self.row[tail + 4], self.row[tail]];
-        self.plant.joint_positions(&mut self.q_true);
-        tool.probe
-            .record(sample, &tool.inward, &self.q_true, &self.qd);
-    }
-
-    /// The measured force along the surface's inward normal (the force the robot applies to
-    /// the environment, as the sensor sees it); without an environment, the sensor's x axis.
-    fn measured_normal_force(&self, wrench: Option<[f64; 6]>) -> f64 {
-        let Some(w) = wrench else { return f64::NAN };
-        let force = nalgebra::Vector3::new(w[0], w[1], w[2]);
-        let frame = self
-            .prepared
-            .sensor_link
-            .and_then(|l| self.plant.link_pose(l));
-        match (self.plant.environment(), frame) {
-            (Some(env), Some(pose)) => -(pose.rotation * force).dot(&env.surface_normal),
-            _ => w[0],
-        }
-    }
-
-    fn apply_due_events(&mut self) -> Result<(), RunError> {
-        let t = self.plant.steps() as f64 * self.plant.dt_s();
-        while let Some(event) = self.scene.events.get(self.next_event) {
-            if event.at_s > t + 1e-12 {
-                break;
-            }
-            self.next_event += 1;
-            match &event.action {
-                EventAction::MoveSurface { delta_m } => self.plant.move_surface(*delta_m),
-                EventAction::SetEnvironment {
-                    preset,
-                    stiffness_n_m,
-                    damping_n_s_m,
-                    hardening,
-                } => {
-                    let base = preset.map(|p| p.material());
-                    let current = self
-                        .plant
-                        .environment()
-                        .map(|e| (e.stiffness_n_m, e.damping_n_s_m));
-                    if let Some((k0, c0)) = current {
-                        let k = stiffness_n_m
-                            .or(base.map(|m| m.stiffness_n_m))
-                            .unwrap_or(k0);
-                        let c = damping_n_s_m
-                            .or(base.map(|m| m.damping_n_s_m))
-                            .unwrap_or(c0);
-                        self.plant.set_surface_material(k, c);
-                    }
-                    // The event's hardening, else the new preset's (none for a linear one),
-                    // else the current one.
-                    let new_hardening = match (hardening, base) {
-                        (Some(h), _) => Some(Some(*h)),
-                        (None, Some(m)) => Some(m.hardening),
-                        (None, None) => None,
-                    };
-                    if let Some(h) = new_hardening {
-                        self.plant
-                            .set_surface_hardening(h.map(spring_hardening))
-                            .map_err(|source| RunError::Plant {
-                                file: self.scene.path.clone(),
-                                source,
-                            })?;
-                    }
-                }
-                EventAction::SetReference { name, profile } => {
-                    if let Some(i) = self.prepared.references.iter().position(|r| r == name) {
-                        self.profiles[i] = profile.clone();
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
     fn check_blow_up(&mut self, time_s: f64) -> Result<(), RunError> {
-        self.plant.joint_velocities(&mut self.qd);
+        self.plant.joint_velocities(&mut self.qd_true);
         let limit = self.scene.safety.max_joint_speed_rad_s;
         if let Some(i) = self
-            .qd
+            .qd_true
             .iter()
             .position(|v| !v.is_finite() || v.abs() > limit)
         {
+            let joint = self
+                .prepared
+                .robot
+                .joint_names
+                .get(i)
+                .map_or("?", String::as_str);
             return Err(RunError::BlowUp {
                 time_s,
                 what: format!(
-                    "joint `{}` velocity {} exceeds safety.max_joint_speed_rad_s = {limit}",
-                    self.prepared.robot.joint_names[i], self.qd[i]
+                    "joint `{joint}` velocity {} exceeds safety.max_joint_speed_rad_s = {limit}",
+                    self.qd_true[i]
                 ),
             });
         }
@@ -527,6 +373,7 @@ impl<'a> Simulation<'a> {
         Ok(())
     }
 
+    /// The summary: the scheduler's counters and the parts' reports, then every metric's keys.
     fn finish(&self, summary: &mut Summary) {
         let sim_time_s = self.plant.steps() as f64 * self.plant.dt_s();
         *summary = Summary {
@@ -543,76 +390,67 @@ impl<'a> Simulation<'a> {
             force_sensor_saturations: self.sensing.force_saturations(),
             processor: self.processor.as_ref().map(ProcessorAccount::report),
             stopped_early: self.stopped_early,
-            peak_contact_force_n: self.truth.peak_contact_force_n,
-            contact_losses: self.truth.contact_losses,
-            first_contact_time_s: self.truth.first_contact_s,
-            final_force_error_n: final_error(&self.force_series),
-            controller_warnings: self.warnings,
-            controller_discards: self.discards,
-            controller_messages: self.messages.clone(),
             model_warnings: self.prepared.warnings.clone(),
             ..Summary::default()
         };
-        self.velocity_lag(summary);
-        summary.regime = self.regime.figures(self.truth.first_contact_s);
-        if self.force_ref.is_some() {
-            let period_s = self.scene.timing.control_period_s;
-            let first_contact = self.truth.first_contact_s;
-            summary.force = force_metrics(&self.force_series, period_s, first_contact);
+        self.notes.finish(summary);
+        let end = RunEnd { truth: &self.truth };
+        for metric in &self.metrics {
+            metric.finish(&end, summary);
         }
-    }
-
-    /// The velocity-lag figures, when the plugin logs `ctl_MezXVel_m_s` and contact was made.
-    fn velocity_lag(&self, summary: &mut Summary) {
-        let Some(tool) = self.tool.as_ref().filter(|t| t.measured_column.is_some()) else {
-            return;
-        };
-        if self.truth.first_contact_s.is_none() {
-            return;
-        }
-        let windows = scene_windows(self.scene, self.prepared.model.dof);
-        let period_s = self.scene.timing.control_period_s;
-        let lag = tool
-            .probe
-            .analyse(&windows, period_s, scene_latency_s(self.scene));
-        summary.velocity_lag_s = lag.lag_s;
-        summary.oscillation_hz = lag.oscillation_hz;
-        summary.velocity_phase_deg = lag.phase_deg;
-        summary.velocity_window_n = Some(lag.window_n);
-        summary.velocity_lag_expected_s = Some(lag.expected_s);
-        summary.velocity_loop_delay_expected_s = lag.loop_delay_expected_s;
-        summary.velocity_lag_paper_s = Some(lag.paper_s);
     }
 }
 
-/// The tool-velocity truth of a run with a tool link and an environment.
-fn tool_truth(prepared: &Prepared, plant: &Plant, layout: &Layout) -> Option<ToolTruth> {
-    let link = prepared.robot.tool_link?;
-    let inward = -plant.environment()?.surface_normal.try_normalize(1e-12)?;
-    Some(ToolTruth {
-        link,
-        inward,
-        measured_column: layout.plugin_column(MEASURED_AXIS_VELOCITY),
-        probe: VelocityProbe::new(&prepared.model, link),
-    })
+/// Writes the measured columns of a tick's row: time, joint positions, wrench and its age,
+/// references (what the controller got).
+fn record_measurement(log: &mut RunLog, m: &Measurement<'_>) {
+    let c = log.layout.columns;
+    let row = &mut log.row;
+    row.set(c.time_s, m.time_s);
+    row.set_group(c.q, m.q);
+    row.set_group(c.wrench, &m.wrench.unwrap_or([f64::NAN; 6]));
+    row.set(c.wrench_age_s, m.wrench_age_s);
+    row.set_group(c.references, m.references);
+}
+
+/// The measured force along the surface's inward normal (the force the robot applies to the
+/// environment, as the sensor sees it); without an environment, the sensor's x axis; NaN
+/// without a wrench.
+fn measured_normal_force(
+    plant: &Plant,
+    sensor_link: Option<usize>,
+    wrench: Option<[f64; 6]>,
+) -> f64 {
+    let Some(w) = wrench else { return f64::NAN };
+    let force = nalgebra::Vector3::new(w[0], w[1], w[2]);
+    let frame = sensor_link.and_then(|l| plant.link_pose(l));
+    match (plant.environment(), frame) {
+        (Some(env), Some(pose)) => -(pose.rotation * force).dot(&env.surface_normal),
+        _ => w[0],
+    }
+}
+
+/// The first error of a run; an error that came after it (flushing the log, writing the
+/// summary) is reported with it, not dropped.
+fn first_error(first: Result<(), RunError>, later: Result<(), RunError>) -> Result<(), RunError> {
+    match (first, later) {
+        (Ok(()), later) => later,
+        (Err(first), Ok(())) => Err(first),
+        (Err(first), Err(RunError::Io { path, source })) => Err(RunError::Io {
+            path,
+            source: std::io::Error::new(source.kind(), format!("{source} (after: {first})")),
+        }),
+        (Err(first), Err(later)) => Err(RunError::Io {
+            path: PathBuf::new(),
+            source: std::io::Error::other(format!("{first}; then: {later}")),
+        }),
+    }
 }
 
 /// Number of control ticks covering the scene's duration.
 fn tick_count(scene: &Scene) -> u64 {
     let ratio = scene.duration_s / scene.timing.control_period_s;
     (ratio - 1e-9).ceil().max(0.0) as u64
-}
-
-/// Mean of (reference − measured) over the last 20 % of the samples.
-fn final_error(series: &[(f64, f64)]) -> Option<f64> {
-    let start = series.len() - series.len() / 5;
-    let tail = &series[start.min(series.len())..];
-    let tail: Vec<f64> = tail
-        .iter()
-        .filter(|(_, m)| m.is_finite())
-        .map(|(r, m)| r - m)
-        .collect();
-    (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
 }
 
 /// Which plugin a run uses.

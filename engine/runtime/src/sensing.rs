@@ -5,17 +5,15 @@
 //! scene's `[sensors]` asks for it.
 
 use crate::error::RunError;
-use crate::setup::Prepared;
+use crate::setup::{mismatch, Prepared};
 use forcelab_devices::force_torque::{
-    sensor_rotation_world, Delivery, FtDelivery, FtSensor, FtSensorConfig, Sgtoft, SgtoftConfig,
-    ToolLoad,
+    world_from_sensor, ForceTorqueConfig, FtDelivery, FtSensor, Sgtoft, SgtoftConfig,
 };
-use forcelab_devices::resolver::{Resolver, ResolverConfig};
+use forcelab_devices::resolver::Resolver;
 use forcelab_devices::strain_gauge::{StrainGauge, StrainGaugeConfig};
-use forcelab_devices::DeviceError;
 use forcelab_model::{Dynamics, RobotModel};
 use forcelab_plant::Plant;
-use forcelab_scene::{ForceTorqueSpec, FtDelivery as SceneDelivery, Scene, StrainGaugeSpec};
+use forcelab_scene::Scene;
 use forcelab_sdk::DifferencingVelocity;
 use nalgebra::{Isometry3, Vector3};
 
@@ -40,9 +38,15 @@ struct GaugeChain {
     axis: usize,
 }
 
-/// One tick's measurements.
+/// One tick's measurements: what the controller gets (all measured, none of it ground truth),
+/// from the sensors to the plugin host ([`crate::host::ControllerInstance::step`]) and the
+/// log's measured columns.
 #[derive(Debug, Clone, Copy)]
 pub struct Measurement<'a> {
+    /// Tick counter.
+    pub tick: u64,
+    /// Tick time, s.
+    pub time_s: f64,
     /// Measured joint positions.
     pub q: &'a [f64],
     /// Measured (converted) wrench, `None` without a sensor or before its first sample.
@@ -51,8 +55,10 @@ pub struct Measurement<'a> {
     pub wrench_age_s: f64,
     /// Raw gauges of that sample, when modelled.
     pub gauges: Option<[f64; 8]>,
-    /// The host's velocity estimate, when enabled.
+    /// The host's velocity estimate (eq. 27), when enabled.
     pub qd_est: Option<&'a [f64]>,
+    /// Reference channel values at the tick.
+    pub references: &'a [f64],
 }
 
 /// The sensing chain of a run.
@@ -65,30 +71,16 @@ pub struct Sensing {
     q: Vec<f64>,
 }
 
-fn device(scene: &Scene, e: DeviceError) -> RunError {
-    RunError::Device {
-        file: scene.path.clone(),
-        source: e,
-    }
-}
-
 impl Sensing {
     /// Builds the sensors the scene asks for.
     pub fn new(scene: &Scene, prepared: &Prepared) -> Result<Self, RunError> {
         let n = prepared.model.dof;
         let spec = &scene.sensors;
-        let resolvers = match &spec.resolvers {
+        let resolvers = match spec.resolvers {
             None => Vec::new(),
-            Some(r) => (0..n)
-                .map(|i| {
-                    let config = ResolverConfig {
-                        bits: r.bits,
-                        flicker_probability: r.flicker_probability,
-                    };
-                    Resolver::new(config, scene.seed, &format!("resolver_{i}"))
-                })
-                .collect::<Result<_, _>>()
-                .map_err(|e| device(scene, e))?,
+            Some(config) => (0..n)
+                .map(|i| Resolver::new(config, scene.seed, &format!("resolver_{i}")))
+                .collect::<Result<_, _>>()?,
         };
         let ft = match &spec.force_torque {
             Some(ft) => Some(ft_chain(scene, prepared, ft)?),
@@ -144,8 +136,14 @@ impl Sensing {
         }
     }
 
-    /// The measurements of the tick at `time_s`.
-    pub fn measure(&mut self, time_s: f64, plant: &Plant) -> Measurement<'_> {
+    /// The measurements of tick `tick` at `time_s`, with the tick's reference values.
+    pub fn measure<'a>(
+        &'a mut self,
+        tick: u64,
+        time_s: f64,
+        plant: &Plant,
+        references: &'a [f64],
+    ) -> Measurement<'a> {
         plant.joint_positions(&mut self.q_true);
         if self.resolvers.is_empty() {
             self.q.copy_from_slice(&self.q_true);
@@ -161,11 +159,14 @@ impl Sensing {
         };
         let qd_est = self.velocity.as_mut().map(|v| v.update(&self.q));
         Measurement {
+            tick,
+            time_s,
             q: &self.q,
             wrench,
             wrench_age_s,
             gauges,
             qd_est,
+            references,
         }
     }
 }
@@ -176,8 +177,7 @@ impl FtChain {
         let Some(delivered) = self.delivery.at_tick(time_s, &mut self.sensor) else {
             return (None, 0.0, None);
         };
-        let rotation =
-            sensor_rotation_world(&self.nominal, &mut self.dynamics, q, self.sensor_link);
+        let rotation = world_from_sensor(&self.nominal, &mut self.dynamics, q, self.sensor_link);
         let gauges = delivered.sample.gauges;
         let wrench = self.sgtoft.convert(&gauges, &rotation, &self.gravity);
         self.saturated_ticks += u64::from(delivered.sample.saturated);
@@ -200,87 +200,61 @@ impl GaugeChain {
     }
 }
 
+/// The sensor joint's child link, which a sensor model at `key_path` needs.
+fn sensor_link(scene: &Scene, prepared: &Prepared, key_path: &str) -> Result<usize, RunError> {
+    prepared.sensor_link.ok_or_else(|| {
+        mismatch(
+            scene,
+            key_path,
+            "needs a compliant sensor joint (`robot.sensor`)",
+        )
+    })
+}
+
 fn gauge_chain(
     scene: &Scene,
     prepared: &Prepared,
-    spec: &StrainGaugeSpec,
+    config: &StrainGaugeConfig,
 ) -> Result<GaugeChain, RunError> {
-    if prepared.sensor_link.is_none() {
-        return Err(RunError::Unsupported(format!(
-            "{}: `sensors.strain_gauge` needs a compliant sensor joint (`robot.sensor`)",
-            scene.path.display()
-        )));
-    }
-    let config = StrainGaugeConfig {
-        lowpass_hz: spec.lowpass_hz,
-        lowpass_order: spec.lowpass_order,
-        adc_bits: spec.adc_bits,
-        range_n: spec.range_n,
-        noise_n: spec.noise_n,
-    };
+    sensor_link(scene, prepared, "sensors.strain_gauge")?;
     let electronics = StrainGauge::new(
-        config,
+        *config,
         scene.timing.physics_dt_s,
         scene.seed,
         "strain_gauge",
-    )
-    .map_err(|e| device(scene, e))?;
+    )?;
     Ok(GaugeChain {
         electronics,
-        axis: spec.axis.min(2),
+        axis: config.axis,
     })
 }
 
 fn ft_chain(
     scene: &Scene,
     prepared: &Prepared,
-    spec: &ForceTorqueSpec,
+    config: &ForceTorqueConfig,
 ) -> Result<FtChain, RunError> {
-    let unsupported = |what: &str| {
-        RunError::Unsupported(format!(
-            "{}: `sensors.force_torque` {what}",
-            scene.path.display()
-        ))
-    };
-    let sensor_link = prepared
-        .sensor_link
-        .ok_or_else(|| unsupported("needs a compliant sensor joint (`robot.sensor`)"))?;
-    let config = FtSensorConfig {
-        sample_rate_hz: spec.sample_rate_hz,
-        phase_s: spec.phase_s,
-        force_noise_n: spec.force_noise_n,
-        torque_noise_nm: spec.torque_noise_nm,
-        adc_bits: spec.adc_bits,
-        calibration_error: spec.calibration_error,
-        ..FtSensorConfig::default()
-    };
-    let bias = config.gauge_bias;
-    let sensor = FtSensor::new(config, scene.seed, "force_torque").map_err(|e| device(scene, e))?;
-    let delivery = FtDelivery::new(match spec.delivery {
-        SceneDelivery::Stream => Delivery::Stream,
-        SceneDelivery::OnRequest { max_rate_hz } => Delivery::OnRequest { max_rate_hz },
-    })
-    .map_err(|e| device(scene, e))?;
+    let sensor_link = sensor_link(scene, prepared, "sensors.force_torque")?;
+    let bias = config.sensor.gauge_bias;
+    let sensor = FtSensor::new(config.sensor.clone(), scene.seed, "force_torque")?;
+    let delivery = FtDelivery::new(config.delivery)?;
     let nominal = prepared.nominal.clone();
-    let tool_frame = tool_frame(&nominal, sensor_link, spec.tool_frame.as_deref())
-        .ok_or_else(|| unsupported("names a `tool_frame` link the robot does not have"))?;
-    let tool = ToolLoad {
-        mass_kg: if spec.weight_compensation {
-            spec.tool_mass_kg
-        } else {
-            0.0
-        },
-        com_m: Vector3::new(spec.tool_length_m * 0.5, 0.0, 0.0),
-    };
+    let sensor_from_tool = sensor_from_tool(&nominal, sensor_link, config.tool_frame.as_deref())
+        .ok_or_else(|| {
+            mismatch(
+                scene,
+                "sensors.force_torque.tool_frame",
+                "names a link the robot does not have",
+            )
+        })?;
     let sgtoft = Sgtoft::new(
         sensor.nominal_calibration(),
         SgtoftConfig {
-            tool,
-            tool_frame,
+            tool: config.tool_load(),
+            sensor_from_tool,
             bias,
         },
-    )
-    .map_err(|e| device(scene, e))?;
+    )?;
     Ok(FtChain {
         sensor,
         delivery,
@@ -294,7 +268,7 @@ fn ft_chain(
 }
 
 /// Pose of the tool link's frame in the sensor frame (rigidly attached: any q will do).
-fn tool_frame(
+fn sensor_from_tool(
     model: &RobotModel,
     sensor_link: usize,
     tool: Option<&str>,

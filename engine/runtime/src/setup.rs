@@ -16,7 +16,7 @@ pub struct Prepared {
     /// The robot as simulated.
     pub model: RobotModel,
     /// The robot as the controller's model services and the host's conversions know it: the
-    /// true model with the scene's `[model_error]` applied ([`crate::nominal`]).
+    /// true model with the scene's `[model_error]` applied (see `scenes/README.md`).
     pub nominal: RobotModel,
     /// Warnings from the URDF loader.
     pub warnings: Vec<String>,
@@ -36,9 +36,8 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     if !rate && scene.actuators.rate_servo.is_some() {
         return Err(mismatch(
             scene,
-            "actuators",
-            "rate_servo",
-            "`[actuators.rate_servo]` is used only with `controller.command = \"rate\"`".into(),
+            "actuators.rate_servo",
+            "`[actuators.rate_servo]` is used only with `controller.command = \"rate\"`",
         ));
     }
     let opts = LoadOptions {
@@ -73,32 +72,9 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     })
 }
 
-/// 1-based line of the first `key =` inside `[table]` (or anywhere, if the table is not found).
-pub fn key_line(text: &str, table: &str, key: &str) -> usize {
-    let header = format!("[{table}]");
-    let start = text.lines().position(|l| l.trim() == header).unwrap_or(0);
-    text.lines()
-        .enumerate()
-        .skip(start)
-        .find(|(_, l)| {
-            let t = l.trim_start();
-            t.strip_prefix(key)
-                .is_some_and(|rest| rest.trim_start().starts_with('='))
-        })
-        .map_or(0, |(i, _)| i + 1)
-}
-
-fn mismatch(scene: &Scene, table: &str, key: &str, message: String) -> RunError {
-    RunError::SceneMismatch {
-        file: scene.path.clone(),
-        line: key_line(&scene.text, table, key),
-        key_path: if table.is_empty() {
-            key.to_string()
-        } else {
-            format!("{table}.{key}")
-        },
-        message,
-    }
+/// The scene error at `key_path` (its line and column as the scene reader found them).
+pub(crate) fn mismatch(scene: &Scene, key_path: &str, message: impl Into<String>) -> RunError {
+    RunError::Scene(scene.error_at(key_path, message))
 }
 
 fn joint_list(model: &RobotModel) -> String {
@@ -124,8 +100,7 @@ fn per_dof(
             .ok_or_else(|| {
                 mismatch(
                     scene,
-                    table,
-                    name,
+                    &format!("{table}.{name}"),
                     format!(
                         "the robot has no moving joint `{name}` (moving joints: {})",
                         joint_list(model)
@@ -139,12 +114,11 @@ fn per_dof(
 
 fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunError> {
     let robot = &scene.robot;
-    for link in &robot.contact_links {
+    for (i, link) in robot.contact_links.iter().enumerate() {
         if model.link_index(link).is_none() {
             return Err(mismatch(
                 scene,
-                "robot",
-                "contact_links",
+                &format!("robot.contact_links[{i}]"),
                 format!("the robot has no link `{link}`"),
             ));
         }
@@ -196,8 +170,7 @@ fn sensor_config(
         Some(kind) => {
             return Err(mismatch(
                 scene,
-                "robot.sensor",
-                "joint",
+                "robot.sensor.joint",
                 format!(
                     "`{}` is a {kind:?} joint; the sensor must be a fixed joint of the URDF",
                     s.joint
@@ -207,8 +180,7 @@ fn sensor_config(
         None => {
             return Err(mismatch(
                 scene,
-                "robot.sensor",
-                "joint",
+                "robot.sensor.joint",
                 format!("the robot has no joint `{}`", s.joint),
             ))
         }
@@ -227,8 +199,7 @@ fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunErro
         Some(name) => model.link_index(name).map(Some).ok_or_else(|| {
             mismatch(
                 scene,
-                "robot",
-                "tool_link",
+                "robot.tool_link",
                 format!("the robot has no link `{name}`"),
             )
         }),
@@ -253,18 +224,5 @@ fn describe(
         sensor_link,
         urdf_path: model.source.display().to_string(),
         command_kind,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::key_line;
-
-    #[test]
-    fn finds_keys_inside_their_table() {
-        let text = "name = \"x\"\n[robot.initial_q]\nj2 = 0.3\nj7 = 1\n[other]\nj7 = 2\n";
-        assert_eq!(key_line(text, "robot.initial_q", "j7"), 4);
-        assert_eq!(key_line(text, "", "name"), 1);
-        assert_eq!(key_line(text, "nope", "zzz"), 0);
     }
 }

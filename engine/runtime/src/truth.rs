@@ -1,7 +1,9 @@
-//! Ground-truth tracking at physics-step resolution: contact state changes, bounces and peaks.
-//! Nothing here reaches a controller.
+//! Ground-truth tracking at physics-step resolution: contact state changes, bounces and peaks;
+//! and the axis of the true tool velocity. Nothing here reaches a controller.
 
-use forcelab_plant::ContactTruth;
+use crate::setup::Prepared;
+use forcelab_plant::{ContactTruth, Plant};
+use nalgebra::Vector3;
 
 /// A separation shorter than this does not count as a contact loss (solver chatter), s.
 pub const MIN_SEPARATION_S: f64 = 5e-4;
@@ -46,6 +48,33 @@ impl TruthTracker {
             }
         }
         self.in_contact = contact.in_contact;
+    }
+}
+
+/// The tool link and the surface's inward normal −n: the axis of the true tool velocity
+/// (`true_tool_vel_m_s`), with a tool link and an environment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToolAxis {
+    /// Index of the tool link.
+    pub link: usize,
+    /// Unit inward normal of the surface (the direction of pushing).
+    pub inward: Vector3<f64>,
+}
+
+impl ToolAxis {
+    /// The axis of a run, if it has a tool link and an environment with a usable normal.
+    pub fn new(prepared: &Prepared, plant: &Plant) -> Option<Self> {
+        let link = prepared.robot.tool_link?;
+        let inward = -plant.environment()?.surface_normal.try_normalize(1e-12)?;
+        Some(Self { link, inward })
+    }
+
+    /// True velocity of the tool link origin along the inward normal, m/s (NaN when the plant
+    /// has no velocity for the link).
+    pub fn velocity_m_s(&self, plant: &Plant) -> f64 {
+        plant
+            .link_velocity(self.link)
+            .map_or(f64::NAN, |(v, _)| v.dot(&self.inward))
     }
 }
 

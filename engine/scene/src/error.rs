@@ -49,6 +49,23 @@ impl SceneError {
     }
 }
 
+impl SceneError {
+    /// An error at byte `offset` of `text`, or with no position when `offset` is `None`.
+    pub(crate) fn located(
+        file: &Path,
+        text: &str,
+        offset: Option<usize>,
+        key_path: &str,
+        message: String,
+    ) -> Self {
+        let mut e = Self::at(file, text, offset.unwrap_or(0), key_path, message);
+        if offset.is_none() {
+            (e.line, e.column) = (0, 0);
+        }
+        e
+    }
+}
+
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.file.display())?;

@@ -7,10 +7,10 @@
 //! `scenes/README.md`.
 
 #![forbid(unsafe_code)]
-#![warn(missing_docs)]
 
 mod error;
 mod events;
+mod locations;
 mod model;
 mod profile;
 mod reader;
@@ -22,20 +22,19 @@ mod video;
 #[cfg(test)]
 mod tests;
 
+use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 
 use toml::de::DeTable;
 
 pub use error::SceneError;
+pub use locations::Locations;
 pub use model::{
     CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Hardening, Material,
     OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
 };
 pub use profile::Profile;
-pub use realism::{
-    ActuatorSpec, ForceTorqueSpec, FtDelivery, LatencySpec, ModelErrorSpec, ProcessorSpec,
-    RateServoSpec, ResolverSpec, SensorsSpec, StrainGaugeSpec, VelocitySpec,
-};
+pub use realism::{ActuatorSpec, ModelErrorSpec, SensorsSpec, VelocitySpec};
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 
 use events::{read_events, read_references, EventRules};
@@ -69,10 +68,12 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, SceneError> {
         text,
         file: path,
         dir: &dir,
+        locations: RefCell::new(Locations::default()),
     };
     let table = Table::new(&ctx, root.get_ref(), root.span(), String::new());
     let mut scene = read_scene(&ctx, table)?;
     scene.path = path.to_path_buf();
+    scene.locations = ctx.locations.into_inner();
     scene.dir = dir;
     Ok(scene)
 }
@@ -162,5 +163,16 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         processor,
         model_error,
         video,
+        locations: Locations::default(),
     })
+}
+
+impl Scene {
+    /// An error at `key_path` of this scene, located at the line and column the reader found
+    /// it on (or its nearest enclosing key): for checks made after reading, such as a joint name
+    /// the robot does not have.
+    pub fn error_at(&self, key_path: &str, message: impl Into<String>) -> SceneError {
+        let offset = self.locations.offset(key_path);
+        SceneError::located(&self.path, &self.text, offset, key_path, message.into())
+    }
 }

@@ -43,11 +43,13 @@ pub struct Scene {
     /// Actuator model (`[actuators]`).
     pub actuators: crate::ActuatorSpec,
     /// Processor budget model (`[processor]`), if requested.
-    pub processor: Option<crate::ProcessorSpec>,
+    pub processor: Option<forcelab_devices::processor::ProcessorConfig>,
     /// Nominal-model errors (`[model_error]`), if any.
     pub model_error: Option<crate::ModelErrorSpec>,
     /// How `forcelab run --video` / `forcelab render` film the run (`[video]`), if given.
     pub video: Option<crate::VideoSpec>,
+    /// Where each key read is in `text`, for errors found after reading ([`Scene::error_at`]).
+    pub locations: crate::Locations,
 }
 
 /// Control rate and the physics step that divides it.
@@ -62,7 +64,7 @@ pub struct Timing {
     /// Physics steps per controller tick.
     pub steps_per_tick: u32,
     /// Compute latency: when the command of a tick is applied.
-    pub latency: crate::LatencySpec,
+    pub latency: forcelab_devices::latency::LatencySpec,
 }
 
 /// The robot: its URDF, initial state and the optional compliant F/T sensor joint.

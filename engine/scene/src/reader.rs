@@ -1,13 +1,19 @@
 //! A checked walk over the spanned TOML tree: typed getters that fail with located errors,
 //! and tables that reject the keys nobody asked for.
 
+use std::cell::RefCell;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+
+use forcelab_devices::DeviceError;
 
 use toml::de::{DeInteger, DeTable, DeValue};
 use toml::Spanned;
 
+pub(crate) use forcelab_devices::Bounds;
+
 use crate::error::SceneError;
+use crate::locations::Locations;
 
 /// Result of this crate.
 pub(crate) type Result<T> = std::result::Result<T, SceneError>;
@@ -20,6 +26,8 @@ pub(crate) struct Ctx<'a> {
     pub file: &'a Path,
     /// The scene's directory, for relative paths.
     pub dir: &'a Path,
+    /// Where every key read so far is (kept in the scene for later errors).
+    pub locations: RefCell<Locations>,
 }
 
 impl Ctx<'_> {
@@ -31,65 +39,6 @@ impl Ctx<'_> {
     /// `path` resolved against the scene directory (absolute paths stay as they are).
     pub fn resolve(&self, path: &str) -> PathBuf {
         self.dir.join(path)
-    }
-}
-
-/// The allowed interval of a number.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Bounds {
-    min: f64,
-    min_inclusive: bool,
-    max: f64,
-}
-
-impl Bounds {
-    /// Any finite number.
-    pub const ANY: Bounds = Bounds {
-        min: f64::NEG_INFINITY,
-        min_inclusive: true,
-        max: f64::INFINITY,
-    };
-    /// Strictly greater than zero.
-    pub const POSITIVE: Bounds = Bounds {
-        min: 0.0,
-        min_inclusive: false,
-        max: f64::INFINITY,
-    };
-    /// Zero or more.
-    pub const NON_NEGATIVE: Bounds = Bounds {
-        min: 0.0,
-        min_inclusive: true,
-        max: f64::INFINITY,
-    };
-
-    /// The same lower bound with an inclusive upper bound `max`.
-    pub const fn at_most(self, max: f64) -> Bounds {
-        Bounds { max, ..self }
-    }
-
-    fn contains(self, v: f64) -> bool {
-        let above = if self.min_inclusive {
-            v >= self.min
-        } else {
-            v > self.min
-        };
-        above && v <= self.max
-    }
-
-    fn describe(self) -> String {
-        let mut parts = Vec::new();
-        if self.min.is_finite() {
-            let op = if self.min_inclusive { "≥" } else { ">" };
-            parts.push(format!("{op} {}", self.min));
-        }
-        if self.max.is_finite() {
-            parts.push(format!("≤ {}", self.max));
-        }
-        if parts.is_empty() {
-            "finite".to_string()
-        } else {
-            parts.join(" and ")
-        }
     }
 }
 
@@ -132,6 +81,7 @@ pub(crate) struct Field<'a> {
 
 impl<'a> Field<'a> {
     fn new(ctx: &'a Ctx<'a>, value: &'a Spanned<DeValue<'a>>, path: String) -> Self {
+        ctx.locations.borrow_mut().insert(&path, value.span().start);
         Field {
             ctx,
             value: value.get_ref(),
@@ -171,10 +121,7 @@ impl<'a> Field<'a> {
         if bounds.contains(v) {
             Ok(v)
         } else {
-            Err(self.error(format!(
-                "{v} is out of range: must be {}",
-                bounds.describe()
-            )))
+            Err(self.error(format!("{v} is out of range: {}", bounds.describe())))
         }
     }
 
@@ -332,6 +279,55 @@ impl<'a> Table<'a> {
         self.opt(key).as_ref().map(read).transpose()
     }
 
+    /// The number at `key` (any finite number), else `default`.
+    pub fn number_or(&mut self, key: &'static str, default: f64) -> Result<f64> {
+        Ok(self.opt_with(key, Field::number)?.unwrap_or(default))
+    }
+
+    /// The non-negative integer at `key` (saturated to `u32`; the config's `validate` checks
+    /// its range), else `default`.
+    pub fn count_or(&mut self, key: &'static str, default: u32) -> Result<u32> {
+        let value = self.opt_with(key, Field::u64)?;
+        Ok(value.map_or(default, |v| u32::try_from(v).unwrap_or(u32::MAX)))
+    }
+
+    /// The boolean at `key`, else `default`.
+    pub fn bool_or(&mut self, key: &'static str, default: bool) -> Result<bool> {
+        Ok(self.opt_with(key, Field::boolean)?.unwrap_or(default))
+    }
+
+    /// Rejects unknown keys, then runs the config's own `validate` (its only range checks):
+    /// a failure is reported at the key it names.
+    pub fn finish_with<T>(
+        self,
+        config: T,
+        validate: impl FnOnce(&T) -> std::result::Result<(), DeviceError>,
+    ) -> Result<T> {
+        self.finish()?;
+        validate(&config).map_err(|e| self.device_error(e))?;
+        Ok(config)
+    }
+
+    /// A device config's error located at the key it names (a
+    /// [`DeviceError::InvalidParameter`]'s parameter is the scene key), else at the table.
+    pub fn device_error(&self, e: DeviceError) -> SceneError {
+        if let DeviceError::InvalidParameter {
+            parameter,
+            value,
+            reason,
+            ..
+        } = &e
+        {
+            if let Some(v) = self.map.get(*parameter) {
+                let message = format!("{value} is out of range: {reason}");
+                return self
+                    .ctx
+                    .error(v.span().start, &self.path_of(parameter), message);
+            }
+        }
+        self.ctx.error(self.span.start, &self.path, e.to_string())
+    }
+
     /// All entries, for tables whose keys are free-form (they all count as asked for).
     pub fn entries(&self) -> Vec<(&'a str, Field<'a>)> {
         self.map
@@ -344,7 +340,7 @@ impl<'a> Table<'a> {
     }
 
     /// Rejects the first (in file order) key that was never asked for.
-    pub fn finish(self) -> Result<()> {
+    pub fn finish(&self) -> Result<()> {
         let unknown = self
             .map
             .keys()

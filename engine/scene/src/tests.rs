@@ -3,6 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::*;
+use forcelab_devices::force_torque::Delivery;
+use forcelab_devices::latency::LatencySpec;
+use forcelab_devices::strain_gauge::StrainGaugeConfig;
 
 const FILE: &str = "scenes/demo/x.toml";
 
@@ -778,6 +781,7 @@ fn parses_the_realism_sections() {
         r#"
 [sensors.force_torque]
 force_noise_n = 0.2
+torque_noise_nm = 0.01
 delivery = "on_request"
 max_request_rate_hz = 200.0
 tool_frame = "tcp"
@@ -796,21 +800,46 @@ link_mass_kg = { end_effector = 0.6 }
 "#,
     ));
     let ft = s.sensors.force_torque.expect("ft");
-    assert_eq!(ft.force_noise_n, 0.2);
-    assert_eq!(ft.sample_rate_hz, 416.0);
-    assert_eq!(ft.delivery, FtDelivery::OnRequest { max_rate_hz: 200.0 });
+    assert_eq!(ft.sensor.force_noise_n, 0.2);
+    assert_eq!(ft.sensor.sample_rate_hz, 416.0);
+    assert_eq!(ft.delivery, Delivery::OnRequest { max_rate_hz: 200.0 });
     assert_eq!(ft.tool_frame.as_deref(), Some("tcp"));
     assert_eq!(s.sensors.resolvers.expect("res").bits, 16);
     assert_eq!(
         s.sensors.velocity.expect("vel").windows,
         vec![5, 5, 5, 3, 3, 3]
     );
-    assert_eq!(s.actuators.lag_time_constant_s, 0.002);
+    assert_eq!(s.actuators.amplifier.lag_time_constant_s, 0.002);
     assert_eq!(s.processor.expect("proc").routines, vec!["xg".to_string()]);
     let me = s.model_error.expect("model error");
     assert_eq!(me.mass_scale, 1.1);
     assert_eq!(me.joint_origin_rpy_rad["j2"], [0.01745, 0.0, 0.0]);
     assert_eq!(s.timing.latency, LatencySpec::None);
+}
+
+#[test]
+fn device_checks_are_located_in_the_scene() {
+    // The device's own validate() finds the noise floor; the scene names the table.
+    let e = error(&with("[sensors.force_torque]\nforce_noise_n = 0.2\n"));
+    assert_eq!((e.line, e.key_path.as_str()), (12, "sensors.force_torque"));
+    assert!(e.message.contains("torque-noise floor"), "{e}");
+    // An unknown routine is located at its array element.
+    let e = error(&with("[processor]\nroutines = [\"xg\",\n  \"nope\"]\n"));
+    assert_eq!((e.line, e.column), (14, 3), "{e}");
+    assert!(e.message.contains("unknown routine `nope`"), "{e}");
+}
+
+#[test]
+fn later_errors_find_the_line_of_any_key_read() {
+    let s = scene(&with("[robot.initial_q]\nj2 = 0.3\nj9 = 1.0\n"));
+    let e = s.error_at("robot.initial_q.j9", "no such joint");
+    assert_eq!((e.line, e.column), (14, 6), "{e}");
+    assert_eq!(e.key_path, "robot.initial_q.j9");
+    // A key that was never read falls back to its enclosing key.
+    let e = s.error_at("robot.initial_q.j7", "no such joint");
+    assert_eq!(e.line, 12, "{e}");
+    let none = s.error_at("nothing.here", "x");
+    assert_eq!((none.line, none.column), (0, 0));
 }
 
 #[test]
@@ -1046,7 +1075,7 @@ fn reads_the_strain_gauge_table_with_sheet_defaults() {
     assert_eq!(scene(BASE).sensors.strain_gauge, None);
     let s = scene(&with_sensor_joint("[sensors.strain_gauge]\n"));
     let g = s.sensors.strain_gauge.expect("strain gauge");
-    assert_eq!(g, StrainGaugeSpec::default());
+    assert_eq!(g, StrainGaugeConfig::default());
     assert_eq!(
         (
             g.lowpass_hz,

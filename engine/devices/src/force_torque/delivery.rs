@@ -3,7 +3,8 @@
 //! at the tick, which the sensor's clock skew limits to 250 Hz.
 
 use super::sensor::{FtSensor, GaugeSample};
-use crate::error::{positive, DeviceError};
+use crate::bounds::Bounds;
+use crate::error::DeviceError;
 
 /// Slack on the request spacing, s, so that ticks exactly 1/max_rate apart are accepted.
 const REQUEST_EPS_S: f64 = 1e-9;
@@ -18,6 +19,21 @@ pub enum Delivery {
         /// Maximum request rate, Hz.
         max_rate_hz: f64,
     },
+}
+
+impl Delivery {
+    /// The request-rate limit of the paper's sensor, Hz (§6.2: the clock skew allows 250 Hz).
+    pub const PAPER_MAX_REQUEST_RATE_HZ: f64 = 250.0;
+
+    /// Checks the request rate (`max_request_rate_hz` in a scene): finite and > 0.
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        match *self {
+            Self::Stream => Ok(()),
+            Self::OnRequest { max_rate_hz } => Bounds::POSITIVE
+                .check("ft_delivery", "max_request_rate_hz", max_rate_hz)
+                .map(drop),
+        }
+    }
 }
 
 /// A sample as the controller receives it at a tick.
@@ -42,11 +58,10 @@ pub struct FtDelivery {
 impl FtDelivery {
     /// A delivery in `mode`.
     pub fn new(mode: Delivery) -> Result<Self, DeviceError> {
+        mode.validate()?;
         let min_spacing_s = match mode {
             Delivery::Stream => 0.0,
-            Delivery::OnRequest { max_rate_hz } => {
-                1.0 / positive("ft_delivery", "max_rate_hz", max_rate_hz)?
-            }
+            Delivery::OnRequest { max_rate_hz } => 1.0 / max_rate_hz,
         };
         Ok(Self {
             mode,

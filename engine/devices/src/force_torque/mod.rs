@@ -6,6 +6,7 @@
 //! the tool's +x reads fx > 0.
 
 mod calibration;
+mod config;
 mod delivery;
 mod sensor;
 mod sgtoft;
@@ -15,9 +16,10 @@ pub use calibration::{
     GaugeMatrix, BEAM_RADIUS_IN, GAUGE_SENSITIVITY, MISALIGNMENT, M_PER_IN, NM_PER_LBF_IN,
     N_PER_LBF, POISSON_COUPLING,
 };
+pub use config::ForceTorqueConfig;
 pub use delivery::{Delivered, Delivery, FtDelivery};
 pub use sensor::{FtSensor, FtSensorConfig, GaugeSample};
-pub use sgtoft::{sensor_rotation_world, Sgtoft, SgtoftConfig, ToolLoad};
+pub use sgtoft::{world_from_sensor, Sgtoft, SgtoftConfig, ToolLoad};
 
 #[cfg(test)]
 mod tests;

@@ -5,7 +5,8 @@ use super::calibration::{
     calibration_matrix, default_mounting, english_to_si, gauge_matrix, Calibration, GaugeMatrix,
     NM_PER_LBF_IN, N_PER_LBF,
 };
-use crate::error::{non_negative, positive, DeviceError};
+use crate::bounds::Bounds;
+use crate::error::DeviceError;
 use crate::rng::device_rng;
 use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -53,8 +54,9 @@ impl Default for FtSensorConfig {
             sample_rate_hz: 416.0,
             phase_s: None,
             force_noise_n: 0.1,
-            // The 0.1 N force noise scaled by the ratio of the torque and force ratings.
-            torque_noise_nm: 0.1 * (50.0 * NM_PER_LBF_IN) / (15.0 * N_PER_LBF),
+            // §6.2 gives the force noise only; 0.005 N·m is above the floor the gauges give for
+            // 0.1 N (about 0.003 N·m).
+            torque_noise_nm: 0.005,
             gauge_bias: [152.0, -87.0, 240.0, 31.0, -164.0, 76.0, -42.0, 195.0],
             counts_per_gauge_unit: 12_000.0,
             adc_bits: 16,
@@ -109,19 +111,11 @@ pub struct FtSensor {
 impl FtSensor {
     /// Builds the sensor; `seed` is the scene seed and `device` the name of its random stream.
     pub fn new(config: FtSensorConfig, seed: u64, device: &str) -> Result<Self, DeviceError> {
-        validate(&config)?;
+        config.validate()?;
         let mut rng = device_rng(seed, device);
         let period_s = 1.0 / config.sample_rate_hz;
         let phase_s = match config.phase_s {
-            Some(p) if (0.0..period_s).contains(&p) => p,
-            Some(p) => {
-                return Err(DeviceError::invalid(
-                    DEVICE,
-                    "phase_s",
-                    p,
-                    "must lie in [0, 1/sample_rate_hz)",
-                ))
-            }
+            Some(p) => p,
             None => rng.random::<f64>() * period_s,
         };
         let g = gauge_matrix();
@@ -248,35 +242,40 @@ impl FtSensor {
     }
 }
 
-/// Rejects out-of-range configuration values.
-fn validate(c: &FtSensorConfig) -> Result<(), DeviceError> {
-    positive(DEVICE, "sample_rate_hz", c.sample_rate_hz)?;
-    non_negative(DEVICE, "force_noise_n", c.force_noise_n)?;
-    non_negative(DEVICE, "torque_noise_nm", c.torque_noise_nm)?;
-    positive(DEVICE, "counts_per_gauge_unit", c.counts_per_gauge_unit)?;
-    non_negative(DEVICE, "calibration_error", c.calibration_error)?;
-    for r in c.rated_force_n.iter().chain(&c.rated_torque_nm) {
-        positive(DEVICE, "rated_force_n / rated_torque_nm", *r)?;
-    }
-    for b in &c.gauge_bias {
-        if !b.is_finite() {
-            return Err(DeviceError::invalid(
-                DEVICE,
-                "gauge_bias",
-                *b,
-                "must be finite",
-            ));
+impl FtSensorConfig {
+    /// Checks every field against its range, the only range checks of the sensor; the
+    /// parameter named in an error is the scene key of `[sensors.force_torque]` where there is
+    /// one. Includes the torque-noise floor that the gauge noise for `force_noise_n` gives.
+    pub fn validate(&self) -> Result<(), DeviceError> {
+        Bounds::POSITIVE
+            .at_most(1e5)
+            .check(DEVICE, "sample_rate_hz", self.sample_rate_hz)?;
+        if let Some(phase_s) = self.phase_s {
+            let period_s = 1.0 / self.sample_rate_hz;
+            if !(phase_s.is_finite() && (0.0..period_s).contains(&phase_s)) {
+                return Err(DeviceError::invalid(
+                    DEVICE,
+                    "phase_s",
+                    phase_s,
+                    format!("must be ≥ 0 and < 1/sample_rate_hz = {period_s}"),
+                ));
+            }
         }
+        Bounds::NON_NEGATIVE.check(DEVICE, "force_noise_n", self.force_noise_n)?;
+        Bounds::NON_NEGATIVE.check(DEVICE, "torque_noise_nm", self.torque_noise_nm)?;
+        Bounds::POSITIVE.check(DEVICE, "counts_per_gauge_unit", self.counts_per_gauge_unit)?;
+        Bounds::UNIT
+            .at_most(0.5)
+            .check(DEVICE, "calibration_error", self.calibration_error)?;
+        for r in self.rated_force_n.iter().chain(&self.rated_torque_nm) {
+            Bounds::POSITIVE.check(DEVICE, "rated_force_n / rated_torque_nm", *r)?;
+        }
+        for b in &self.gauge_bias {
+            Bounds::ANY.check(DEVICE, "gauge_bias", *b)?;
+        }
+        Bounds::integers(4, 24).check(DEVICE, "adc_bits", f64::from(self.adc_bits))?;
+        noise_model(&calibration_matrix(&gauge_matrix())?, self).map(drop)
     }
-    if !(2..=32).contains(&c.adc_bits) {
-        return Err(DeviceError::invalid(
-            DEVICE,
-            "adc_bits",
-            f64::from(c.adc_bits),
-            "must be in 2..=32",
-        ));
-    }
-    Ok(())
 }
 
 /// Solves for the gauge noise that gives `force_noise_n` on every force axis and
@@ -319,7 +318,7 @@ fn noise_model(c: &SMatrix<f64, 6, 8>, cfg: &FtSensorConfig) -> Result<NoiseMode
                 DEVICE,
                 "torque_noise_nm",
                 cfg.torque_noise_nm,
-                "is below the torque-noise floor that the gauge noise for force_noise_n gives",
+                "must be at least the torque-noise floor that the gauge noise for force_noise_n gives",
             ));
         }
         *s = (tau_target - analog - rounding).max(0.0).sqrt();

@@ -35,8 +35,9 @@ impl Default for ToolLoad {
 pub struct SgtoftConfig {
     /// The end-effector weight to compensate.
     pub tool: ToolLoad,
-    /// Pose of the tool frame in the plant's sensor frame (identity: report in the sensor frame).
-    pub tool_frame: Isometry3<f64>,
+    /// Pose of the tool frame in the plant's sensor frame, sensor_from_tool (identity: report
+    /// in the sensor frame).
+    pub sensor_from_tool: Isometry3<f64>,
     /// Gauge bias, counts (replaced by [`Sgtoft::tare`]).
     pub bias: [f64; 8],
 }
@@ -45,7 +46,7 @@ impl Default for SgtoftConfig {
     fn default() -> Self {
         Self {
             tool: ToolLoad::default(),
-            tool_frame: Isometry3::identity(),
+            sensor_from_tool: Isometry3::identity(),
             bias: [0.0; 8],
         }
     }
@@ -88,7 +89,7 @@ impl Sgtoft {
     pub fn tare(
         &mut self,
         samples: &[GaugeSample],
-        sensor_rotation_world: &UnitQuaternion<f64>,
+        world_from_sensor: &UnitQuaternion<f64>,
         gravity_m_s2: &Vector3<f64>,
     ) -> Result<(), DeviceError> {
         if samples.is_empty() {
@@ -103,7 +104,7 @@ impl Sgtoft {
             mean += SVector::<f64, 8>::from_column_slice(&s.gauges);
         }
         mean /= samples.len() as f64;
-        let weight = self.weight_wrench(&(sensor_rotation_world.inverse() * gravity_m_s2));
+        let weight = self.weight_wrench(&(world_from_sensor.inverse() * gravity_m_s2));
         let bias = mean - self.to_counts * weight;
         self.config.bias.copy_from_slice(bias.as_slice());
         Ok(())
@@ -115,8 +116,8 @@ impl Sgtoft {
     }
 
     /// Converts gauge counts to the compensated wrench [fx fy fz tx ty tz] (N, N·m) in the tool
-    /// frame. `sensor_rotation_world` is the sensor frame's world rotation from the *measured*
-    /// pose (FK of the nominal model at the measured q, see [`sensor_rotation_world`]), so
+    /// frame. `world_from_sensor` is the sensor frame's world rotation from the *measured*
+    /// pose (FK of the nominal model at the measured q, see [`world_from_sensor`]), so
     /// kinematic errors show up as a weight residual.
     ///
     /// Weight compensation (eq. 28–33) in vector form: with g_s = Rᵀg the gravity in the sensor
@@ -130,13 +131,12 @@ impl Sgtoft {
     pub fn convert(
         &self,
         gauges: &[f64; 8],
-        sensor_rotation_world: &UnitQuaternion<f64>,
+        world_from_sensor: &UnitQuaternion<f64>,
         gravity_m_s2: &Vector3<f64>,
     ) -> [f64; 6] {
         let mut d = SVector::<f64, 8>::from_column_slice(gauges);
         d -= SVector::<f64, 8>::from_column_slice(&self.config.bias);
-        let w =
-            self.to_si * d - self.weight_wrench(&(sensor_rotation_world.inverse() * gravity_m_s2));
+        let w = self.to_si * d - self.weight_wrench(&(world_from_sensor.inverse() * gravity_m_s2));
         self.in_tool_frame(&w)
     }
 
@@ -150,7 +150,7 @@ impl Sgtoft {
 
     /// Moves a sensor-frame wrench to the tool frame: f_t = Rᵀf, τ_t = Rᵀ(τ − p × f).
     fn in_tool_frame(&self, w: &SVector<f64, 6>) -> [f64; 6] {
-        let frame = &self.config.tool_frame;
+        let frame = &self.config.sensor_from_tool;
         let f = Vector3::new(w[0], w[1], w[2]);
         let t = Vector3::new(w[3], w[4], w[5]) - frame.translation.vector.cross(&f);
         let inv = frame.rotation.inverse();
@@ -161,7 +161,7 @@ impl Sgtoft {
 
 /// World rotation of `sensor_link` at joint positions `q` by FK of the (nominal) model.
 /// Allocation-free; `sensor_link` must be a valid link index and `q` of length `model.dof`.
-pub fn sensor_rotation_world(
+pub fn world_from_sensor(
     model: &RobotModel,
     dynamics: &mut Dynamics,
     q: &[f64],

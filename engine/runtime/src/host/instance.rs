@@ -4,6 +4,7 @@ use super::library::PluginLibrary;
 use super::model_services::ModelServices;
 use super::storage::CreateStorage;
 use super::{status_name, HostError};
+use crate::sensing::Measurement;
 use forcelab_model::RobotModel;
 use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
@@ -33,27 +34,6 @@ pub struct PluginChannel {
     pub name: String,
     /// Unit.
     pub unit: String,
-}
-
-/// What the controller gets at one tick (all measured, none of it ground truth).
-#[derive(Debug, Clone, Copy)]
-pub struct TickInputs<'a> {
-    /// Tick counter.
-    pub tick: u64,
-    /// Tick time, s.
-    pub time_s: f64,
-    /// Measured joint positions.
-    pub q: &'a [f64],
-    /// Measured wrench (`None` without a sensor).
-    pub wrench: Option<[f64; 6]>,
-    /// Age of the F/T sample behind `wrench`, s.
-    pub wrench_age_s: f64,
-    /// Raw strain gauges of that sample, if modelled.
-    pub gauges: Option<[f64; 8]>,
-    /// The host's velocity estimate (eq. 27), if enabled.
-    pub qd_est: Option<&'a [f64]>,
-    /// Reference channel values.
-    pub references: &'a [f64],
 }
 
 /// How a successful step went.
@@ -180,8 +160,8 @@ impl ControllerInstance {
         &self.channel_values
     }
 
-    /// Runs one control tick.
-    pub fn step(&mut self, input: &TickInputs<'_>) -> Result<StepOutcome, HostError> {
+    /// Runs one control tick on its measurements.
+    pub fn step(&mut self, input: &Measurement<'_>) -> Result<StepOutcome, HostError> {
         let (tick, time_s) = (input.tick, input.time_s);
         self.held.copy_from_slice(&self.commands);
         let inputs = FlInputs {
@@ -218,19 +198,6 @@ impl ControllerInstance {
                 Ok(StepOutcome::Discard(self.message()))
             }
             other => Err(self.failure(other, "step", tick, time_s)),
-        }
-    }
-
-    /// Returns the instance to its just-created state.
-    pub fn reset(&mut self, tick: u64, time_s: f64) -> Result<(), HostError> {
-        let reset = self.library.descriptor().reset;
-        // SAFETY: instance came from create and has not been destroyed.
-        let status = unsafe { reset(self.instance) };
-        if status == FL_OK || status == FL_WARNING {
-            self.commands.fill(0.0);
-            Ok(())
-        } else {
-            Err(self.failure(status, "reset", tick, time_s))
         }
     }
 

@@ -111,11 +111,6 @@ impl PluginLibrary {
         })
     }
 
-    /// The library's path.
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-
     /// The checked descriptor.
     pub fn descriptor(&self) -> &FlDescriptor {
         &self.descriptor

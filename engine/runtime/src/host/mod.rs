@@ -7,9 +7,9 @@ pub mod library;
 pub mod model_services;
 mod storage;
 
-pub use instance::{ControllerInstance, InstanceSetup, StepOutcome, TickInputs};
+pub use instance::{ControllerInstance, InstanceSetup, StepOutcome};
 pub use library::{PluginLibrary, PluginSearch};
-pub use model_services::{ModelServices, ServiceUse};
+pub use model_services::ServiceUse;
 
 use std::path::PathBuf;
 use thiserror::Error;

@@ -27,15 +27,20 @@ pub struct ServiceUse {
 }
 
 impl ServiceUse {
+    /// The cost-table routine of each service, in the order of [`ServiceUse::used`].
+    pub const ROUTINES: [&'static str; 3] = ["fkj", "gravcomp", "invdynamics"];
+
+    /// Whether each service of [`ServiceUse::ROUTINES`] was used.
+    pub fn used(&self) -> [bool; 3] {
+        [self.kinematics, self.gravity, self.dynamics]
+    }
+
     /// The cost-table routines these uses stand for.
     pub fn routines(&self) -> impl Iterator<Item = &'static str> {
-        [
-            (self.kinematics, "fkj"),
-            (self.gravity, "gravcomp"),
-            (self.dynamics, "invdynamics"),
-        ]
-        .into_iter()
-        .filter_map(|(used, name)| used.then_some(name))
+        Self::ROUTINES
+            .into_iter()
+            .zip(self.used())
+            .filter_map(|(name, used)| used.then_some(name))
     }
 }
 

@@ -14,9 +14,13 @@
 //! - `intermediate_period_s`: `regime_switch_time_s − first_contact_time_s` (≥ 0; both are null
 //!   together).
 //!
-//! Tracked incrementally, one comparison per tick ([`RegimeSwitch::tick`]), with no storage.
+//! Tracked incrementally, one comparison per tick ([`RegimeSwitch::tick`]), with no storage;
+//! [`RegimeMetric`] is the [`Metric`], run when the plugin has a regime channel.
 
+use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::host::instance::PluginChannel;
+use crate::layout::Column;
+use crate::outputs::Summary;
 
 /// Plugin channel names of the regime flag, in order of preference.
 pub const REGIME_CHANNELS: [&str; 2] = ["regime", "SHybrid"];
@@ -74,6 +78,34 @@ impl RegimeSwitch {
             regime_switch_time_s: Some(switch_s),
             intermediate_period_s: Some((switch_s - contact_s).max(0.0)),
         }
+    }
+}
+
+/// The regime-switch metric: follows the plugin's regime channel in the rows.
+pub struct RegimeMetric {
+    channel: Column,
+    switch: RegimeSwitch,
+}
+
+impl RegimeMetric {
+    /// The metric, for a plugin with a `regime` or `SHybrid` channel.
+    pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
+        let index = regime_channel(setup.plugin_channels)?;
+        Some(Box::new(Self {
+            channel: setup.layout.columns.plugin.column(index)?,
+            switch: RegimeSwitch::default(),
+        }))
+    }
+}
+
+impl Metric for RegimeMetric {
+    fn tick(&mut self, row: &RowView<'_>) {
+        self.switch
+            .tick(row.time_s(), row.first_contact_s(), row.value(self.channel));
+    }
+
+    fn finish(&self, end: &RunEnd<'_>, summary: &mut Summary) {
+        summary.regime = self.switch.figures(end.first_contact_s());
     }
 }
 

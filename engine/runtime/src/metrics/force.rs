@@ -19,6 +19,16 @@
 //!   in the window, with r ≠ 0).
 //! - `final_force_n`: mean measured force over the same ticks.
 //! - `rms_force_error_n`: root mean square of r − f over the window.
+//! - `final_force_error_n`: mean of r − f over the last 20 % of the run's ticks (all of them,
+//!   not only those in the window).
+//!
+//! "The last 20 %" is the same tail for both ([`final_tail_start`]).
+//!
+//! [`ForceTracking`] is the [`Metric`]: it runs when the scene has a `force_n` reference.
+
+use super::{Metric, MetricSetup, RowView, RunEnd};
+use crate::layout::Column;
+use crate::outputs::Summary;
 
 /// Fraction of the run at its end over which the steady state is taken.
 pub const FINAL_FRACTION: f64 = 0.2;
@@ -54,6 +64,37 @@ pub struct Step {
     pub to: f64,
 }
 
+/// The force-tracking metric: collects (reference `force_n`, measured normal force) per tick
+/// in a buffer sized for the run, and computes the figures at the end.
+pub struct ForceTracking {
+    reference: Column,
+    period_s: f64,
+    series: Vec<(f64, f64)>,
+}
+
+impl ForceTracking {
+    /// The metric, for a scene with a `force_n` reference.
+    pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
+        Some(Box::new(Self {
+            reference: setup.reference("force_n")?,
+            period_s: setup.period_s(),
+            series: Vec::with_capacity(setup.ticks),
+        }))
+    }
+}
+
+impl Metric for ForceTracking {
+    fn tick(&mut self, row: &RowView<'_>) {
+        self.series
+            .push((row.value(self.reference), row.force_measured_n()));
+    }
+
+    fn finish(&self, end: &RunEnd<'_>, summary: &mut Summary) {
+        summary.final_force_error_n = final_force_error_n(&self.series);
+        summary.force = force_metrics(&self.series, self.period_s, end.first_contact_s());
+    }
+}
+
 /// The figures for `series` (reference, measured) sampled every `period_s`, from the first
 /// contact at `first_contact_s` on; all `None` without a contact or a usable sample.
 pub fn force_metrics(
@@ -65,8 +106,7 @@ pub fn force_metrics(
         return ForceMetrics::default();
     };
     let step = last_step(series, start);
-    let tail_start = series.len() - (series.len() as f64 * FINAL_FRACTION).floor() as usize;
-    let tail = &series[tail_start.max(start)..];
+    let tail = &series[final_tail_start(series.len()).max(start)..];
     ForceMetrics {
         rise_time_s: step.and_then(|s| rise_time(series, s, period_s)),
         overshoot_rel: step.and_then(|s| overshoot(series, s)),
@@ -75,6 +115,25 @@ pub fn force_metrics(
         settle_time_s: step.and_then(|s| settle_time(series, s, period_s)),
         final_force_n: mean(tail.iter().map(|(_, f)| *f)),
     }
+}
+
+/// First sample of the last [`FINAL_FRACTION`] of a series of `len` samples: `len` minus
+/// ⌊`len`·0.2⌋, which equals `len − len / 5` for every length.
+pub fn final_tail_start(len: usize) -> usize {
+    len - ((len as f64 * FINAL_FRACTION).floor() as usize).min(len)
+}
+
+/// Mean of (reference − measured) over the last [`FINAL_FRACTION`] of `series`, skipping
+/// samples with a non-finite measurement (a non-finite reference is kept); `None` without one.
+pub fn final_force_error_n(series: &[(f64, f64)]) -> Option<f64> {
+    let tail = &series[final_tail_start(series.len())..];
+    let errors = || {
+        tail.iter()
+            .filter(|(_, f)| f.is_finite())
+            .map(|(r, f)| r - f)
+    };
+    let n = errors().count();
+    (n > 0).then(|| errors().sum::<f64>() / n as f64)
 }
 
 /// First tick at or after `t_s` (s), if the series reaches it.
@@ -260,5 +319,23 @@ mod tests {
             .collect();
         let step = last_step(&ramp, 10).expect("step");
         assert_eq!((step.tick, step.from, step.to), (30, 10.0, 20.0));
+    }
+
+    #[test]
+    fn the_final_tail_is_the_last_fifth_for_every_length() {
+        for len in 0..200_000usize {
+            assert_eq!(final_tail_start(len), len - len / 5, "{len}");
+        }
+    }
+
+    #[test]
+    fn final_error_is_the_mean_over_the_last_fifth() {
+        // 10 samples: the last 2 count; a NaN measurement is skipped.
+        let mut s = series(10, 0, 10.0, 10.0, |k| k as f64);
+        assert_eq!(final_force_error_n(&s), Some(10.0 - 8.5));
+        s[9].1 = f64::NAN;
+        assert_eq!(final_force_error_n(&s), Some(2.0));
+        assert_eq!(final_force_error_n(&s[..4]), None);
+        assert_eq!(final_force_error_n(&[]), None);
     }
 }

@@ -1,4 +1,4 @@
-//! Analyses of recorded columns after a run: how far the controller's measured Cartesian
+//! The velocity-lag figures of `summary.json`: how far the controller's measured Cartesian
 //! velocity lags the true one, and at which frequency the contact oscillates (Volpe & Khosla
 //! §6.1, Fig. 7: "the delay of the velocity signal is about 0.01 seconds, or a 45° phase lag
 //! for the 12 Hz oscillation").
@@ -27,11 +27,20 @@
 //! - `velocity_lag_paper_s` = n·T: the paper's "three to five cycles" figure.
 //!
 //! The window: the ticks from the first true contact on, at most [`MAX_WINDOW_TICKS`].
+//!
+//! [`VelocityLagMetric`] is the [`Metric`]: it runs when the plugin logs
+//! [`MEASURED_AXIS_VELOCITY`] and the run has a tool link and an environment.
 
-use forcelab_devices::latency::LatencySpec as DeviceLatency;
+use super::{Metric, MetricSetup, RowView, RunEnd};
+use crate::layout::Column;
+use crate::outputs::Summary;
 use forcelab_model::{Dynamics, RobotModel};
-use forcelab_scene::{LatencySpec, ParamValue, Scene};
+use forcelab_scene::{ParamValue, Scene};
 use nalgebra::{DMatrix, Vector3};
+
+/// Name of the plugin channel holding the controller's measured Cartesian velocity along its
+/// force axis, compared with `true_tool_vel_m_s`.
+pub const MEASURED_AXIS_VELOCITY: &str = "ctl_MezXVel_m_s";
 
 /// Largest lag searched, s.
 pub const MAX_LAG_S: f64 = 0.05;
@@ -308,14 +317,69 @@ pub fn scene_windows(scene: &Scene, n: usize) -> Vec<f64> {
 /// The scene's compute latency as applied (whole physics steps), s; `None` for a wall-time
 /// latency, which varies per tick.
 pub fn scene_latency_s(scene: &Scene) -> Option<f64> {
-    let (dt, period) = (scene.timing.physics_dt_s, scene.timing.control_period_s);
-    let spec = match scene.timing.latency {
-        LatencySpec::None => return Some(0.0),
-        LatencySpec::MeasuredWallTime { .. } => return None,
-        LatencySpec::Fixed { seconds } => DeviceLatency::Fixed { seconds },
-        LatencySpec::FractionOfPeriod { fraction } => DeviceLatency::FractionOfPeriod { fraction },
-    };
-    spec.steps(dt, period, 0.0).ok().map(|s| s as f64 * dt)
+    let timing = &scene.timing;
+    timing
+        .latency
+        .applied_s(timing.physics_dt_s, timing.control_period_s)
+}
+
+/// The velocity-lag metric: feeds the [`VelocityProbe`] the rows from the first true contact
+/// on and analyses its window at the end.
+pub struct VelocityLagMetric {
+    measured: Column,
+    inward: Vector3<f64>,
+    probe: VelocityProbe,
+    windows: Vec<f64>,
+    period_s: f64,
+    latency_s: Option<f64>,
+}
+
+impl VelocityLagMetric {
+    /// The metric, for a run with a tool link, an environment and a plugin that logs
+    /// [`MEASURED_AXIS_VELOCITY`].
+    pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
+        let tool = setup.tool?;
+        let measured = setup.plugin_column(MEASURED_AXIS_VELOCITY)?;
+        Some(Box::new(Self {
+            measured,
+            inward: tool.inward,
+            probe: VelocityProbe::new(setup.model, tool.link),
+            windows: scene_windows(setup.scene, setup.model.dof),
+            period_s: setup.period_s(),
+            latency_s: scene_latency_s(setup.scene),
+        }))
+    }
+}
+
+impl Metric for VelocityLagMetric {
+    fn tick(&mut self, row: &RowView<'_>) {
+        if row.first_contact_s().is_none() {
+            return;
+        }
+        let sample = [
+            row.value(self.measured),
+            row.true_tool_velocity_m_s(),
+            row.true_contact_force_n(),
+        ];
+        self.probe
+            .record(sample, &self.inward, row.true_q(), row.true_qd());
+    }
+
+    fn finish(&self, end: &RunEnd<'_>, summary: &mut Summary) {
+        if end.first_contact_s().is_none() {
+            return;
+        }
+        let lag = self
+            .probe
+            .analyse(&self.windows, self.period_s, self.latency_s);
+        summary.velocity_lag_s = lag.lag_s;
+        summary.oscillation_hz = lag.oscillation_hz;
+        summary.velocity_phase_deg = lag.phase_deg;
+        summary.velocity_window_n = Some(lag.window_n);
+        summary.velocity_lag_expected_s = Some(lag.expected_s);
+        summary.velocity_loop_delay_expected_s = lag.loop_delay_expected_s;
+        summary.velocity_lag_paper_s = Some(lag.paper_s);
+    }
 }
 
 #[cfg(test)]

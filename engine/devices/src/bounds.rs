@@ -1,0 +1,116 @@
+//! The admissible interval of a configuration value, with the words that describe it: the one
+//! range check of every device config's `validate()` (and of the scene reader's own keys).
+
+use crate::error::DeviceError;
+
+/// The allowed interval of a number: a lower bound (inclusive or not) and an inclusive upper
+/// bound; NaN is never inside.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    min: f64,
+    min_inclusive: bool,
+    max: f64,
+}
+
+impl Bounds {
+    /// Any finite number.
+    pub const ANY: Bounds = Bounds {
+        min: f64::NEG_INFINITY,
+        min_inclusive: true,
+        max: f64::INFINITY,
+    };
+    /// Strictly greater than zero.
+    pub const POSITIVE: Bounds = Bounds {
+        min: 0.0,
+        min_inclusive: false,
+        max: f64::INFINITY,
+    };
+    /// Zero or more.
+    pub const NON_NEGATIVE: Bounds = Bounds {
+        min: 0.0,
+        min_inclusive: true,
+        max: f64::INFINITY,
+    };
+    /// A probability: 0 to 1.
+    pub const UNIT: Bounds = Bounds::NON_NEGATIVE.at_most(1.0);
+
+    /// The same lower bound with an inclusive upper bound `max`.
+    pub const fn at_most(self, max: f64) -> Bounds {
+        Bounds { max, ..self }
+    }
+
+    /// Integers `min..=max` (as numbers).
+    pub const fn integers(min: u32, max: u32) -> Bounds {
+        Bounds {
+            min: min as f64,
+            min_inclusive: true,
+            max: max as f64,
+        }
+    }
+
+    /// Whether `v` is finite and lies inside.
+    pub fn contains(self, v: f64) -> bool {
+        let above = if self.min_inclusive {
+            v >= self.min
+        } else {
+            v > self.min
+        };
+        v.is_finite() && above && v <= self.max
+    }
+
+    /// `must be > 0 and ≤ 1000`, `must be finite`, ...
+    pub fn describe(self) -> String {
+        let mut parts = Vec::new();
+        if self.min.is_finite() {
+            let op = if self.min_inclusive { "≥" } else { ">" };
+            parts.push(format!("{op} {}", self.min));
+        }
+        if self.max.is_finite() {
+            parts.push(format!("≤ {}", self.max));
+        }
+        if parts.is_empty() {
+            "must be finite".to_string()
+        } else {
+            format!("must be {}", parts.join(" and "))
+        }
+    }
+
+    /// `value` if it lies inside, else [`DeviceError::InvalidParameter`] for `device`'s
+    /// `parameter` (the scene key of the same name).
+    pub fn check(
+        self,
+        device: &'static str,
+        parameter: &'static str,
+        value: f64,
+    ) -> Result<f64, DeviceError> {
+        if self.contains(value) {
+            Ok(value)
+        } else {
+            Err(DeviceError::InvalidParameter {
+                device,
+                parameter,
+                value,
+                reason: self.describe(),
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_check_and_describe() {
+        let b = Bounds::POSITIVE.at_most(1e6);
+        assert!(b.contains(1e6) && !b.contains(0.0) && !b.contains(f64::NAN));
+        assert_eq!(b.describe(), "must be > 0 and ≤ 1000000");
+        assert_eq!(Bounds::ANY.describe(), "must be finite");
+        assert_eq!(Bounds::integers(4, 32).describe(), "must be ≥ 4 and ≤ 32");
+        let e = Bounds::UNIT.check("resolver", "flicker_probability", 2.0);
+        assert_eq!(
+            e.map_err(|e| e.to_string()),
+            Err("resolver: flicker_probability = 2 is invalid: must be ≥ 0 and ≤ 1".into())
+        );
+    }
+}
