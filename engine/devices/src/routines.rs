@@ -6,7 +6,7 @@
 use crate::error::DeviceError;
 use crate::force_torque::{default_mounting, Calibration, Sgtoft, SgtoftConfig};
 use forcelab_model::{Dynamics, RobotModel};
-use nalgebra::{DMatrix, Isometry3, Matrix6, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DMatrix, Isometry3, Matrix6, UnitQuaternion, Vector6};
 
 /// Degrees of freedom the kernels are written for (fixed-size 6×6 Jacobian and LU).
 const DOF: usize = 6;
@@ -338,8 +338,7 @@ impl RoutineKernels {
             .sgtoft
             .convert(&self.state.gauges, &self.world_from_sensor, &g);
         let r = self.x_m.rotation;
-        let f = r * Vector3::new(w[0], w[1], w[2]);
-        let t = r * Vector3::new(w[3], w[4], w[5]);
+        let (f, t) = (r * w.force_n, r * w.torque_nm);
         self.f_m = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
     }
 

@@ -6,7 +6,7 @@ use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::environment::{anchor_pose, frame_with_x_along, spring_rest_m, spring_segment};
 use crate::error::PlantError;
 use crate::sensor::SensorJoint;
-use forcelab_model::{Geometry, JointKind, RobotModel, Shape};
+use forcelab_model::{Geometry, JointKind, RobotModel, Shape, Wrench};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
@@ -221,11 +221,11 @@ impl Plant {
         }
     }
 
-    /// The wrench transmitted through the compliant sensor joint, sensor frame
-    /// (fx fy fz N, tx ty tz N·m): the robot side acting on the tool side.
-    pub fn sensor_wrench(&self) -> Option<[f64; 6]> {
+    /// The wrench transmitted through the compliant sensor joint, in the sensor frame about
+    /// its origin: the robot side acting on the tool side (`None` without a sensor joint).
+    pub fn sensor_wrench(&self) -> Option<Wrench> {
         let sensor = self.sensor.as_ref()?;
-        self.robot_multibody().map(|mb| sensor.wrench(mb))
+        self.robot_multibody().map(|mb| sensor.wrench_in_sensor(mb))
     }
 
     /// Ground truth of the contact between the contact links and the environment surface.

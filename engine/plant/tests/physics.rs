@@ -207,7 +207,7 @@ fn sensor_reads_the_weight_of_a_hanging_tool() {
     for _ in 0..5_000 {
         plant.step();
     }
-    let w = plant.sensor_wrench().expect("sensor");
+    let w = plant.sensor_wrench().expect("sensor").to_array();
     // The base holds the tool up: +z force m g, 4 significant digits.
     assert!(
         (w[2] - m * G).abs() < 1e-4 * m * G,
@@ -281,7 +281,7 @@ fn static_press_sensor_force_equals_environment_spring_force() {
     let contact = plant.contact();
     assert!(contact.in_contact);
     let spring = k * contact.env_deflection_m;
-    let w = plant.sensor_wrench().expect("sensor");
+    let w = plant.sensor_wrench().expect("sensor").to_array();
     // The sensor pushes the tool down with 20 N + ... minus the tool's own weight carried above it.
     let sensor_push = -w[2] + 0.57 * G;
     // Tolerances: the robot side balances to 0.2 %; Rapier's contact solver (4 substeps) leaves
@@ -341,7 +341,7 @@ fn sensor_measures_the_tools_inertia_when_accelerating() {
         plant.step();
     }
     let a = force / 1.57 - G;
-    let w = plant.sensor_wrench().expect("sensor");
+    let w = plant.sensor_wrench().expect("sensor").to_array();
     // Tolerance 0.5 %: the 900 Hz sensor mode rings a little around the mean (damped).
     let expected = 0.57 * (G + a);
     assert!(

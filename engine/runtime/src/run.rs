@@ -23,6 +23,7 @@ use crate::references::References;
 use crate::sensing::{Measurement, Sensing};
 use crate::setup::{prepare, Prepared};
 use crate::truth::{ToolAxis, TruthTracker};
+use forcelab_model::Wrench;
 use forcelab_plant::Plant;
 use forcelab_scene::Scene;
 use forcelab_sdk::abi::{ABI_MAJOR, ABI_MINOR};
@@ -308,7 +309,7 @@ impl<'a> Simulation<'a> {
 
     /// Completes the row of this tick (commands, plugin channels, ground truth), shows it to
     /// the metrics and writes it; returns the measured normal force.
-    fn record(&mut self, wrench: Option<[f64; 6]>) -> Result<f64, RunError> {
+    fn record(&mut self, wrench: Option<Wrench>) -> Result<f64, RunError> {
         let c = self.log.layout.columns;
         let measured = measured_normal_force(&self.plant, self.prepared.sensor_link, wrench);
         self.plant.joint_velocities(&mut self.qd_true);
@@ -408,7 +409,8 @@ fn record_measurement(log: &mut RunLog, m: &Measurement<'_>) {
     let row = &mut log.row;
     row.set(c.time_s, m.time_s);
     row.set_group(c.q, m.q);
-    row.set_group(c.wrench, &m.wrench.unwrap_or([f64::NAN; 6]));
+    let wrench = m.wrench.map_or([f64::NAN; 6], |w| w.to_array());
+    row.set_group(c.wrench, &wrench);
     row.set(c.wrench_age_s, m.wrench_age_s);
     row.set_group(c.references, m.references);
 }
@@ -416,17 +418,12 @@ fn record_measurement(log: &mut RunLog, m: &Measurement<'_>) {
 /// The measured force along the surface's inward normal (the force the robot applies to the
 /// environment, as the sensor sees it); without an environment, the sensor's x axis; NaN
 /// without a wrench.
-fn measured_normal_force(
-    plant: &Plant,
-    sensor_link: Option<usize>,
-    wrench: Option<[f64; 6]>,
-) -> f64 {
+fn measured_normal_force(plant: &Plant, sensor_link: Option<usize>, wrench: Option<Wrench>) -> f64 {
     let Some(w) = wrench else { return f64::NAN };
-    let force = nalgebra::Vector3::new(w[0], w[1], w[2]);
-    let frame = sensor_link.and_then(|l| plant.link_pose(l));
-    match (plant.environment(), frame) {
-        (Some(env), Some(pose)) => -(pose.rotation * force).dot(&env.surface_normal),
-        _ => w[0],
+    let world_from_sensor = sensor_link.and_then(|l| plant.link_pose(l));
+    match (plant.environment(), world_from_sensor) {
+        (Some(env), Some(pose)) => -(pose.rotation * w.force_n).dot(&env.surface_normal),
+        _ => w.force_n.x,
     }
 }
 

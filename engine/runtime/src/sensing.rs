@@ -11,7 +11,7 @@ use forcelab_devices::force_torque::{
 };
 use forcelab_devices::resolver::Resolver;
 use forcelab_devices::strain_gauge::{StrainGauge, StrainGaugeConfig};
-use forcelab_model::{Dynamics, RobotModel};
+use forcelab_model::{Dynamics, RobotModel, Wrench};
 use forcelab_plant::Plant;
 use forcelab_scene::Scene;
 use forcelab_sdk::DifferencingVelocity;
@@ -49,8 +49,9 @@ pub struct Measurement<'a> {
     pub time_s: f64,
     /// Measured joint positions.
     pub q: &'a [f64],
-    /// Measured (converted) wrench, `None` without a sensor or before its first sample.
-    pub wrench: Option<[f64; 6]>,
+    /// Measured (converted) wrench in the sensor frame (or `tool_frame`), `None` without a
+    /// sensor or before its first sample.
+    pub wrench: Option<Wrench>,
     /// Age of the sample behind `wrench`, s.
     pub wrench_age_s: f64,
     /// Raw gauges of that sample, when modelled.
@@ -132,7 +133,7 @@ impl Sensing {
             ft.sensor.update(time_s, &w);
         }
         if let Some(g) = self.gauge.as_mut() {
-            g.electronics.step(w[g.axis]);
+            g.electronics.step(g.bridge_force_n(&w));
         }
     }
 
@@ -173,7 +174,7 @@ impl Sensing {
 
 impl FtChain {
     /// The delivered sample, converted from the measured pose: (wrench, age, gauges).
-    fn read(&mut self, time_s: f64, q: &[f64]) -> (Option<[f64; 6]>, f64, Option<[f64; 8]>) {
+    fn read(&mut self, time_s: f64, q: &[f64]) -> (Option<Wrench>, f64, Option<[f64; 8]>) {
         let Some(delivered) = self.delivery.at_tick(time_s, &mut self.sensor) else {
             return (None, 0.0, None);
         };
@@ -189,14 +190,22 @@ impl GaugeChain {
     /// The ADC conversion at the tick: the bridge's axis holds the reading, the other five
     /// components (not measured) are 0. Before the first physics step the analog filter is
     /// settled on the sensor joint's wrench (the rig was powered long before t = 0).
-    fn read(&mut self, plant: &Plant) -> Option<[f64; 6]> {
+    fn read(&mut self, plant: &Plant) -> Option<Wrench> {
         if !self.electronics.is_settled() {
             let w = plant.sensor_wrench()?;
-            self.electronics.settle(w[self.axis]);
+            self.electronics.settle(self.bridge_force_n(&w));
         }
-        let mut wrench = [0.0; 6];
-        wrench[self.axis] = self.electronics.convert().value_n;
+        let mut wrench = Wrench::ZERO;
+        if let Some(force_n) = wrench.force_n.get_mut(self.axis) {
+            *force_n = self.electronics.convert().value_n;
+        }
         Some(wrench)
+    }
+
+    /// The force component the bridge reads from the sensor joint's wrench, N.
+    fn bridge_force_n(&self, wrench_in_sensor: &Wrench) -> f64 {
+        let force = wrench_in_sensor.force_n.get(self.axis);
+        force.copied().unwrap_or(f64::NAN)
     }
 }
 

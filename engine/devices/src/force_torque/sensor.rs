@@ -8,7 +8,8 @@ use super::calibration::{
 use crate::bounds::Bounds;
 use crate::error::DeviceError;
 use crate::rng::device_rng;
-use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3};
+use forcelab_model::Wrench;
+use nalgebra::{SMatrix, SVector, UnitQuaternion};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
@@ -105,7 +106,7 @@ pub struct FtSensor {
     next_index: u64,
     requests: u64,
     latest: Option<GaugeSample>,
-    last_wrench: [f64; 6],
+    last_wrench: Wrench,
 }
 
 impl FtSensor {
@@ -137,7 +138,7 @@ impl FtSensor {
             next_index: 0,
             requests: 0,
             latest: None,
-            last_wrench: [0.0; 6],
+            last_wrench: Wrench::ZERO,
             config,
         })
     }
@@ -145,8 +146,8 @@ impl FtSensor {
     /// Call after every physics step with the wrench the robot side applies to the tool side, in
     /// the plant's sensor frame (N, N·m about the gauge centre): latches a sample when the clock
     /// has passed an instant (only the newest if several passed).
-    pub fn update(&mut self, time_s: f64, true_wrench: &[f64; 6]) {
-        self.last_wrench = *true_wrench;
+    pub fn update(&mut self, time_s: f64, wrench_in_sensor: &Wrench) {
+        self.last_wrench = *wrench_in_sensor;
         let Some(n) = self.instant_at_or_before(time_s) else {
             return;
         };
@@ -222,10 +223,10 @@ impl FtSensor {
     }
 
     /// The plant-frame SI wrench in the gauge frame, English units.
-    fn gauge_frame_english(&self, w: &[f64; 6]) -> SVector<f64, 6> {
+    fn gauge_frame_english(&self, w: &Wrench) -> SVector<f64, 6> {
         let inv = self.config.mounting.inverse();
-        let f = inv * Vector3::new(w[0], w[1], w[2]);
-        let t = inv * Vector3::new(w[3], w[4], w[5]);
+        let f = inv * w.force_n;
+        let t = inv * w.torque_nm;
         let si = SVector::<f64, 6>::from_column_slice(&[f.x, f.y, f.z, t.x, t.y, t.z]);
         si.component_div(&english_to_si())
     }

@@ -5,7 +5,7 @@
 use super::calibration::{english_to_si, Calibration};
 use super::sensor::GaugeSample;
 use crate::error::{non_negative, DeviceError};
-use forcelab_model::{Dynamics, RobotModel};
+use forcelab_model::{Dynamics, RobotModel, Wrench};
 use nalgebra::{Isometry3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 const DEVICE: &str = "sgtoft";
@@ -133,7 +133,7 @@ impl Sgtoft {
         gauges: &[f64; 8],
         world_from_sensor: &UnitQuaternion<f64>,
         gravity_m_s2: &Vector3<f64>,
-    ) -> [f64; 6] {
+    ) -> Wrench {
         let mut d = SVector::<f64, 8>::from_column_slice(gauges);
         d -= SVector::<f64, 8>::from_column_slice(&self.config.bias);
         let w = self.to_si * d - self.weight_wrench(&(world_from_sensor.inverse() * gravity_m_s2));
@@ -149,13 +149,15 @@ impl Sgtoft {
     }
 
     /// Moves a sensor-frame wrench to the tool frame: f_t = Rᵀf, τ_t = Rᵀ(τ − p × f).
-    fn in_tool_frame(&self, w: &SVector<f64, 6>) -> [f64; 6] {
+    fn in_tool_frame(&self, w: &SVector<f64, 6>) -> Wrench {
         let frame = &self.config.sensor_from_tool;
         let f = Vector3::new(w[0], w[1], w[2]);
         let t = Vector3::new(w[3], w[4], w[5]) - frame.translation.vector.cross(&f);
         let inv = frame.rotation.inverse();
-        let (f, t) = (inv * f, inv * t);
-        [f.x, f.y, f.z, t.x, t.y, t.z]
+        Wrench {
+            force_n: inv * f,
+            torque_nm: inv * t,
+        }
     }
 }
 

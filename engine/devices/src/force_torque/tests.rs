@@ -1,6 +1,7 @@
 //! Tests of the sensor, its delivery and the host conversion. Tolerances are stated per test.
 
 use super::*;
+use forcelab_model::Wrench;
 use nalgebra::{UnitQuaternion, Vector3};
 
 const RATE: f64 = 416.0;
@@ -34,11 +35,12 @@ fn host(sensor: &FtSensor, mass_kg: f64) -> Sgtoft {
 
 /// The next `n` clock samples of a constant wrench, one update per sensor instant.
 fn samples(sensor: &mut FtSensor, wrench: &[f64; 6], n: usize) -> Vec<GaugeSample> {
+    let wrench = Wrench::from_array(*wrench);
     let phase = sensor.phase_s();
     let start = sensor.latest().map_or(0, |s| s.index + 1) as usize;
     (start..start + n)
         .map(|i| {
-            sensor.update(phase + i as f64 / RATE, wrench);
+            sensor.update(phase + i as f64 / RATE, &wrench);
             *sensor.latest().expect("a sample")
         })
         .collect()
@@ -60,7 +62,9 @@ fn weight_wrench(r: &UnitQuaternion<f64>) -> [f64; 6] {
 }
 
 fn converted(host: &Sgtoft, s: &[GaugeSample], r: &UnitQuaternion<f64>) -> Vec<[f64; 6]> {
-    s.iter().map(|x| host.convert(&x.gauges, r, &G)).collect()
+    s.iter()
+        .map(|x| host.convert(&x.gauges, r, &G).to_array())
+        .collect()
 }
 
 #[test]
@@ -98,7 +102,7 @@ fn gauges_are_integer_counts_and_a_ramp_steps_one_count() {
     let mut steps = 0;
     for i in 0..2000 {
         let w = [0.0, 0.0, 2e-3 * f64::from(i), 0.0, 0.0, 0.0];
-        s.update(f64::from(i) / RATE, &w);
+        s.update(f64::from(i) / RATE, &Wrench::from_array(w));
         let g = s.latest().expect("sample").gauges;
         assert!(g.iter().all(|x| x.fract() == 0.0), "{g:?}");
         if let Some(p) = prev {
@@ -119,7 +123,7 @@ fn saturation_beyond_the_rated_range_is_flagged() {
     // (rated 66.7 N).
     let mut s = sensor_with(noiseless(), "ft_sensor");
     let mut flag = |t: f64, w: [f64; 6]| {
-        s.update(t, &w);
+        s.update(t, &Wrench::from_array(w));
         s.latest().expect("sample").saturated
     };
     assert!(!flag(0.0, [170.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
@@ -129,7 +133,7 @@ fn saturation_beyond_the_rated_range_is_flagged() {
     assert!(flag(4.0 / RATE, [0.0, 0.0, 0.0, 0.0, 6.0, 0.0]));
     // Far beyond: the ADC clips and the flag stays set.
     let mut s = sensor_with(noiseless(), "ft_sensor");
-    s.update(0.0, &[0.0, 0.0, 0.0, 80.0, 0.0, 0.0]);
+    s.update(0.0, &Wrench::from_array([0.0, 0.0, 0.0, 80.0, 0.0, 0.0]));
     let g = s.latest().expect("sample");
     assert!(
         g.saturated && g.gauges.iter().any(|x| x.abs() >= 32767.0),
@@ -145,7 +149,7 @@ fn run_ticks(mode: Delivery, seconds: f64) -> Vec<Delivered> {
     let mut out = Vec::new();
     for k in 1..=steps {
         let t = k as f64 / 30_000.0;
-        s.update(t, &[0.0; 6]);
+        s.update(t, &Wrench::from_array([0.0; 6]));
         if k % 100 == 0 {
             out.extend(d.at_tick(t, &mut s));
         }
@@ -240,12 +244,14 @@ fn uncompensated_hanging_tool_reads_its_weight_upward() {
     // 4 × ½ count = 0.03 N).
     let mut s = sensor_with(noiseless(), "ft_sensor");
     let h = host(&s, 0.0);
-    s.update(0.0, &[10.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let w = h.convert(
-        &s.latest().expect("sample").gauges,
-        &UnitQuaternion::identity(),
-        &G,
-    );
+    s.update(0.0, &Wrench::from_array([10.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
+    let w = h
+        .convert(
+            &s.latest().expect("sample").gauges,
+            &UnitQuaternion::identity(),
+            &G,
+        )
+        .to_array();
     assert!((w[0] - 10.0).abs() < 0.03, "{w:?}");
 }
 
@@ -304,12 +310,14 @@ fn calibration_error_shows_in_the_reading() {
     };
     let mut s = sensor_with(cfg, "ft_sensor");
     let h = host(&s, 0.0);
-    s.update(0.0, &[50.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let w = h.convert(
-        &s.latest().expect("sample").gauges,
-        &UnitQuaternion::identity(),
-        &G,
-    );
+    s.update(0.0, &Wrench::from_array([50.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
+    let w = h
+        .convert(
+            &s.latest().expect("sample").gauges,
+            &UnitQuaternion::identity(),
+            &G,
+        )
+        .to_array();
     let err = (w[0] - 50.0).abs() + w[1].abs() + w[2].abs();
     assert!(err > 0.05 && err < 5.0, "{w:?}");
 }

@@ -171,7 +171,7 @@ impl ControllerInstance {
             time_s,
             q: input.q.as_ptr(),
             n_joints: input.q.len(),
-            wrench: input.wrench.unwrap_or([0.0; 6]),
+            wrench: input.wrench.map_or([0.0; 6], |w| w.to_array()),
             references: input.references.as_ptr(),
             n_references: input.references.len(),
             qd_est: input.qd_est.map_or(std::ptr::null(), <[f64]>::as_ptr),
