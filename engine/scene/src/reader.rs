@@ -284,6 +284,13 @@ impl<'a> Table<'a> {
         Ok(self.opt_with(key, Field::number)?.unwrap_or(default))
     }
 
+    /// The number at `key` within `bounds`, else `default`.
+    pub fn number_in_or(&mut self, key: &'static str, bounds: Bounds, default: f64) -> Result<f64> {
+        Ok(self
+            .opt_with(key, |f| f.number_in(bounds))?
+            .unwrap_or(default))
+    }
+
     /// The non-negative integer at `key` (saturated to `u32`; the config's `validate` checks
     /// its range), else `default`.
     pub fn count_or(&mut self, key: &'static str, default: u32) -> Result<u32> {

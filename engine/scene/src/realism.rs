@@ -211,15 +211,10 @@ pub(crate) fn read_actuators(mut t: Table<'_>) -> Result<ActuatorSpec> {
         ripple_cycles_per_rev: t
             .number_or("ripple_cycles_per_rev", d.amplifier.ripple_cycles_per_rev)?,
     };
-    let non_negative = |f: &Field<'_>| f.number_in(Bounds::NON_NEGATIVE);
     let spec = ActuatorSpec {
         amplifier,
-        friction_scale: t
-            .opt_with("friction_scale", non_negative)?
-            .unwrap_or(d.friction_scale),
-        damping_scale: t
-            .opt_with("damping_scale", non_negative)?
-            .unwrap_or(d.damping_scale),
+        friction_scale: t.number_in_or("friction_scale", Bounds::NON_NEGATIVE, d.friction_scale)?,
+        damping_scale: t.number_in_or("damping_scale", Bounds::NON_NEGATIVE, d.damping_scale)?,
         rate_servo: t.opt_with("rate_servo", |f| read_rate_servo(f.table()?))?,
     };
     t.finish_with(spec, |s| s.amplifier.validate())
@@ -326,12 +321,8 @@ pub(crate) fn read_model_error(mut t: Table<'_>) -> Result<ModelErrorSpec> {
         joint_origin_xyz_m: t
             .opt_with("joint_origin_xyz_m", triples)?
             .unwrap_or_default(),
-        mass_scale: t
-            .opt_with("mass_scale", |f| f.number_in(Bounds::POSITIVE))?
-            .unwrap_or(1.0),
-        inertia_scale: t
-            .opt_with("inertia_scale", |f| f.number_in(Bounds::POSITIVE))?
-            .unwrap_or(1.0),
+        mass_scale: t.number_in_or("mass_scale", Bounds::POSITIVE, 1.0)?,
+        inertia_scale: t.number_in_or("inertia_scale", Bounds::POSITIVE, 1.0)?,
         link_mass_kg: t
             .opt_with("link_mass_kg", |f| {
                 f.table()?

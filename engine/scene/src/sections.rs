@@ -139,23 +139,15 @@ pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
     let preset = t.req("preset").and_then(|f| preset(&f))?;
     let base = preset.material();
     let material = Material {
-        stiffness_n_m: t
-            .opt_with("stiffness_n_m", stiffness)?
-            .unwrap_or(base.stiffness_n_m),
-        damping_n_s_m: t
-            .opt_with("damping_n_s_m", damping)?
-            .unwrap_or(base.damping_n_s_m),
-        mass_kg: t
-            .opt_with("mass_kg", |f| f.number_in(Bounds::POSITIVE))?
-            .unwrap_or(base.mass_kg),
+        stiffness_n_m: t.number_in_or("stiffness_n_m", Bounds::POSITIVE, base.stiffness_n_m)?,
+        damping_n_s_m: t.number_in_or("damping_n_s_m", Bounds::NON_NEGATIVE, base.damping_n_s_m)?,
+        mass_kg: t.number_in_or("mass_kg", Bounds::POSITIVE, base.mass_kg)?,
         hardening: hardening(&mut t)?.or(base.hardening),
     };
     let env = EnvironmentSpec {
         preset,
         material,
-        friction: t
-            .opt_with("friction", |f| f.number_in(Bounds::NON_NEGATIVE))?
-            .unwrap_or(0.3),
+        friction: t.number_in_or("friction", Bounds::NON_NEGATIVE, 0.3)?,
         surface_point_m: t.req("surface_point_m")?.fixed(Bounds::ANY)?,
         surface_normal: t
             .opt_with("surface_normal", unit_vector)?
@@ -256,14 +248,17 @@ pub(crate) fn read_output(mut t: Table<'_>) -> Result<OutputSpec> {
 /// Reads `[safety]`.
 pub(crate) fn read_safety(mut t: Table<'_>) -> Result<Safety> {
     let defaults = Safety::default();
-    let positive = |f: &Field<'_>| f.number_in(Bounds::POSITIVE);
     let safety = Safety {
-        max_kinetic_energy_j: t
-            .opt_with("max_kinetic_energy_j", positive)?
-            .unwrap_or(defaults.max_kinetic_energy_j),
-        max_joint_speed_rad_s: t
-            .opt_with("max_joint_speed_rad_s", positive)?
-            .unwrap_or(defaults.max_joint_speed_rad_s),
+        max_kinetic_energy_j: t.number_in_or(
+            "max_kinetic_energy_j",
+            Bounds::POSITIVE,
+            defaults.max_kinetic_energy_j,
+        )?,
+        max_joint_speed_rad_s: t.number_in_or(
+            "max_joint_speed_rad_s",
+            Bounds::POSITIVE,
+            defaults.max_joint_speed_rad_s,
+        )?,
     };
     t.finish()?;
     Ok(safety)

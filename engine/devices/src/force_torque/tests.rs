@@ -61,6 +61,17 @@ fn weight_wrench(r: &UnitQuaternion<f64>) -> [f64; 6] {
     [f.x, f.y, f.z, t.x, t.y, t.z]
 }
 
+/// One sample of the sensor `cfg` under `fx_n` along its x axis, converted at the identity
+/// rotation: [fx fy fz tx ty tz].
+fn pressed_along_x(cfg: FtSensorConfig, fx_n: f64) -> [f64; 6] {
+    let mut s = sensor_with(cfg, "ft_sensor");
+    let h = host(&s, 0.0);
+    s.update(0.0, &Wrench::from_array([fx_n, 0.0, 0.0, 0.0, 0.0, 0.0]));
+    let gauges = s.latest().expect("sample").gauges;
+    h.convert(&gauges, &UnitQuaternion::identity(), &G)
+        .to_array()
+}
+
 fn converted(host: &Sgtoft, s: &[GaugeSample], r: &UnitQuaternion<f64>) -> Vec<[f64; 6]> {
     s.iter()
         .map(|x| host.convert(&x.gauges, r, &G).to_array())
@@ -242,16 +253,7 @@ fn uncompensated_hanging_tool_reads_its_weight_upward() {
     }
     // Pressing along the tool's +x reads fx > 0 (noise-free: within the rounding of four gauges,
     // 4 × ½ count = 0.03 N).
-    let mut s = sensor_with(noiseless(), "ft_sensor");
-    let h = host(&s, 0.0);
-    s.update(0.0, &Wrench::from_array([10.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
-    let w = h
-        .convert(
-            &s.latest().expect("sample").gauges,
-            &UnitQuaternion::identity(),
-            &G,
-        )
-        .to_array();
+    let w = pressed_along_x(noiseless(), 10.0);
     assert!((w[0] - 10.0).abs() < 0.03, "{w:?}");
 }
 
@@ -308,16 +310,7 @@ fn calibration_error_shows_in_the_reading() {
         calibration_error: 0.02,
         ..noiseless()
     };
-    let mut s = sensor_with(cfg, "ft_sensor");
-    let h = host(&s, 0.0);
-    s.update(0.0, &Wrench::from_array([50.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
-    let w = h
-        .convert(
-            &s.latest().expect("sample").gauges,
-            &UnitQuaternion::identity(),
-            &G,
-        )
-        .to_array();
+    let w = pressed_along_x(cfg, 50.0);
     let err = (w[0] - 50.0).abs() + w[1].abs() + w[2].abs();
     assert!(err > 0.05 && err < 5.0, "{w:?}");
 }
