@@ -115,12 +115,19 @@ impl Mp4Writer {
         Ok(())
     }
 
-    /// Finalises the MP4 (moov box) and returns what was written.
-    pub fn finish(self) -> Result<VideoStats, RenderError> {
+    /// Finalises the MP4 (moov box), flushes and syncs the file (a full disk is an error here,
+    /// never a silently truncated file) and returns what was written.
+    pub fn finish(mut self) -> Result<VideoStats, RenderError> {
         let stats = self
             .muxer
-            .finish_with_stats()
+            .finish_in_place_with_stats()
             .map_err(|e| RenderError::Encode(format!("mp4: {e}")))?;
+        let file = self
+            .muxer
+            .into_writer()
+            .into_inner()
+            .map_err(|e| RenderError::io(&self.path, e.into_error()))?;
+        file.sync_all().map_err(|e| RenderError::io(&self.path, e))?;
         Ok(VideoStats {
             path: self.path,
             frames: stats.video_frames,
@@ -195,6 +202,8 @@ pub struct FfmpegPipe {
     path: PathBuf,
     child: Child,
     stdin: Option<ChildStdin>,
+    /// What ffmpeg writes on its standard error, collected by a thread (so it never blocks).
+    stderr: Option<std::thread::JoinHandle<String>>,
     size: (u32, u32),
     fps: f64,
     frames: u64,
@@ -222,13 +231,23 @@ impl FfmpegPipe {
             .arg(path)
             .stdin(Stdio::piped())
             .stdout(Stdio::null())
+            .stderr(Stdio::piped())
             .spawn()
             .map_err(|e| RenderError::io("ffmpeg", e))?;
         let stdin = child.stdin.take();
+        let stderr = child.stderr.take().map(|mut pipe| {
+            std::thread::spawn(move || {
+                let mut text = String::new();
+                // A read error leaves what was read: the message is best effort.
+                let _ = std::io::Read::read_to_string(&mut pipe, &mut text);
+                text
+            })
+        });
         Ok(Self {
             path: path.to_path_buf(),
             child,
             stdin,
+            stderr,
             size: (width, height),
             fps,
             frames: 0,
@@ -256,8 +275,18 @@ impl FfmpegPipe {
             .child
             .wait()
             .map_err(|e| RenderError::io("ffmpeg", e))?;
+        let said = self
+            .stderr
+            .take()
+            .and_then(|t| t.join().ok())
+            .unwrap_or_default();
         if !status.success() {
-            return Err(RenderError::Encode(format!("ffmpeg failed: {status}")));
+            let said = said.trim();
+            let said = said.lines().last().unwrap_or("nothing on its standard error");
+            return Err(RenderError::Encode(format!(
+                "ffmpeg failed writing {} ({status}): {said}",
+                self.path.display()
+            )));
         }
         Ok(VideoStats {
             bytes: std::fs::metadata(&self.path).map_or(0, |m| m.len()),

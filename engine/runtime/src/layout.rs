@@ -261,7 +261,9 @@ impl Row {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod test_support {
+    //! A small layout for the tests of the parts that read rows.
+
     use super::*;
     use forcelab_model::{parse_urdf, LoadOptions};
     use std::path::Path;
@@ -275,11 +277,26 @@ mod tests {
   <joint name="slide" type="prismatic"><parent link="arm"/><child link="slider"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint>
 </robot>"#;
 
-    fn layout(command: CommandKind) -> Layout {
+    /// The layout of the two-joint robot with `references` and the plugin channels `plugin`.
+    pub(crate) fn two_joint_layout(
+        references: &[String],
+        plugin: &[PluginChannel],
+        command: CommandKind,
+    ) -> Layout {
         let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
             .unwrap_or_else(|e| panic!("{e}"))
             .model;
-        Layout::new(&model, &[], &[], command)
+        Layout::new(&model, references, plugin, command)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_support::two_joint_layout;
+    use super::*;
+
+    fn layout(command: CommandKind) -> Layout {
+        two_joint_layout(&[], &[], command)
     }
 
     fn command_columns(l: &Layout) -> Vec<(&str, &str)> {
@@ -315,19 +332,11 @@ mod tests {
 
     #[test]
     fn groups_are_named_and_rows_are_written_by_group() {
-        let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
-            .unwrap_or_else(|e| panic!("{e}"))
-            .model;
         let plugin = [PluginChannel {
             name: "MezXVel".into(),
             unit: "m/s".into(),
         }];
-        let l = Layout::new(
-            &model,
-            &["force_n".into()],
-            &plugin,
-            CommandKind::JointTorque,
-        );
+        let l = two_joint_layout(&["force_n".into()], &plugin, CommandKind::JointTorque);
         let names: Vec<&str> = l.channels.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(
             names,

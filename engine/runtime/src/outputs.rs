@@ -94,7 +94,8 @@ pub struct Summary {
     pub controller_warnings: u64,
     /// Steps the plugin answered with Discard.
     pub controller_discards: u64,
-    /// The first plugin messages (at most 20), with their tick.
+    /// The first plugin messages (at most 20), with their tick, then the first non-finite value
+    /// of each plugin log channel that had one.
     pub controller_messages: Vec<String>,
     /// URDF loader warnings.
     pub model_warnings: Vec<String>,
@@ -180,16 +181,79 @@ pub fn sha256_bytes(bytes: &[u8]) -> String {
         .collect()
 }
 
-/// Writes `value` as pretty JSON to `path`.
+/// The files a run writes in its output directory, with the plot the CLI draws from the log.
+pub const RUN_OUTPUTS: [&str; 4] = ["log.csv", "summary.json", "manifest.json", "plot.png"];
+
+/// Removes what an earlier run left in `out_dir` of the files a run writes ([`RUN_OUTPUTS`]),
+/// so that no stale file survives beside new ones; a file that is not there is fine.
+pub fn remove_stale_outputs(out_dir: &Path) -> Result<(), RunError> {
+    for name in RUN_OUTPUTS {
+        let path = out_dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(RunError::io(&path, e));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Writes `value` as pretty JSON to `path` atomically: to `<path>.tmp`, synced, then renamed
+/// over `path`, so that `path` is never empty or half written (a full disk included).
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> Result<(), RunError> {
     let text = serde_json::to_string_pretty(value)
         .map_err(|e| RunError::io(path, std::io::Error::other(e)))?;
-    std::fs::write(path, text + "\n").map_err(|e| RunError::io(path, e))
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    let written = write_synced(&tmp, (text + "\n").as_bytes());
+    let renamed = written.and_then(|()| std::fs::rename(&tmp, path));
+    renamed.map_err(|e| {
+        // The temporary file is no output: remove what may be left of it.
+        let _ = std::fs::remove_file(&tmp);
+        RunError::io(path, e)
+    })
+}
+
+/// Writes `bytes` to a new `path` and syncs it to the disk.
+fn write_synced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut file = std::fs::File::create(path)?;
+    file.write_all(bytes)?;
+    file.sync_all()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn json_is_written_whole_and_stale_outputs_go() {
+        let dir = std::env::temp_dir().join(format!("forcelab-out-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("tmp dir");
+        for name in ["log.csv", "plot.png", "keep.txt"] {
+            std::fs::write(dir.join(name), "old").expect("write");
+        }
+        remove_stale_outputs(&dir).expect("removed");
+        assert!(!dir.join("log.csv").exists() && !dir.join("plot.png").exists());
+        assert!(
+            dir.join("keep.txt").exists(),
+            "files a run does not own stay"
+        );
+        let path = dir.join("summary.json");
+        write_json(&path, &serde_json::json!({"status": "ok"})).expect("written");
+        let text = std::fs::read_to_string(&path).expect("read");
+        assert_eq!(text, "{\n  \"status\": \"ok\"\n}\n");
+        assert!(!dir.join("summary.json.tmp").exists());
+        // A directory in the way: the error names the file, nothing half written is left.
+        let blocked = dir.join("blocked.json");
+        std::fs::create_dir_all(&blocked).expect("dir");
+        let e = write_json(&blocked, &1).expect_err("a directory is in the way");
+        assert!(e.to_string().contains("blocked.json"), "{e}");
+        assert!(!dir.join("blocked.json.tmp").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn status_is_written_as_before() {

@@ -1,12 +1,23 @@
 //! The recorder: channels declared up front (name, unit), then one CSV row per control tick,
-//! streamed to disk. Values are written in Rust's shortest round-trip decimal form, so the
-//! same run gives the same bytes.
+//! streamed to disk. Each value is written in Rust's shortest round-trip digits, plain
+//! (`0.25`) or, for magnitudes below 1e-6 or from 1e21 on, with an exponent (`4.2e-39`), so the
+//! same run gives the same bytes and a number never takes 40 digits. Rows are written whole: a row is formatted in full
+//! before it goes to the file, and the file is flushed at least every
+//! [`FLUSH_INTERVAL_S`] of wall time and at every end of a run, so a killed run leaves a CSV
+//! readable up to its last flush (with at most the last row torn, which the supervisor trims).
 
 use crate::error::RunError;
 use crate::layout::{Layout, Row};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Longest wall time between two flushes of `log.csv` while a run goes, s.
+pub const FLUSH_INTERVAL_S: f64 = 0.25;
+
+/// Capacity of the file buffer, bytes (rows are smaller, so it flushes at row boundaries).
+const BUFFER_BYTES: usize = 1 << 16;
 
 /// A recorded channel: one CSV column.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -51,37 +62,61 @@ pub fn unit_suffix(unit: &str) -> String {
     }
 }
 
+/// Smallest magnitude written without an exponent (as ECMAScript's `Number::toString`).
+const PLAIN_MIN: f64 = 1e-6;
+/// Magnitude from which numbers are written with an exponent.
+const PLAIN_MAX: f64 = 1e21;
+
+/// Appends `v` to `out` in Rust's shortest round-trip digits: plain for
+/// 1e-6 ≤ |v| < 1e21 and zero (`0.25`, `-0.000001`), with an exponent otherwise (`4.2e-39`,
+/// `1e21`); `NaN`, `inf`, `-inf` as such.
+pub fn push_number(out: &mut Vec<u8>, v: f64) {
+    let magnitude = v.abs();
+    let plain = v == 0.0 || !v.is_finite() || (PLAIN_MIN..PLAIN_MAX).contains(&magnitude);
+    // Writing to a Vec cannot fail: the results carry nothing.
+    let _ = if plain {
+        write!(out, "{v}")
+    } else {
+        write!(out, "{v:e}")
+    };
+}
+
 /// Streams rows of a fixed set of channels to a CSV file.
 pub struct CsvRecorder {
     out: BufWriter<File>,
     width: usize,
+    /// The row being formatted (reused: no allocation per row once it has grown).
+    line: Vec<u8>,
 }
 
 impl CsvRecorder {
     /// Creates the file and writes the header line.
     pub fn create(path: &Path, channels: &[Channel]) -> std::io::Result<Self> {
-        let mut out = BufWriter::new(File::create(path)?);
+        let mut out = BufWriter::with_capacity(BUFFER_BYTES, File::create(path)?);
         let header: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
         writeln!(out, "{}", header.join(","))?;
         Ok(Self {
             out,
             width: channels.len(),
+            line: Vec::with_capacity(32 * channels.len()),
         })
     }
 
     /// Appends one row; `row` must have one value per channel.
     pub fn write_row(&mut self, row: &[f64]) -> std::io::Result<()> {
         debug_assert_eq!(row.len(), self.width);
+        self.line.clear();
         for (i, v) in row.iter().enumerate() {
             if i > 0 {
-                self.out.write_all(b",")?;
+                self.line.push(b',');
             }
-            write!(self.out, "{v}")?;
+            push_number(&mut self.line, *v);
         }
-        self.out.write_all(b"\n")
+        self.line.push(b'\n');
+        self.out.write_all(&self.line)
     }
 
-    /// Flushes everything written so far to disk.
+    /// Flushes everything written so far to the file.
     pub fn flush(&mut self) -> std::io::Result<()> {
         self.out.flush()
     }
@@ -95,6 +130,7 @@ pub struct RunLog {
     pub row: Row,
     csv: CsvRecorder,
     path: PathBuf,
+    last_flush: Instant,
 }
 
 impl RunLog {
@@ -107,18 +143,24 @@ impl RunLog {
             layout,
             csv,
             path,
+            last_flush: Instant::now(),
         })
     }
 
-    /// Appends the row as it stands.
+    /// Appends the row as it stands; flushes when the last flush is [`FLUSH_INTERVAL_S`] old.
     pub fn write_row(&mut self) -> Result<(), RunError> {
         self.csv
             .write_row(self.row.values())
-            .map_err(|e| RunError::io(&self.path, e))
+            .map_err(|e| RunError::io(&self.path, e))?;
+        if self.last_flush.elapsed() >= Duration::from_secs_f64(FLUSH_INTERVAL_S) {
+            self.flush()?;
+        }
+        Ok(())
     }
 
-    /// Flushes everything written so far to disk.
+    /// Flushes everything written so far to the file.
     pub fn flush(&mut self) -> Result<(), RunError> {
+        self.last_flush = Instant::now();
         self.csv.flush().map_err(|e| RunError::io(&self.path, e))
     }
 }
@@ -149,6 +191,33 @@ mod tests {
         rec.write_row(&[1.0 / 3.0, -2.5e-7]).expect("row");
         rec.flush().expect("flush");
         let text = std::fs::read_to_string(&path).expect("read");
-        assert_eq!(text, "time_s,x_m\n0,0.1\n0.3333333333333333,-0.00000025\n");
+        assert_eq!(text, "time_s,x_m\n0,0.1\n0.3333333333333333,-2.5e-7\n");
+    }
+
+    #[test]
+    fn numbers_take_the_shortest_round_trip_form() {
+        let cases = [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (0.25, "0.25"),
+            (123456.0, "123456"),
+            (1e21, "1e21"),
+            (4.2e-39, "4.2e-39"),
+            (0.001, "0.001"),
+            (0.000001, "0.000001"),
+            (-9.9e-7, "-9.9e-7"),
+            (1234500000.0, "1234500000"),
+            (f64::NAN, "NaN"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::MAX, "1.7976931348623157e308"),
+        ];
+        for (v, text) in cases {
+            let mut out = b"x,".to_vec();
+            push_number(&mut out, v);
+            assert_eq!(String::from_utf8_lossy(&out[2..]), text, "{v:?}");
+            let back: f64 = text.parse().expect("parses");
+            assert!(back == v || (back.is_nan() && v.is_nan()));
+            assert_eq!(back.to_bits() == v.to_bits(), !v.is_nan() || back.is_nan());
+        }
     }
 }

@@ -17,7 +17,9 @@ use crate::host::{ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch
 use crate::layout::Layout;
 use crate::metrics::{standard_metrics, Metric, MetricSetup, RowView, RunEnd};
 use crate::notes::ControllerNotes;
-use crate::outputs::{sha256_bytes, sha256_file, write_json, Manifest, RunStatus, Summary};
+use crate::outputs::{
+    remove_stale_outputs, sha256_bytes, sha256_file, write_json, Manifest, RunStatus, Summary,
+};
 use crate::recorder::RunLog;
 use crate::references::References;
 use crate::sensing::{Measurement, Sensing};
@@ -90,8 +92,9 @@ pub fn output_dir(scene: &Scene, options: &RunOptions) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
 
-/// Runs a scene to the end or to its first error. Whatever happens after the output directory
-/// exists, `summary.json` is written, and a run that started keeps the log it wrote so far. An
+/// Runs a scene to the end or to its first error. The outputs an earlier run left in the
+/// directory are removed first. Whatever happens after the output directory exists,
+/// `summary.json` is written, and a run that started keeps the log it wrote so far. An
 /// error while writing the outputs after a failed run is reported together with the run's.
 pub fn run_scene(
     scene: &Scene,
@@ -100,6 +103,7 @@ pub fn run_scene(
 ) -> Result<RunReport, RunError> {
     let out_dir = output_dir(scene, options);
     std::fs::create_dir_all(&out_dir).map_err(|e| RunError::io(&out_dir, e))?;
+    remove_stale_outputs(&out_dir)?;
     let mut summary = Summary::default();
     let result = Simulation::start(scene, options, &out_dir).and_then(|mut sim| {
         let outcome = sim.run(observer);

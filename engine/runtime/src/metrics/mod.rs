@@ -2,6 +2,7 @@
 //! row of every control tick through a [`RowView`] (named values, no column offsets) and asked
 //! for its figures once at the end ([`Metric::finish`]).
 //!
+//! - [`channel_values`]: the first non-finite value of each plugin log channel, as a message.
 //! - [`contact`]: peak contact force, contact losses, first contact (ground truth at
 //!   physics-step resolution, from [`crate::truth::TruthTracker`]).
 //! - [`force`]: force-tracking figures (rise, overshoot, settling, steady state, final error).
@@ -11,6 +12,7 @@
 //!
 //! A new metric is one file here and one line in [`standard_metrics`].
 
+pub mod channel_values;
 pub mod contact;
 pub mod force;
 pub mod regime;
@@ -69,6 +71,7 @@ impl MetricSetup<'_> {
 pub fn standard_metrics(setup: &MetricSetup<'_>) -> Vec<Box<dyn Metric>> {
     [
         contact::ContactFigures::for_run(setup),
+        channel_values::ChannelValues::for_run(setup),
         force::ForceTracking::for_run(setup),
         regime::RegimeMetric::for_run(setup),
         velocity_lag::VelocityLagMetric::for_run(setup),
