@@ -81,25 +81,37 @@ pub fn push_number(out: &mut Vec<u8>, v: f64) {
     };
 }
 
-/// Streams rows of a fixed set of channels to a CSV file.
+/// Streams rows of a fixed set of channels to a CSV file. After a write error (a full disk)
+/// the file is cut back to the rows of its last successful flush, so it never ends in a torn
+/// row, and later writes fail.
 pub struct CsvRecorder {
-    out: BufWriter<File>,
+    /// The buffered file; `None` once a write failed.
+    out: Option<BufWriter<File>>,
     width: usize,
     /// The row being formatted (reused: no allocation per row once it has grown).
     line: Vec<u8>,
+    /// Bytes of whole lines handed to the buffer.
+    written_bytes: u64,
+    /// Bytes of whole lines in the file at the last successful flush.
+    flushed_bytes: u64,
 }
 
 impl CsvRecorder {
     /// Creates the file and writes the header line.
     pub fn create(path: &Path, channels: &[Channel]) -> std::io::Result<Self> {
-        let mut out = BufWriter::with_capacity(BUFFER_BYTES, File::create(path)?);
         let header: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
-        writeln!(out, "{}", header.join(","))?;
-        Ok(Self {
-            out,
+        let mut recorder = Self {
+            out: Some(BufWriter::with_capacity(BUFFER_BYTES, File::create(path)?)),
             width: channels.len(),
             line: Vec::with_capacity(32 * channels.len()),
-        })
+            written_bytes: 0,
+            flushed_bytes: 0,
+        };
+        recorder.line.extend_from_slice(header.join(",").as_bytes());
+        recorder.line.push(b'\n');
+        recorder.write_line()?;
+        recorder.flush()?;
+        Ok(recorder)
     }
 
     /// Appends one row; `row` must have one value per channel.
@@ -113,13 +125,53 @@ impl CsvRecorder {
             push_number(&mut self.line, *v);
         }
         self.line.push(b'\n');
-        self.out.write_all(&self.line)
+        self.write_line()
     }
 
     /// Flushes everything written so far to the file.
     pub fn flush(&mut self) -> std::io::Result<()> {
-        self.out.flush()
+        let Some(out) = self.out.as_mut() else {
+            return Err(closed());
+        };
+        match out.flush() {
+            Ok(()) => {
+                self.flushed_bytes = self.written_bytes;
+                Ok(())
+            }
+            Err(e) => Err(self.cut_back(e)),
+        }
     }
+
+    /// Hands the formatted line to the buffer (which writes whole lines to the file).
+    fn write_line(&mut self) -> std::io::Result<()> {
+        let Some(out) = self.out.as_mut() else {
+            return Err(closed());
+        };
+        match out.write_all(&self.line) {
+            Ok(()) => {
+                self.written_bytes += self.line.len() as u64;
+                Ok(())
+            }
+            Err(e) => Err(self.cut_back(e)),
+        }
+    }
+
+    /// After write error `e`: drops what is buffered (without writing it), cuts the file back
+    /// to the whole lines of the last successful flush, and returns `e`.
+    fn cut_back(&mut self, e: std::io::Error) -> std::io::Error {
+        if let Some(out) = self.out.take() {
+            let (file, _unwritten) = out.into_parts();
+            // Best effort: `e` is the error to report; a failed cut leaves a torn last line,
+            // which readers (and the supervisor) trim.
+            let _ = file.set_len(self.flushed_bytes);
+        }
+        e
+    }
+}
+
+/// The error of a write to a log closed after an earlier write error.
+fn closed() -> std::io::Error {
+    std::io::Error::other("the log was closed after an earlier write error")
 }
 
 /// `log.csv` of a run: its layout, the row of the current tick, and the file it streams to.
@@ -192,6 +244,31 @@ mod tests {
         rec.flush().expect("flush");
         let text = std::fs::read_to_string(&path).expect("read");
         assert_eq!(text, "time_s,x_m\n0,0.1\n0.3333333333333333,-2.5e-7\n");
+    }
+
+    #[test]
+    fn a_full_disk_leaves_whole_rows() {
+        // /dev/full accepts opening and fails every write with ENOSPC.
+        let full = Path::new("/dev/full");
+        if !full.exists() {
+            return;
+        }
+        let e = CsvRecorder::create(full, &[Channel::new("time_s", "s")])
+            .err()
+            .expect("no space");
+        assert_eq!(e.kind(), std::io::ErrorKind::StorageFull);
+        // On a file: a failed write closes the log, and later writes say so.
+        let dir = std::env::temp_dir().join(format!("forcelab-full-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("tmp dir");
+        let path = dir.join("log.csv");
+        let mut rec = CsvRecorder::create(&path, &[Channel::new("x", "")]).expect("create");
+        rec.write_row(&[1.0]).expect("row");
+        rec.flush().expect("flush");
+        let e = rec.cut_back(std::io::Error::other("disk full"));
+        assert_eq!(e.to_string(), "disk full");
+        assert!(rec.write_row(&[2.0]).is_err());
+        assert_eq!(std::fs::read_to_string(&path).expect("read"), "x\n1\n");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]
