@@ -388,7 +388,7 @@ fn huge_torque_blows_up_against_the_energy_bound() {
     // of the way the kinetic-energy bound (1e4 J by default) must catch it.
     let dir = TempDir::new("blowup_energy");
     let text = scene("s", &fixture("free_wheel.urdf"), &faults("blowup", ""))
-        + "\n[safety]\nmax_joint_speed_rad_s = 1e300\n";
+        + "\n[safety]\nmax_joint_speed_rad_s = 1e12\n";
     let path = dir.write("scene.toml", &text);
     match run_scene_file(&path, &dir.join("out")) {
         Err(RunError::BlowUp { time_s, what }) => {
@@ -462,6 +462,289 @@ fn check_accepts_a_good_scene_and_rejects_a_bad_one() {
             "is not runnable",
             "controller `test_faults` failed to create",
             "unknown parameter `unknown_param`",
+        ],
+    );
+}
+
+// ---- bounded inputs (issue 11): refused before anything runs, with what and where -------------
+
+/// `forcelab ARGS` with a deadline: a command that would block (on a FIFO) fails the test
+/// instead of hanging it. Returns (exit code, stdout, stderr).
+fn forcelab_within(args: &[&std::ffi::OsStr], seconds: u64) -> (Option<i32>, String, String) {
+    use std::io::Read;
+    forcelab_tests::require_plugins();
+    let mut child = std::process::Command::new(forcelab_tests::binary_path())
+        .args(args)
+        .current_dir(repo_path(""))
+        .env_remove("FORCELAB_PLUGIN_PATH")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("forcelab starts");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(seconds);
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            break status;
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            panic!("forcelab {args:?} still runs after {seconds} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    let (mut out, mut err) = (String::new(), String::new());
+    if let Some(mut s) = child.stdout.take() {
+        s.read_to_string(&mut out).expect("stdout");
+    }
+    if let Some(mut s) = child.stderr.take() {
+        s.read_to_string(&mut err).expect("stderr");
+    }
+    (status.code(), out, err)
+}
+
+fn os(s: &str) -> &std::ffi::OsStr {
+    s.as_ref()
+}
+
+/// Asserts a non-zero exit and that stderr has every part, and no line repeats its cause.
+fn assert_refused(result: (Option<i32>, String, String), parts: &[&str]) -> String {
+    let (code, _, stderr) = result;
+    assert!(matches!(code, Some(c) if c != 0), "exit {code:?}: {stderr}");
+    assert_contains(&stderr, parts);
+    assert!(!stderr.contains("os error 21): Is a directory"), "{stderr}");
+    assert!(!stderr.contains("Os {"), "Rust debug text: {stderr}");
+    stderr
+}
+
+#[test]
+fn a_scene_name_that_is_a_path_is_refused_before_any_output() {
+    let dir = TempDir::new("name_path");
+    let text = scene(
+        "../../forcelab_escaped",
+        &beam_urdf(),
+        "[controller]\nplugin = \"test_faults\"",
+    );
+    let path = dir.write("scene.toml", &text);
+    let shown = path.display().to_string();
+    // No --out: the name would have chosen the directory.
+    let run = [os("run"), path.as_os_str(), os("--quiet")];
+    let check = [os("check"), path.as_os_str()];
+    for args in [&run[..], &check[..]] {
+        assert_refused(
+            forcelab_within(args, 60),
+            &[
+                &format!("{shown}:1:8: `name`: "),
+                "would leave the out/ directory",
+            ],
+        );
+    }
+    assert!(!repo_path("../forcelab_escaped").exists());
+    assert!(!repo_path("out/../../forcelab_escaped").exists());
+}
+
+#[cfg(unix)]
+#[test]
+fn a_fifo_given_to_plot_is_refused_at_once() {
+    let dir = TempDir::new("fifo_plot");
+    let fifo = dir.join("log.csv");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    assert!(made.is_ok_and(|s| s.success()), "mkfifo");
+    assert_refused(
+        forcelab_within(&[os("plot"), fifo.as_os_str()], 20),
+        &[&format!(
+            "cannot read {}: it is a FIFO (named pipe), not a regular file",
+            fifo.display()
+        )],
+    );
+    // The same FIFO as a scene.
+    assert_refused(
+        forcelab_within(&[os("check"), fifo.as_os_str()], 20),
+        &[&format!(
+            "{}: cannot read the scene file: it is a FIFO (named pipe)",
+            fifo.display()
+        )],
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_and_directories_as_inputs_are_refused_at_once() {
+    for command in ["check", "run"] {
+        assert_refused(
+            forcelab_within(&[os(command), os("/dev/zero")], 20),
+            &["/dev/zero: cannot read the scene file: it is a character device, not a regular file"],
+        );
+    }
+    assert_refused(
+        forcelab_within(&[os("plot"), os("/dev/zero")], 20),
+        &["cannot read /dev/zero: it is a character device, not a regular file"],
+    );
+    let dir = TempDir::new("dir_urdf");
+    let path = dir.write(
+        "scene.toml",
+        &scene("s", dir.path(), "[controller]\nplugin = \"test_faults\""),
+    );
+    let stderr = assert_refused(
+        forcelab_within(&[os("check"), path.as_os_str()], 60),
+        &["cannot read the URDF file: it is a directory, not a regular file"],
+    );
+    assert_eq!(stderr.matches("directory").count(), 1, "{stderr}");
+}
+
+#[test]
+fn speed_beyond_the_scene_range_is_refused() {
+    let dir = TempDir::new("speed");
+    let path = dir.write(
+        "scene.toml",
+        &scene("s", &beam_urdf(), "[controller]\nplugin = \"test_faults\""),
+    );
+    let frames = dir.join("frames");
+    assert_refused(
+        forcelab_within(
+            &[
+                os("run"),
+                path.as_os_str(),
+                os("--frames"),
+                frames.as_os_str(),
+                os("--speed"),
+                os("1001"),
+            ],
+            30,
+        ),
+        &["--speed", "1001: the speed must be ≥ 1e-4 and ≤ 1000"],
+    );
+    assert!(!frames.exists() || std::fs::read_dir(&frames).map(|d| d.count()).unwrap_or(0) == 0);
+}
+
+#[test]
+fn check_refuses_what_run_would_refuse_before_its_first_step() {
+    let dir = TempDir::new("check_bounds");
+    // The beam joint's URDF limits, then a start beyond them.
+    let urdf = std::fs::read_to_string(beam_urdf()).expect("urdf");
+    assert!(urdf.contains("<limit"), "the beam joint has limits");
+    let beyond = scene(
+        "s",
+        &beam_urdf(),
+        "[robot.initial_q]\nbeam_joint = 7.0\n\n[controller]\nplugin = \"test_faults\"",
+    );
+    let path = dir.write("beyond.toml", &beyond);
+    let shown = path.display().to_string();
+    for (label, result) in [
+        ("check", forcelab_check(&path)),
+        ("run", forcelab_run(&path, &dir.join("out"))),
+    ] {
+        let stderr = assert_refused(
+            result,
+            &[
+                &format!("{shown}:"),
+                "`robot.initial_q.beam_joint`",
+                "joint `beam_joint` starts at 7 rad, outside its URDF limits [",
+            ],
+        );
+        assert!(!stderr.contains("blow-up"), "{label}: {stderr}");
+    }
+    assert!(!dir.join("out/log.csv").exists(), "no run started");
+    // A 1000 s control period in a 0.2 s scene (it used to run 1e7 physics steps).
+    let slow = scene("s", &beam_urdf(), "[controller]\nplugin = \"test_faults\"")
+        .replace("control_rate_hz = 1000.0", "control_rate_hz = 0.001");
+    let path = dir.write("slow.toml", &slow);
+    assert_refused(
+        forcelab_check(&path),
+        &["`timing.control_rate_hz`: 0.001 is out of range: must be ≥ 1 and ≤ 100000"],
+    );
+    let short = scene("s", &beam_urdf(), "[controller]\nplugin = \"test_faults\"")
+        .replace("duration_s = 0.2", "duration_s = 5e-324");
+    let path = dir.write("short.toml", &short);
+    assert_refused(
+        forcelab_within(
+            &[
+                os("run"),
+                path.as_os_str(),
+                os("--out"),
+                dir.join("out_short").as_os_str(),
+                os("--quiet"),
+            ],
+            60,
+        ),
+        &["`duration_s`: 5e-324 s is shorter than one control period"],
+    );
+    assert!(!dir.join("out_short").exists(), "refused before any output");
+}
+
+#[test]
+fn a_plugin_path_that_is_no_library_gets_the_loaders_reason() {
+    let dir = TempDir::new("not_elf");
+    let fake = dir.write("libfake.so", &"not a shared library\n".repeat(100));
+    let path = dir.write(
+        "scene.toml",
+        &scene(
+            "s",
+            &beam_urdf(),
+            &format!("[controller]\nplugin = {}", toml_path(&fake)),
+        ),
+    );
+    let stderr = assert_refused(
+        forcelab_check(&path),
+        &[
+            &format!("cannot load plugin {}: ", fake.display()),
+            "invalid ELF header",
+        ],
+    );
+    assert_eq!(
+        stderr.matches(&fake.display().to_string()).count(),
+        1,
+        "{stderr}"
+    );
+}
+
+#[test]
+fn nan_and_inf_in_a_plotted_column_are_warned_about() {
+    let dir = TempDir::new("plot_nan");
+    let log = dir.write(
+        "log.csv",
+        "time_s,force_measured_n,q_beam_joint_rad\n0,1,0\n0.001,inf,0.1\n0.002,NaN,0.2\n0.003,2,0.3\n",
+    );
+    let (code, stdout, stderr) = forcelab_within(&[os("plot"), log.as_os_str()], 60);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_contains(
+        &stderr,
+        &["warning:", "column `force_measured_n`: 2 of 4 values are NaN, empty or infinite; those points are not drawn"],
+    );
+    assert!(stdout.contains("wrote"), "{stdout}");
+}
+
+#[test]
+fn check_refuses_an_initial_energy_over_the_bound_and_warns_of_stiff_springs() {
+    let dir = TempDir::new("energy");
+    // I_zz = 0.01 kg·m² at 40 rad/s: 8 J, under the speed bound, over a 1 J energy bound.
+    let text = scene(
+        "s",
+        &fixture("free_wheel.urdf"),
+        "[robot.initial_qd]\nspin = 40.0\n\n[controller]\nplugin = \"test_faults\"\n\n[safety]\nmax_kinetic_energy_j = 1.0",
+    );
+    let path = dir.write("energy.toml", &text);
+    assert_refused(
+        forcelab_check(&path),
+        &[
+            "`robot.initial_qd`: the initial state has 8 J of kinetic energy, more than safety.max_kinetic_energy_j = 1 J",
+        ],
+    );
+    // The beam's aluminium block made 100× stiffer on a 1 g surface: a period of 0.02 ms.
+    let stiff = scene(
+        "s",
+        &beam_urdf(),
+        "[controller]\nplugin = \"test_faults\"\n\n[environment]\npreset = \"aluminium\"\nstiffness_n_m = 1e8\nmass_kg = 1e-3\nsurface_point_m = [0.4, 0.0, 0.0]\nsurface_normal = [-1.0, 0.0, 0.0]",
+    );
+    let path = dir.write("stiff.toml", &stiff);
+    let (code, stdout, stderr) = forcelab_check(&path);
+    assert_eq!(code, Some(0), "a warning, not an error: {stderr}");
+    assert!(stdout.contains(": ok ("), "{stdout}");
+    assert_contains(
+        &stderr,
+        &[
+            &format!("warning: {}:", path.display()),
+            "`environment.stiffness_n_m`: 1e8 N/m on the surface's 0.001 kg oscillates with a period of",
+            "integrating it stably needs at least 4 steps per period: timing.physics_dt_s =",
         ],
     );
 }

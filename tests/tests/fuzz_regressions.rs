@@ -28,7 +28,11 @@ fn walk(target: &str, read: fn(&str, &Path)) {
             continue;
         };
         let outcome = catch_unwind(|| read(&text, &path));
-        assert!(outcome.is_ok(), "{} panics the {target} reader", path.display());
+        assert!(
+            outcome.is_ok(),
+            "{} panics the {target} reader",
+            path.display()
+        );
     }
 }
 

@@ -1,9 +1,11 @@
 //! test_faults: a fault-injection controller plugin. It exists for forcelab's end-to-end tests
-//! (`tests/tests/bad_input.rs`) and is not a controller anyone should run a robot with.
+//! (`tests/tests/bad_input.rs`, `tests/tests/supervised.rs`) and is not a controller anyone
+//! should run a robot with.
 //!
 //! Until tick `at_tick` it commands the gravity torques g(q) from the host's model services (so
 //! the robot holds still where the model is right), or zero torques without model services. From
-//! tick `at_tick` on it misbehaves according to `mode`:
+//! tick `at_tick` on it misbehaves according to `mode` (the process-killing modes, from
+//! `segfault` on, do so in `create` instead with `in_create = true`):
 //!
 //! | `mode` | at and after `at_tick` |
 //! | --- | --- |
@@ -15,10 +17,21 @@
 //! | `"warn"` | returns `FL_WARNING` with a message (the run goes on) |
 //! | `"discard"` | writes `1e3` into every command, then returns `FL_DISCARD` (the host must hold the previous commands) |
 //! | `"blowup"` | commands `blowup_nm` (default 1e12) on joint `joint` |
+//! | `"slow"` | sleeps `slow_ms` (default 200) in every step, then behaves (for `controller.max_step_ms`) |
+//! | `"segfault"` | writes to address 16: SIGSEGV |
+//! | `"abort"` | `std::process::abort()`: SIGABRT |
+//! | `"exit"` | `std::process::exit(exit_code)` (default 0): the process ends without a signal |
+//! | `"hang"` | an infinite loop: the step never returns |
+//! | `"cpp_exception"` | calls C++ (`src/throw.cpp`, built by `build.rs` with the `cc` crate) that throws `std::runtime_error` through the C ABI; the SDK glue's `catch_unwind` cannot catch a foreign exception, so the process aborts: SIGABRT |
+//! | `"stack_overflow"` | unbounded recursion, 4 KiB a frame: Rust's guard-page handler reports it and aborts (SIGABRT) |
+//! | `"huge_alloc"` | asks for 100 GB (`Vec::with_capacity`): the allocator refuses and Rust aborts (SIGABRT); where the kernel overcommits and it succeeds, returns `FL_ERROR` saying so |
 //!
 //! Parameters: `mode` (string), `at_tick` (whole number ≥ 0, default 10), `joint` (index of the
-//! joint in command order, default 0), `blowup_nm` (number, default 1e12). Log channel:
-//! `faulty` (0 before `at_tick`, 1 from then on).
+//! joint in command order, default 0), `blowup_nm` (number, default 1e12), `slow_ms` (number ≥
+//! 0, default 200), `exit_code` (whole number 0–255, default 0), `in_create` (boolean, default
+//! false: only for the modes from `segfault` on), `pace_ms` (number ≥ 0, default 0: every step
+//! before `at_tick` sleeps this long, so that a run has flushed rows of its log before the
+//! fault). Log channel: `faulty` (0 before `at_tick`, 1 from then on).
 
 use forcelab_sdk::{
     export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
@@ -44,6 +57,22 @@ pub enum Mode {
     Discard,
     /// Commands a huge torque.
     Blowup,
+    /// Sleeps in every step.
+    Slow,
+    /// Writes to an invalid address.
+    Segfault,
+    /// Aborts the process.
+    Abort,
+    /// Exits the process.
+    Exit,
+    /// Never returns.
+    Hang,
+    /// Throws a C++ exception through the C ABI.
+    CppException,
+    /// Overflows the stack.
+    StackOverflow,
+    /// Allocates 100 GB.
+    HugeAlloc,
 }
 
 impl Mode {
@@ -58,13 +87,90 @@ impl Mode {
             "warn" => Self::Warn,
             "discard" => Self::Discard,
             "blowup" => Self::Blowup,
+            "slow" => Self::Slow,
+            "segfault" => Self::Segfault,
+            "abort" => Self::Abort,
+            "exit" => Self::Exit,
+            "hang" => Self::Hang,
+            "cpp_exception" => Self::CppException,
+            "stack_overflow" => Self::StackOverflow,
+            "huge_alloc" => Self::HugeAlloc,
             other => {
                 return Err(ControllerError::new(format!(
-                    "parameter `mode`: expected one of ok, panic, nan, error, fatal, warn, discard, blowup; found \"{other}\""
+                    "parameter `mode`: expected one of ok, panic, nan, error, fatal, warn, discard, blowup, slow, segfault, abort, exit, hang, cpp_exception, stack_overflow, huge_alloc; found \"{other}\""
                 )))
             }
         })
     }
+
+    /// Whether the mode ends the process (or never returns), and so may strike in `create`.
+    pub fn kills_the_process(self) -> bool {
+        matches!(
+            self,
+            Self::Segfault
+                | Self::Abort
+                | Self::Exit
+                | Self::Hang
+                | Self::CppException
+                | Self::StackOverflow
+                | Self::HugeAlloc
+        )
+    }
+}
+
+extern "C-unwind" {
+    /// `src/throw.cpp`: throws `std::runtime_error` naming `tick`.
+    fn test_faults_throw(tick: u64);
+}
+
+/// Does what a process-killing `mode` does (see the module doc); returns only from
+/// `huge_alloc` when the allocation succeeded, and for the other modes.
+fn strike(mode: Mode, exit_code: i32, tick: u64) -> Result<(), ControllerError> {
+    match mode {
+        Mode::Segfault => {
+            let address = std::ptr::without_provenance_mut::<u8>(16);
+            // SAFETY: deliberately unsound: this write to an unmapped address (the first page
+            // is never mapped) is the mode's SIGSEGV; being volatile, it is not optimised away.
+            unsafe { address.write_volatile(1) };
+            Ok(())
+        }
+        Mode::Abort => std::process::abort(),
+        Mode::Exit => std::process::exit(exit_code),
+        Mode::Hang => loop {
+            std::hint::spin_loop();
+        },
+        Mode::CppException => {
+            // SAFETY: the function takes a number and unwinds with a C++ exception, which an
+            // `extern "C-unwind"` import may; the Rust frames above cannot catch it, and the
+            // process aborts, which is what this mode is for.
+            unsafe { test_faults_throw(tick) };
+            Ok(())
+        }
+        Mode::StackOverflow => {
+            std::hint::black_box(overflow(0));
+            Ok(())
+        }
+        Mode::HugeAlloc => {
+            let block: Vec<u8> = Vec::with_capacity(HUGE_ALLOC_BYTES);
+            std::hint::black_box(&block);
+            Err(ControllerError::new(format!(
+                "test_faults: the {HUGE_ALLOC_BYTES}-byte allocation succeeded (the kernel overcommits memory)"
+            )))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The size of `huge_alloc`'s allocation: 100 GB.
+const HUGE_ALLOC_BYTES: usize = 100_000_000_000;
+
+/// Recurses until the stack is gone (4 KiB a frame; the addition after the call keeps it
+/// from becoming a loop).
+#[allow(unconditional_recursion)]
+fn overflow(depth: u64) -> u64 {
+    let frame = [depth; 512];
+    std::hint::black_box(&frame);
+    overflow(depth + 1) + std::hint::black_box(frame[0])
 }
 
 /// The fault-injection controller.
@@ -73,6 +179,9 @@ pub struct TestFaults {
     at_tick: u64,
     joint: usize,
     blowup_nm: f64,
+    slow: std::time::Duration,
+    pace: std::time::Duration,
+    exit_code: i32,
     model: Option<Model>,
     gravity_nm: Vec<f64>,
 }
@@ -101,12 +210,35 @@ impl Controller for TestFaults {
             )));
         }
         let blowup_nm = ctx.params().number_or("blowup_nm", 1e12)?;
+        let slow_ms = ctx.params().non_negative_or("slow_ms", 200.0)?;
+        let pace_ms = ctx.params().non_negative_or("pace_ms", 0.0)?;
+        let exit_code = whole(ctx, "exit_code", 0.0)?;
+        let exit_code = i32::try_from(exit_code)
+            .ok()
+            .filter(|c| *c <= 255)
+            .ok_or_else(|| {
+                ControllerError::new(format!(
+                    "parameter `exit_code`: expected 0 to 255, found {exit_code}"
+                ))
+            })?;
+        let in_create = ctx.params().bool_or("in_create", false)?;
         ctx.params().finish()?;
+        if in_create {
+            if !mode.kills_the_process() {
+                return Err(ControllerError::new(
+                    "parameter `in_create`: only for the modes segfault, abort, exit, hang, cpp_exception, stack_overflow and huge_alloc",
+                ));
+            }
+            strike(mode, exit_code, 0)?;
+        }
         Ok(Self {
             mode,
             at_tick,
             joint,
             blowup_nm,
+            slow: std::time::Duration::from_secs_f64(slow_ms / 1e3),
+            pace: std::time::Duration::from_secs_f64(pace_ms / 1e3),
+            exit_code,
             model: ctx.model(),
             gravity_nm: vec![0.0; n],
         })
@@ -130,6 +262,9 @@ impl Controller for TestFaults {
         }
         output.commands().copy_from_slice(&self.gravity_nm);
         if !faulty {
+            if !self.pace.is_zero() {
+                std::thread::sleep(self.pace);
+            }
             return Ok(StepStatus::Ok);
         }
         match self.mode {
@@ -158,6 +293,11 @@ impl Controller for TestFaults {
                 output.commands()[self.joint] = self.blowup_nm;
                 Ok(StepStatus::Ok)
             }
+            Mode::Slow => {
+                std::thread::sleep(self.slow);
+                Ok(StepStatus::Ok)
+            }
+            mode => strike(mode, self.exit_code, tick).map(|()| StepStatus::Ok),
         }
     }
 
@@ -214,5 +354,11 @@ mod tests {
         assert!(msg(vec![("at_tick", ParamValue::Number(1.5))]).contains("whole number"));
         assert!(msg(vec![("joint", ParamValue::Number(2.0))]).contains("has 2 joints"));
         assert!(msg(vec![("x", ParamValue::Number(2.0))]).contains("unknown parameter `x`"));
+        assert!(msg(vec![("exit_code", ParamValue::Number(256.0))]).contains("0 to 255"));
+        let nan_in_create = vec![
+            ("mode", ParamValue::Text("nan".into())),
+            ("in_create", ParamValue::Bool(true)),
+        ];
+        assert!(msg(nan_in_create).contains("only for the modes"));
     }
 }

@@ -26,8 +26,10 @@ pub struct TorquePlayback {
     cursor: usize,
 }
 
+/// Reads the table at `path`: a regular file (a FIFO, device or directory is refused before
+/// reading) of at most [`forcelab_files::Cap::TABLE`] (64 MiB).
 fn read_table(path: &str, joints: &[String]) -> Result<Table, ControllerError> {
-    let text = std::fs::read_to_string(path)
+    let text = forcelab_files::read_text(std::path::Path::new(path), forcelab_files::Cap::TABLE)
         .map_err(|e| ControllerError::new(format!("cannot read torque table `{path}`: {e}")))?;
     Table::parse(&text, path, joints)
 }
@@ -119,6 +121,14 @@ mod tests {
             err.starts_with("cannot read torque table `/nonexistent/t.csv`"),
             "{err}"
         );
+        #[cfg(unix)]
+        {
+            let err = create("/dev/zero", None).err().unwrap().to_string();
+            assert_eq!(
+                err,
+                "cannot read torque table `/dev/zero`: it is a character device, not a regular file"
+            );
+        }
         let err = create("x.csv", Some("cubic")).err().unwrap().to_string();
         assert!(err.contains("expected \"linear\" or \"zoh\""), "{err}");
     }

@@ -5,7 +5,7 @@ use crate::progress::{Both, Progress};
 use crate::video::{VideoOverrides, VideoRecorder, VideoReport, VideoTarget};
 use anyhow::{bail, Context, Result};
 use forcelab_render::RenderError;
-use forcelab_runtime::{output_dir, run_scene, RunError, RunOptions, RunReport};
+use forcelab_runtime::{output_dir, run_scene, RunError, RunObserver, RunOptions, RunReport};
 use forcelab_scene::Scene;
 use std::path::{Path, PathBuf};
 
@@ -25,20 +25,28 @@ pub struct VideoArgs {
     pub overrides: VideoOverrides,
 }
 
-/// `forcelab run`.
-pub fn run(scene_path: &Path, out: Option<PathBuf>, quiet: bool, video: VideoArgs) -> Result<()> {
-    let scene = forcelab_scene::load_scene(scene_path)?;
+/// `forcelab run` of the loaded `scene` (read from `scene_path`); `watch` sees the run too
+/// (signals, time limits, the supervisor's progress reports).
+pub fn run(
+    scene: &Scene,
+    scene_path: &Path,
+    out: Option<PathBuf>,
+    quiet: bool,
+    video: VideoArgs,
+    watch: &mut dyn RunObserver,
+) -> Result<()> {
     let target = VideoTarget::new(video.video, video.frames, video.ffmpeg)?;
     if target.is_none() && video.overrides.any() {
         bail!("--size, --fps and --speed need --video PATH or --frames DIR");
     }
+    video.overrides.check(scene)?;
     let options = RunOptions {
         out_dir: out,
         search: None,
     };
-    let dir = output_dir(&scene, &options);
-    let recorder = target.map(|t| VideoRecorder::new(&scene, video.overrides.apply(&scene), t));
-    let (result, video) = run_filmed(&scene, &options, quiet, recorder);
+    let dir = output_dir(scene, &options);
+    let recorder = target.map(|t| VideoRecorder::new(scene, video.overrides.apply(scene), t));
+    let (result, video) = run_filmed(scene, &options, quiet, recorder, watch);
     // A failed run keeps its partial log: plot that too.
     if dir.join("log.csv").is_file() {
         if let Err(e) = plot_run(&dir) {
@@ -73,16 +81,18 @@ fn run_filmed(
     options: &RunOptions,
     quiet: bool,
     recorder: Option<VideoRecorder>,
+    watch: &mut dyn RunObserver,
 ) -> (RunResult, Option<Result<VideoReport, RenderError>>) {
     let Some(mut recorder) = recorder else {
         let mut progress = Progress::new(scene.duration_s, quiet);
-        let result = run_scene(scene, options, &mut progress);
+        let result = run_scene(scene, options, &mut Both(&mut progress, watch));
         progress.finish();
         return (result, None);
     };
     let mut progress = Progress::frames(recorder.expected_frames(scene.duration_s), quiet);
     recorder.set_bar(progress.bar());
-    let result = run_scene(scene, options, &mut Both(&mut progress, &mut recorder));
+    let mut filmed = Both(&mut progress, &mut recorder);
+    let result = run_scene(scene, options, &mut Both(&mut filmed, watch));
     progress.finish();
     (result, Some(recorder.finish()))
 }
@@ -122,11 +132,13 @@ fn print_report(name: &str, report: &RunReport) {
     say!("outputs in {}", report.out_dir.display());
 }
 
-/// `forcelab check`.
-pub fn check(scene_path: &Path) -> Result<()> {
-    let scene = forcelab_scene::load_scene(scene_path)?;
-    let summary = forcelab_runtime::check_scene(&scene)
+/// `forcelab check` of the loaded `scene` (read from `scene_path`).
+pub fn check(scene: &Scene, scene_path: &Path) -> Result<()> {
+    let summary = forcelab_runtime::check_scene(scene)
         .with_context(|| format!("{} is not runnable", scene_path.display()))?;
+    for warning in &summary.warnings {
+        eprintln!("warning: {warning}");
+    }
     say!("{}: ok ({summary})", scene_path.display());
     Ok(())
 }

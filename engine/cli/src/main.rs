@@ -7,12 +7,15 @@
 mod output;
 mod bench;
 mod commands;
+mod jobs;
 mod plot_cmd;
 mod progress;
 mod still;
+mod supervise;
 mod video;
 
 use clap::{Parser, Subcommand};
+use jobs::Job;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -32,60 +35,22 @@ enum Command {
     /// rendered off-screen on a separate thread. Without a graphics adapter the run still
     /// completes and writes its outputs; the command then reports the video error and exits
     /// with a non-zero status.
-    Run {
-        /// The scene file (TOML).
-        scene: PathBuf,
-        /// Output directory (default: the scene's output.dir, else out/<scene name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
-        /// Film the run into this H.264 MP4 file (settings from the scene's [video] table).
-        #[arg(long, value_name = "PATH", conflicts_with = "frames")]
-        video: Option<PathBuf>,
-        /// Film the run as numbered PNG files (frame_000000.png, ...) in this directory.
-        #[arg(long, value_name = "DIR")]
-        frames: Option<PathBuf>,
-        /// Video frames per second (overrides video.fps; default 30).
-        #[arg(long, value_name = "F", value_parser = video::parse_fps)]
-        fps: Option<f64>,
-        /// Image size, e.g. 1280x720 (overrides video.width_px / video.height_px).
-        #[arg(long, value_name = "WxH", value_parser = video::parse_size)]
-        size: Option<(u32, u32)>,
-        /// Simulated seconds per video second (overrides video.speed; 0.05 = 20× slow motion).
-        #[arg(long, value_name = "S", value_parser = video::parse_positive)]
-        speed: Option<f64>,
-        /// Encode the MP4 with the `ffmpeg` program (libx264, smaller files) when it is on
-        /// PATH; without it, or without this flag, the built-in encoder is used.
-        #[arg(long)]
-        ffmpeg: bool,
-    },
+    ///
+    /// The simulation runs in a supervised child process: whatever the plugin does (a
+    /// segfault, an abort, an exit, a hang), this process writes summary.json with the status
+    /// and what happened, keeps log.csv up to its last whole row and draws plot.png.
+    /// SIGINT, SIGTERM and SIGHUP stop the run at the next tick; a second one kills it.
+    #[command(after_long_help = jobs::EXIT_STATUS_HELP)]
+    Run(jobs::RunArgs),
     /// Run a scene headless up to a simulated instant and write one PNG image of it.
-    Render {
-        /// The scene file (TOML).
-        scene: PathBuf,
-        /// The PNG file to write.
-        png: PathBuf,
-        /// Simulated time of the image: 1.5s, 1.5 or 1500ms (the first physics step at or
-        /// after it).
-        #[arg(long, value_name = "T", value_parser = video::parse_time)]
-        at: f64,
-        /// Image size, e.g. 1280x720 (overrides the scene's [video] table).
-        #[arg(long, value_name = "WxH", value_parser = video::parse_size)]
-        size: Option<(u32, u32)>,
-        /// Keep the run's outputs in this directory (default: a temporary one, removed).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// No progress bar.
-        #[arg(long)]
-        quiet: bool,
-    },
+    #[command(after_long_help = jobs::EXIT_STATUS_HELP)]
+    Render(jobs::RenderArgs),
     /// Validate a scene, its URDF and its plugin without running it.
-    Check {
-        /// The scene file (TOML).
-        scene: PathBuf,
-    },
+    ///
+    /// The plugin is loaded, and its instance created and destroyed, in a supervised child
+    /// process: a plugin that crashes there gets exit status 3, not a dead forcelab.
+    #[command(after_long_help = jobs::EXIT_STATUS_HELP)]
+    Check(jobs::CheckArgs),
     /// Plot columns of a finished run's log.csv (PNG or SVG by the extension of --out).
     Plot {
         /// The log file.
@@ -102,6 +67,34 @@ enum Command {
         #[command(subcommand)]
         what: BenchTarget,
     },
+    /// The supervised child process of `run`, `render` and `check` (internal: started by
+    /// forcelab itself, it reports its progress on stdout and takes orders on stdin).
+    #[command(name = supervise::CHILD_COMMAND, hide = true)]
+    Child {
+        #[command(subcommand)]
+        job: ChildJob,
+    },
+}
+
+/// What a supervised child runs: the same arguments as the parent's command.
+#[derive(Debug, Subcommand)]
+enum ChildJob {
+    /// `forcelab run`.
+    Run(jobs::RunArgs),
+    /// `forcelab render`.
+    Render(jobs::RenderArgs),
+    /// `forcelab check`.
+    Check(jobs::CheckArgs),
+}
+
+impl From<ChildJob> for Job {
+    fn from(job: ChildJob) -> Self {
+        match job {
+            ChildJob::Run(a) => Job::Run(a),
+            ChildJob::Render(a) => Job::Render(a),
+            ChildJob::Check(a) => Job::Check(a),
+        }
+    }
 }
 
 /// What `forcelab bench` times.
@@ -117,48 +110,20 @@ enum BenchTarget {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Run {
-            scene,
-            out,
-            quiet,
-            video,
-            frames,
-            fps,
-            size,
-            speed,
-            ffmpeg,
-        } => {
-            let video = commands::VideoArgs {
-                video,
-                frames,
-                ffmpeg,
-                overrides: video::VideoOverrides { size, fps, speed },
-            };
-            commands::run(&scene, out, quiet, video)
-        }
-        Command::Render {
-            scene,
-            png,
-            at,
-            size,
-            out,
-            quiet,
-        } => still::render_still(&still::StillRequest {
-            scene,
-            at_s: at,
-            png,
-            out,
-            size,
-            quiet,
-        }),
-        Command::Check { scene } => commands::check(&scene),
-        Command::Plot { log, channels, out } => plot_cmd::plot(&log, channels, out),
+    match Cli::parse().command {
+        Command::Run(args) => supervise::main(Job::Run(args)),
+        Command::Render(args) => supervise::main(Job::Render(args)),
+        Command::Check(args) => supervise::main(Job::Check(args)),
+        Command::Child { job } => supervise::child_main(job.into()),
+        Command::Plot { log, channels, out } => exit_status(plot_cmd::plot(&log, channels, out)),
         Command::Bench {
             what: BenchTarget::Routines { json },
-        } => bench::routines(json),
-    };
+        } => exit_status(bench::routines(json)),
+    }
+}
+
+/// Prints the error of a command that does not run a simulation; exit status 1 with one.
+fn exit_status(result: anyhow::Result<()>) -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

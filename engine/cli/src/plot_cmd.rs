@@ -1,22 +1,33 @@
 //! `forcelab plot LOG.csv [--channels a,b,c] [--out plot.png|.svg]`, and the plot written after every run.
 
-use anyhow::{bail, Context, Result};
-use forcelab_plot::{channels_figure, paper_figure, Log, PlotOptions};
+use anyhow::{bail, Result};
+use forcelab_plot::{channels_figure, paper_figure, Log, NotDrawn, PlotOptions};
 use std::path::{Path, PathBuf};
 
-/// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it went.
+/// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it
+/// went, after a warning for each drawn column with NaN, empty or infinite cells.
 pub fn plot(log: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<()> {
-    let written = render(log, channels, out)?;
+    let (written, not_drawn) = render(log, channels, out)?;
+    for column in not_drawn {
+        eprintln!("warning: {}: {column}", log.display());
+    }
     say!("wrote {}", written.display());
     Ok(())
 }
 
-/// Writes `plot.png` (the paper-style figure) for a finished run directory.
+/// Writes `plot.png` (the paper-style figure) for a finished run directory (gaps in the run's
+/// own columns, such as a force before the sensor's first sample, are not warned about).
 pub fn plot_run(out_dir: &Path) -> Result<()> {
     render(&out_dir.join("log.csv"), None, None).map(drop)
 }
 
-fn render(log_path: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<PathBuf> {
+/// Draws the figure; returns where it went and the columns with cells left out. Every
+/// [`forcelab_plot::PlotError`] names its file, so no context is added.
+fn render(
+    log_path: &Path,
+    channels: Option<Vec<String>>,
+    out: Option<PathBuf>,
+) -> Result<(PathBuf, Vec<NotDrawn>)> {
     let log = Log::read(log_path)?;
     let dir = log_path.parent().unwrap_or(Path::new("."));
     let default_name = if channels.is_some() {
@@ -29,7 +40,7 @@ fn render(log_path: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) 
         title: Some(run_title(log_path)),
         ..PlotOptions::default()
     };
-    match channels {
+    let not_drawn = match channels {
         Some(list) => {
             let list: Vec<String> = list
                 .iter()
@@ -42,20 +53,21 @@ fn render(log_path: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) 
                     log_path.display()
                 );
             }
-            channels_figure(&log, &list, &out, &opts)
+            channels_figure(&log, &list, &out, &opts)?
         }
-        None => paper_figure(&log, &out, &opts),
-    }
-    .with_context(|| format!("plotting {}", log_path.display()))?;
-    Ok(out)
+        None => paper_figure(&log, &out, &opts)?,
+    };
+    Ok((out, not_drawn))
 }
 
 /// `scene — plugin` from the run's manifest.json beside the log, else the run directory's name.
 fn run_title(log_path: &Path) -> String {
     let dir = log_path.parent().unwrap_or(Path::new("."));
-    let manifest = std::fs::read_to_string(dir.join("manifest.json"))
-        .ok()
-        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok());
+    // Only the title depends on it: a missing or unreadable manifest gives the fallback.
+    let manifest =
+        forcelab_files::read_text(&dir.join("manifest.json"), forcelab_files::Cap::MANIFEST)
+            .ok()
+            .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok());
     let field = |key: &str| {
         manifest
             .as_ref()

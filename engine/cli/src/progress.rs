@@ -1,7 +1,7 @@
 //! The terminal progress bar of `forcelab run` and `forcelab render`, and [`Both`], which
 //! runs two observers in turn.
 
-use forcelab_runtime::{RunObserver, StepView};
+use forcelab_runtime::{Interruption, Manifest, RunObserver, StepView, Summary};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 
@@ -60,6 +60,14 @@ impl Progress {
 }
 
 impl RunObserver for Progress {
+    /// Printed on stderr (above the bar, when one is shown).
+    fn warning(&mut self, message: &str) {
+        match &self.bar {
+            Some(bar) => bar.suspend(|| eprintln!("warning: {message}")),
+            None => eprintln!("warning: {message}"),
+        }
+    }
+
     fn progress(&mut self, sim_time_s: f64, _duration_s: f64) {
         let Some(bar) = &self.bar else {
             return;
@@ -77,6 +85,16 @@ impl RunObserver for Progress {
 pub(crate) struct Both<'a>(pub &'a mut dyn RunObserver, pub &'a mut dyn RunObserver);
 
 impl RunObserver for Both<'_> {
+    fn started(&mut self, manifest: &Manifest) {
+        self.0.started(manifest);
+        self.1.started(manifest);
+    }
+
+    fn warning(&mut self, message: &str) {
+        self.0.warning(message);
+        self.1.warning(message);
+    }
+
     fn progress(&mut self, sim_time_s: f64, duration_s: f64) {
         self.0.progress(sim_time_s, duration_s);
         self.1.progress(sim_time_s, duration_s);
@@ -89,5 +107,15 @@ impl RunObserver for Both<'_> {
 
     fn should_stop(&self) -> bool {
         self.0.should_stop() || self.1.should_stop()
+    }
+
+    fn finished(&mut self, summary: &Summary) {
+        self.0.finished(summary);
+        self.1.finished(summary);
+    }
+
+    /// The first one's, else the second's.
+    fn interruption(&self) -> Option<Interruption> {
+        self.0.interruption().or_else(|| self.1.interruption())
     }
 }

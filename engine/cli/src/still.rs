@@ -66,9 +66,22 @@ pub struct StillRequest {
     pub quiet: bool,
 }
 
-/// `forcelab render SCENE --at T OUT.png`: runs the scene headless and writes the instant `T`.
-pub fn render_still(request: &StillRequest) -> Result<()> {
-    let scene = forcelab_scene::load_scene(&request.scene)?;
+/// The temporary directory of a render's run outputs when the request keeps none (`--out`
+/// not given), removed after the run.
+pub fn scratch_dir(request: &StillRequest) -> Option<PathBuf> {
+    request
+        .out
+        .is_none()
+        .then(|| std::env::temp_dir().join(format!("forcelab-render-{}", std::process::id())))
+}
+
+/// `forcelab render SCENE --at T OUT.png` of the loaded `scene`: runs it headless and writes
+/// the instant `T`; `watch` sees the run too.
+pub fn render_still(
+    request: &StillRequest,
+    scene: &Scene,
+    watch: &mut dyn RunObserver,
+) -> Result<()> {
     if request.at_s > scene.duration_s {
         bail!(
             "--at {} s is past the end of {} ({} s)",
@@ -83,20 +96,17 @@ pub fn render_still(request: &StillRequest) -> Result<()> {
     };
     let mut still = Still {
         at_s: request.at_s,
-        settings: render_settings(&overrides.apply(&scene)),
-        look: Look::of(&scene),
+        settings: render_settings(&overrides.apply(scene)),
+        look: Look::of(scene),
         path: request.png.clone(),
         result: None,
     };
-    let temp = request
-        .out
-        .is_none()
-        .then(|| std::env::temp_dir().join(format!("forcelab-render-{}", std::process::id())));
+    let temp = scratch_dir(request);
     let options = RunOptions {
         out_dir: request.out.clone().or_else(|| temp.clone()),
         search: None,
     };
-    let run = run_with_progress(&scene, &options, request.quiet, &mut still);
+    let run = run_with_progress(scene, &options, request.quiet, &mut Both(&mut still, watch));
     if let Some(dir) = &temp {
         let _ = std::fs::remove_dir_all(dir);
     }

@@ -42,7 +42,11 @@ impl AmplifierConfig {
             self.lag_time_constant_s,
         )?;
         Bounds::UNIT.check(DEVICE, "ripple_fraction", self.ripple_fraction)?;
-        Bounds::NON_NEGATIVE.check(DEVICE, "ripple_cycles_per_rev", self.ripple_cycles_per_rev)?;
+        Bounds::NON_NEGATIVE.at_most(1e4).check(
+            DEVICE,
+            "ripple_cycles_per_rev",
+            self.ripple_cycles_per_rev,
+        )?;
         Ok(())
     }
 }

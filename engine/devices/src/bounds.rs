@@ -39,6 +39,25 @@ impl Bounds {
         Bounds { max, ..self }
     }
 
+    /// `min..=max`.
+    pub const fn between(min: f64, max: f64) -> Bounds {
+        Bounds {
+            min,
+            min_inclusive: true,
+            max,
+        }
+    }
+
+    /// `-max..=max`.
+    pub const fn within(max: f64) -> Bounds {
+        Bounds::between(-max, max)
+    }
+
+    /// The upper bound (+∞ when there is none).
+    pub const fn max(self) -> f64 {
+        self.max
+    }
+
     /// Integers `min..=max` (as numbers).
     pub const fn integers(min: u32, max: u32) -> Bounds {
         Bounds {
@@ -63,10 +82,10 @@ impl Bounds {
         let mut parts = Vec::new();
         if self.min.is_finite() {
             let op = if self.min_inclusive { "≥" } else { ">" };
-            parts.push(format!("{op} {}", self.min));
+            parts.push(format!("{op} {}", number_text(self.min)));
         }
         if self.max.is_finite() {
-            parts.push(format!("≤ {}", self.max));
+            parts.push(format!("≤ {}", number_text(self.max)));
         }
         if parts.is_empty() {
             "must be finite".to_string()
@@ -96,6 +115,18 @@ impl Bounds {
     }
 }
 
+/// A number as messages write it: plain from 1e-3 to below 1e6 (`0.25`, `3600`), with an
+/// exponent beyond (`1e8`, `1.8e19`, `5e-324`), so that a bound or a rejected value never
+/// takes twenty digits.
+pub fn number_text(v: f64) -> String {
+    let magnitude = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&magnitude) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,7 +135,15 @@ mod tests {
     fn bounds_check_and_describe() {
         let b = Bounds::POSITIVE.at_most(1e6);
         assert!(b.contains(1e6) && !b.contains(0.0) && !b.contains(f64::NAN));
-        assert_eq!(b.describe(), "must be > 0 and ≤ 1000000");
+        assert_eq!(b.describe(), "must be > 0 and ≤ 1e6");
+        assert_eq!(
+            Bounds::between(1.0, 1e8).describe(),
+            "must be ≥ 1 and ≤ 1e8"
+        );
+        assert_eq!(Bounds::within(0.5).describe(), "must be ≥ -0.5 and ≤ 0.5");
+        assert_eq!(number_text(1.8e19), "1.8e19");
+        assert_eq!(number_text(5e-324), "5e-324");
+        assert_eq!(number_text(3600.0), "3600");
         assert_eq!(Bounds::ANY.describe(), "must be finite");
         assert_eq!(Bounds::integers(4, 32).describe(), "must be ≥ 4 and ≤ 32");
         let e = Bounds::UNIT.check("resolver", "flicker_probability", 2.0);

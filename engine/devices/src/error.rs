@@ -7,7 +7,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DeviceError {
     /// A configuration value is out of its admissible range.
-    #[error("{device}: {parameter} = {value} is invalid: {reason}")]
+    #[error("{device}: {parameter} = {} is invalid: {reason}", crate::bounds::number_text(*.value))]
     InvalidParameter {
         /// The device or routine being configured.
         device: &'static str,

@@ -48,6 +48,7 @@ impl LatencySpec {
                 .check(DEVICE, "latency_fraction", fraction)
                 .map(drop),
             Self::MeasuredWallTime { scale } => Bounds::NON_NEGATIVE
+                .at_most(1e6)
                 .check(DEVICE, "latency_wall_time_scale", scale)
                 .map(drop),
         }

@@ -27,12 +27,12 @@ impl fmt::Display for Location {
 #[derive(Debug, Error)]
 pub enum ModelError {
     /// The URDF file could not be read.
-    #[error("{}: cannot read the URDF file: {source}", file.display())]
+    #[error("{}: cannot read the URDF file: {error}", file.display())]
     Io {
         /// The file.
         file: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// What is wrong with it (not a regular file, too large, an OS error).
+        error: forcelab_files::FileError,
     },
     /// The XML is malformed or urdf-rs rejected its structure.
     #[error("{loc}: malformed URDF: {message}")]

@@ -14,7 +14,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         title: Some(log.path().display().to_string()),
         ..PlotOptions::default()
     };
-    match args.next() {
+    let not_drawn = match args.next() {
         Some(list) => channels_figure(
             &log,
             &list.split(',').map(String::from).collect::<Vec<_>>(),
@@ -22,6 +22,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &opts,
         )?,
         None => paper_figure(&log, &out, &opts)?,
+    };
+    for n in not_drawn {
+        eprintln!("warning: {}: {n}", log.path().display());
     }
     Ok(())
 }

@@ -5,13 +5,14 @@ use std::path::PathBuf;
 /// Everything that can go wrong while reading a log or drawing a figure.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
-    /// The log file could not be read.
-    #[error("cannot read {}: {source}", path.display())]
+    /// The log file could not be read (missing, not a regular file, larger than
+    /// [`forcelab_files::Cap::LOG`], not UTF-8).
+    #[error("cannot read {}: {error}", path.display())]
     Read {
         /// The file.
         path: PathBuf,
-        /// The underlying I/O error.
-        source: std::io::Error,
+        /// What is wrong with it.
+        error: forcelab_files::FileError,
     },
     /// The log is not a well-formed forcelab CSV.
     #[error("{}: line {line}: {message}", path.display())]
@@ -59,7 +60,7 @@ pub enum PlotError {
         /// Largest side allowed.
         max: u32,
     },
-    /// The drawing backend failed (e.g. the output directory does not exist).
+    /// The drawing backend failed.
     #[error("cannot draw {}: {message}", path.display())]
     Draw {
         /// The output path.
@@ -67,4 +68,24 @@ pub enum PlotError {
         /// The backend's message.
         message: String,
     },
+    /// The image could not be written (e.g. the output directory does not exist).
+    #[error("cannot write {}: {message}", path.display())]
+    Write {
+        /// The output path.
+        path: PathBuf,
+        /// The operating system's (or the PNG encoder's) message.
+        message: String,
+    },
+}
+
+/// Longest text quoted from a log in a message, characters.
+const QUOTE_MAX_CHARS: usize = 60;
+
+/// `text` as quoted in a message: whole when short, else its first characters and the length
+/// (a 1 GB cell gives a one-line message).
+pub(crate) fn quote(text: &str) -> String {
+    match text.char_indices().nth(QUOTE_MAX_CHARS) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}… ({} bytes)", &text[..end], text.len()),
+    }
 }

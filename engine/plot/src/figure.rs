@@ -13,6 +13,8 @@ pub(crate) const SIZE_LIMITS: (u32, u32) = (200, 8000);
 /// One line in a panel.
 #[derive(Debug, Clone)]
 pub(crate) struct Series<'a> {
+    /// The log column drawn.
+    pub column: &'a str,
     /// Legend label (the column name).
     pub label: String,
     /// One value per row, `NaN` for gaps (borrowed from the log, or offset copies).
@@ -120,17 +122,82 @@ pub(crate) fn render(
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     let size = (opts.width_px, opts.height_px);
-    match ext.as_deref() {
+    let write_err = |message: String| PlotError::Write {
+        path: out.to_path_buf(),
+        message,
+    };
+    // Drawn in memory, then written: a failed write is the operating system's own message.
+    let (geometry, bytes) = match ext.as_deref() {
         Some("png") => {
-            finish(BitMapBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err)
+            let (w, h) = size;
+            let mut rgb = vec![0u8; w as usize * h as usize * 3];
+            let area = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            let geometry = finish(area, fig, opts).map_err(draw_err)?;
+            (geometry, encode_png(&rgb, size).map_err(write_err)?)
         }
         Some("svg") => {
-            finish(SVGBackend::new(out, size).into_drawing_area(), fig, opts).map_err(draw_err)
+            let mut svg = String::new();
+            let area = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            (finish(area, fig, opts).map_err(draw_err)?, svg.into_bytes())
         }
-        _ => Err(PlotError::UnsupportedFormat {
-            path: out.to_path_buf(),
-        }),
+        _ => {
+            return Err(PlotError::UnsupportedFormat {
+                path: out.to_path_buf(),
+            })
+        }
+    };
+    std::fs::write(out, bytes).map_err(|e| write_err(e.to_string()))?;
+    Ok(geometry)
+}
+
+/// The PNG file of an RGB image of `size` pixels.
+fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(png)
+}
+
+/// A column whose non-finite cells (NaN, empty, ±inf) were left out of a figure.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NotDrawn {
+    /// The column.
+    pub column: String,
+    /// How many of its values are not finite.
+    pub count: usize,
+    /// How many rows it has.
+    pub rows: usize,
+}
+
+impl std::fmt::Display for NotDrawn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "column `{}`: {} of {} values are NaN, empty or infinite; those points are not drawn",
+            self.column, self.count, self.rows
+        )
     }
+}
+
+/// The time column and every drawn column that has non-finite values, each once, in order.
+pub(crate) fn not_drawn(fig: &Figure) -> Vec<NotDrawn> {
+    let drawn = fig.panels.iter().flat_map(|p| &p.series);
+    let columns = std::iter::once((crate::TIME, fig.time))
+        .chain(drawn.map(|s| (s.column, s.values.as_ref())));
+    let mut found: Vec<NotDrawn> = Vec::new();
+    for (column, values) in columns {
+        let count = values.iter().filter(|v| !v.is_finite()).count();
+        if count > 0 && !found.iter().any(|n| n.column == column) {
+            found.push(NotDrawn {
+                column: column.to_string(),
+                count,
+                rows: values.len(),
+            });
+        }
+    }
+    found
 }
 
 fn check_size(opts: &PlotOptions) -> Result<(), PlotError> {
@@ -523,6 +590,7 @@ mod tests {
         let panel = |values, include_zero| Panel {
             y_label: String::new(),
             series: vec![Series {
+                column: "a",
                 label: "a".into(),
                 values: Cow::Borrowed(values),
                 color: BLACK,

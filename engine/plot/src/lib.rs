@@ -9,7 +9,8 @@
 //! Units come from the column-name suffix (`_n` N, `_nm` N·m, `_rad` rad, `_rad_s` rad/s, `_m` m, …);
 //! a unitless reference `ref_X` takes the unit of its measured column `X_<unit>`. Output is PNG or
 //! SVG by the output file's extension, drawn with plotters and a bundled DejaVu Sans font (no system
-//! fonts or libraries). `NaN` cells are gaps in the lines.
+//! fonts or libraries). `NaN`, empty and infinite cells are gaps in the lines, and each drawing call
+//! returns the columns that had them ([`NotDrawn`]) so that the caller can warn.
 
 #![forbid(unsafe_code)]
 
@@ -24,6 +25,7 @@ mod units;
 mod tests;
 
 pub use error::PlotError;
+pub use figure::NotDrawn;
 pub use log::{Log, TIME};
 pub use units::{suffix_unit, unit_of};
 
@@ -50,17 +52,28 @@ impl Default for PlotOptions {
     }
 }
 
-/// Draws the paper-style figure of a run to `out` (`.png` or `.svg`).
-pub fn paper_figure(log: &Log, out: &Path, opts: &PlotOptions) -> Result<(), PlotError> {
-    figure::render(&select::paper(log)?, out, opts).map(drop)
+/// Draws the paper-style figure of a run to `out` (`.png` or `.svg`); returns the drawn columns
+/// that had NaN, empty or infinite cells (left out of the lines), for a warning.
+pub fn paper_figure(log: &Log, out: &Path, opts: &PlotOptions) -> Result<Vec<NotDrawn>, PlotError> {
+    draw(&select::paper(log)?, out, opts)
 }
 
-/// Draws the named columns, one panel per unit, to `out` (`.png` or `.svg`).
+/// Draws the named columns, one panel per unit, to `out` (`.png` or `.svg`); returns the
+/// columns that had NaN, empty or infinite cells, as [`paper_figure`] does.
 pub fn channels_figure(
     log: &Log,
     channels: &[String],
     out: &Path,
     opts: &PlotOptions,
-) -> Result<(), PlotError> {
-    figure::render(&select::channels(log, channels)?, out, opts).map(drop)
+) -> Result<Vec<NotDrawn>, PlotError> {
+    draw(&select::channels(log, channels)?, out, opts)
+}
+
+fn draw(
+    fig: &figure::Figure<'_>,
+    out: &Path,
+    opts: &PlotOptions,
+) -> Result<Vec<NotDrawn>, PlotError> {
+    figure::render(fig, out, opts)?;
+    Ok(figure::not_drawn(fig))
 }

@@ -1,7 +1,11 @@
 //! Reading a forcelab `log.csv` into columns.
 
+use crate::error::quote;
 use crate::PlotError;
 use std::path::{Path, PathBuf};
+
+/// Most column names listed in a missing-column message.
+const LISTED_COLUMNS: usize = 40;
 
 /// Name of the time column every forcelab log starts with.
 pub const TIME: &str = "time_s";
@@ -15,12 +19,15 @@ pub struct Log {
 }
 
 impl Log {
-    /// Reads and parses a log file.
+    /// Reads and parses a log file: a regular file (a FIFO, device or directory is refused
+    /// before reading) of at most [`forcelab_files::Cap::LOG`] (1 GiB).
     pub fn read(path: impl AsRef<Path>) -> Result<Log, PlotError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| PlotError::Read {
-            path: path.to_path_buf(),
-            source,
+        let text = forcelab_files::read_text(path, forcelab_files::Cap::LOG).map_err(|error| {
+            PlotError::Read {
+                path: path.to_path_buf(),
+                error,
+            }
         })?;
         Log::parse(&text, path)
     }
@@ -79,14 +86,28 @@ impl Log {
             .find(|n| *n == name)
             .ok_or_else(|| PlotError::MissingColumn {
                 path: self.path.clone(),
-                column: name.to_string(),
-                available: self.names.join(", "),
+                column: quote(name),
+                available: self.listed_names(),
             })
     }
 
     /// Number of rows.
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
+    }
+
+    /// The column names for a message: the first [`LISTED_COLUMNS`], then how many more.
+    fn listed_names(&self) -> String {
+        let mut listed: Vec<String> = self
+            .names
+            .iter()
+            .take(LISTED_COLUMNS)
+            .map(|n| quote(n))
+            .collect();
+        if self.names.len() > LISTED_COLUMNS {
+            listed.push(format!("and {} more", self.names.len() - LISTED_COLUMNS));
+        }
+        listed.join(", ")
     }
 }
 
@@ -98,12 +119,13 @@ fn parse_header(header: &str) -> Result<Vec<String>, String> {
     for (i, name) in names.iter().enumerate() {
         if name.parse::<f64>().is_ok() {
             return Err(format!(
-                "header looks like data (`{name}` in column {})",
+                "header looks like data (`{}` in column {})",
+                quote(name),
                 i + 1
             ));
         }
         if names[..i].contains(name) {
-            return Err(format!("column `{name}` appears twice"));
+            return Err(format!("column `{}` appears twice", quote(name)));
         }
     }
     Ok(names)
@@ -119,10 +141,13 @@ fn parse_row(line: &str, names: &[String], columns: &mut [Vec<f64>]) -> Result<(
         ));
     }
     for ((cell, name), column) in cells.iter().zip(names).zip(columns.iter_mut()) {
-        column.push(
-            parse_cell(cell.trim())
-                .ok_or_else(|| format!("`{cell}` in column `{name}` is not a number"))?,
-        );
+        column.push(parse_cell(cell.trim()).ok_or_else(|| {
+            format!(
+                "`{}` in column `{}` is not a number",
+                quote(cell),
+                quote(name)
+            )
+        })?);
     }
     Ok(())
 }

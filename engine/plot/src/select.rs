@@ -165,6 +165,7 @@ impl<'a> Group<'a> {
                     offsets.as_ref().map(|o| o[i]),
                 );
                 Series {
+                    column: c,
                     label,
                     values,
                     color: own.or(paired).unwrap_or(BLACK),

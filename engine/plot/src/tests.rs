@@ -220,11 +220,69 @@ fn bad_outputs_are_errors_not_panics() {
     ));
     for ext in ["png", "svg"] {
         let out = PathBuf::from(format!("/nonexistent/forcelab/plot.{ext}"));
-        assert!(
-            matches!(paper_figure(&log, &out, &opts), Err(PlotError::Draw { .. })),
-            "{ext}"
+        let err = paper_figure(&log, &out, &opts).unwrap_err();
+        assert!(matches!(err, PlotError::Write { .. }), "{ext}: {err:?}");
+        // The operating system's message, once, and no Rust debug text.
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "cannot write {}: No such file or directory (os error 2)",
+                out.display()
+            )
         );
     }
+}
+
+#[test]
+fn non_finite_cells_are_not_drawn_and_reported_by_column() {
+    let text =
+        "time_s,force_measured_n,q_a_rad,x_n\n0,1,0,NaN\n1,inf,0.1,1\n2,-inf,NaN,2\n3,,0.2,3\n";
+    let log = Log::parse(text, "nan.csv").unwrap();
+    let out = out_path("nan.png");
+    let not_drawn = paper_figure(&log, &out, &PlotOptions::default()).unwrap();
+    let counts: Vec<(&str, usize, usize)> = not_drawn
+        .iter()
+        .map(|n| (n.column.as_str(), n.count, n.rows))
+        .collect();
+    assert_eq!(counts, [("force_measured_n", 3, 4), ("q_a_rad", 1, 4)]);
+    assert_eq!(
+        not_drawn[0].to_string(),
+        "column `force_measured_n`: 3 of 4 values are NaN, empty or infinite; those points are not drawn"
+    );
+    let names = ["x_n".to_string()];
+    let only_x = channels_figure(&log, &names, &out, &PlotOptions::default()).unwrap();
+    assert_eq!(only_x.len(), 1);
+    assert_eq!((only_x[0].column.as_str(), only_x[0].count), ("x_n", 1));
+    std::fs::remove_file(out).unwrap();
+}
+
+#[test]
+fn a_huge_bad_cell_gives_a_short_message() {
+    let cell = "x".repeat(1 << 20);
+    let err = Log::parse(&format!("time_s,a_n\n0,{cell}\n"), "big.csv").unwrap_err();
+    let message = err.to_string();
+    assert!(message.len() < 300, "{} bytes", message.len());
+    assert!(
+        message.contains("(1048576 bytes)` in column `a_n` is not a number"),
+        "{message}"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn logs_that_are_not_regular_files_are_refused_without_reading() {
+    let err = Log::read("/dev/zero").unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "cannot read /dev/zero: it is a character device, not a regular file"
+    );
+    let dir = std::env::temp_dir();
+    let err = Log::read(&dir).unwrap_err();
+    assert!(
+        err.to_string()
+            .ends_with(": it is a directory, not a regular file"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -25,12 +25,12 @@ pub enum RenderError {
         message: String,
     },
     /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file or directory.
         path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
+        /// The underlying error (in the message, not a `source()`: the text is not repeated).
+        error: std::io::Error,
     },
     /// Video or image encoding failed.
     #[error("encoding error: {0}")]
@@ -42,10 +42,10 @@ pub enum RenderError {
 
 impl RenderError {
     /// An [`RenderError::Io`] for `path`.
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub(crate) fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         Self::Io {
             path: path.into(),
-            source,
+            error,
         }
     }
 

@@ -184,14 +184,20 @@ impl MeshData {
         }
     }
 
-    /// Loads an STL (binary or ASCII) or OBJ file, chosen by extension.
+    /// Loads an STL (binary or ASCII) or OBJ file, chosen by extension: a regular file (a FIFO,
+    /// device or directory is refused before reading) of at most
+    /// [`forcelab_files::Cap::MESH`] (256 MiB).
     pub fn load(path: &Path) -> Result<Self, RenderError> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase)
             .unwrap_or_default();
-        let bytes = std::fs::read(path).map_err(|e| RenderError::io(path, e))?;
+        let bytes =
+            forcelab_files::read_bytes(path, forcelab_files::Cap::MESH).map_err(|e| match e {
+                forcelab_files::FileError::Io(e) => RenderError::io(path, e),
+                other => RenderError::mesh(path, other.to_string()),
+            })?;
         let mesh = match ext.as_str() {
             "stl" => parse_stl(&bytes),
             "obj" => parse_obj(&String::from_utf8_lossy(&bytes)),

@@ -127,7 +127,8 @@ impl Mp4Writer {
             .into_writer()
             .into_inner()
             .map_err(|e| RenderError::io(&self.path, e.into_error()))?;
-        file.sync_all().map_err(|e| RenderError::io(&self.path, e))?;
+        file.sync_all()
+            .map_err(|e| RenderError::io(&self.path, e))?;
         Ok(VideoStats {
             path: self.path,
             frames: stats.video_frames,
@@ -282,7 +283,10 @@ impl FfmpegPipe {
             .unwrap_or_default();
         if !status.success() {
             let said = said.trim();
-            let said = said.lines().last().unwrap_or("nothing on its standard error");
+            let said = said
+                .lines()
+                .last()
+                .unwrap_or("nothing on its standard error");
             return Err(RenderError::Encode(format!(
                 "ffmpeg failed writing {} ({status}): {said}",
                 self.path.display()

@@ -52,6 +52,17 @@ fn obj_polygons_are_fan_triangulated_and_negative_indices_work() {
 fn bad_meshes_are_errors_naming_the_file() {
     let missing = MeshData::load(Path::new("/nonexistent/part.stl"));
     assert!(matches!(missing, Err(RenderError::Io { .. })));
+    // A directory (or a FIFO, a device) is refused before reading, once in the message.
+    let dir = std::env::temp_dir().join("forcelab_render_dir.stl");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let err = MeshData::load(&dir).expect_err("a directory is no mesh");
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "mesh {}: it is a directory, not a regular file",
+            dir.display()
+        )
+    );
     let dae = std::env::temp_dir().join("forcelab_render_part.dae");
     std::fs::write(&dae, "<COLLADA/>").expect("temp file");
     let err = MeshData::load(&dae).expect_err("dae unsupported");

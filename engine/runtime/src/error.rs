@@ -1,6 +1,7 @@
 //! Errors of a run, from scene loading to the last tick.
 
 use crate::host::HostError;
+use crate::outputs::RunStatus;
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -15,23 +16,23 @@ pub enum RunError {
     #[error(transparent)]
     Model(#[from] forcelab_model::ModelError),
     /// The plant could not be built.
-    #[error("{}: cannot build the plant: {source}", .file.display())]
+    #[error("{}: cannot build the plant: {error}", .file.display())]
     Plant {
         /// The scene file.
         file: PathBuf,
-        /// The plant's error.
-        source: forcelab_plant::PlantError,
+        /// The plant's error (in the message, not a `source()`, so a chain does not repeat it).
+        error: forcelab_plant::PlantError,
     },
     /// The plugin could not be loaded or failed.
     #[error(transparent)]
     Host(#[from] HostError),
     /// A file could not be written or read.
-    #[error("{}: {source}", .path.display())]
+    #[error("{}: {error}", .path.display())]
     Io {
         /// The file.
         path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
+        /// The I/O error (in the message, not a `source()`, so a chain does not repeat it).
+        error: std::io::Error,
     },
     /// The controller produced a NaN or infinite command.
     #[error("controller command `{channel}` is {value} at tick {tick} (t = {time_s:.6} s): the run stops there")]
@@ -56,14 +57,45 @@ pub enum RunError {
     /// A device model failed at run time (its configuration was checked with the scene).
     #[error("device model: {0}")]
     Device(#[from] forcelab_devices::DeviceError),
+    /// A watchdog ended the run: a controller step slower than `controller.max_step_ms`, or
+    /// the run over its wall-clock limit (`safety.max_wall_s`, or the caller's).
+    #[error("timeout at tick {tick} (t = {time_s:.6} s): {what}")]
+    Timeout {
+        /// Control tick at which the limit was found exceeded.
+        tick: u64,
+        /// Simulated time of that tick, s.
+        time_s: f64,
+        /// Which limit, and by how much.
+        what: String,
+    },
+    /// A signal stopped the run at the end of a tick.
+    #[error("interrupted by {signal} after {ticks} control ticks (t = {time_s:.6} s simulated)")]
+    Interrupted {
+        /// The signal's name (`SIGINT`, `SIGTERM`, `SIGHUP`), or what else asked the run to stop.
+        signal: String,
+        /// Control ticks completed.
+        ticks: u64,
+        /// Simulated time reached, s.
+        time_s: f64,
+    },
 }
 
 impl RunError {
+    /// The status `summary.json` records for a run that stopped at this error: `timeout`,
+    /// `interrupted`, else `error`.
+    pub fn status(&self) -> RunStatus {
+        match self {
+            Self::Timeout { .. } => RunStatus::Timeout,
+            Self::Interrupted { .. } => RunStatus::Interrupted,
+            _ => RunStatus::Error,
+        }
+    }
+
     /// An I/O error on `path`.
-    pub fn io(path: &std::path::Path, source: std::io::Error) -> Self {
+    pub fn io(path: &std::path::Path, error: std::io::Error) -> Self {
         Self::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 }

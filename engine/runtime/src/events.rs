@@ -73,9 +73,9 @@ fn apply(
             if let Some(h) = new_hardening {
                 plant
                     .set_surface_hardening(h.map(spring_hardening))
-                    .map_err(|source| RunError::Plant {
+                    .map_err(|error| RunError::Plant {
                         file: scene.path.clone(),
-                        source,
+                        error,
                     })?;
             }
         }

@@ -27,6 +27,7 @@ mod metrics;
 mod nominal;
 mod notes;
 mod outputs;
+mod preflight;
 mod recorder;
 mod references;
 mod run;
@@ -39,9 +40,11 @@ pub use error::RunError;
 pub use host::{HostError, PluginSearch};
 pub use metrics::force::ForceMetrics;
 pub use metrics::regime::RegimeFigures;
-pub use outputs::{Manifest, RunStatus, Summary};
+pub use outputs::{write_json, Manifest, RunStatus, Summary};
+pub use preflight::MIN_STEPS_PER_PERIOD;
 pub use recorder::Channel;
 pub use run::{
-    check_scene, output_dir, run_scene, Quiet, RunObserver, RunOptions, RunReport, StepView,
+    check_scene, output_dir, run_scene, Interruption, Quiet, RunObserver, RunOptions, RunReport,
+    SceneCheck, StepView,
 };
 pub use setup::{prepare, Prepared};

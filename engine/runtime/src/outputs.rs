@@ -9,7 +9,8 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
-/// How a run ended: `"ok"` or `"error"` in `summary.json`.
+/// How a run ended: `"ok"`, `"error"`, `"crashed"`, `"timeout"` or `"interrupted"` in
+/// `summary.json`.
 #[derive(Debug, Clone, Copy, Default, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum RunStatus {
@@ -18,6 +19,14 @@ pub enum RunStatus {
     /// The run could not start, or stopped at an error (`error` says which).
     #[default]
     Error,
+    /// The process running the simulation died (a signal, or an exit from inside the plugin);
+    /// written by the supervising `forcelab` process, `error` names what happened.
+    Crashed,
+    /// A watchdog ended the run: a controller step slower than `controller.max_step_ms`, or
+    /// the run over its wall-clock limit (`safety.max_wall_s`, `--timeout`).
+    Timeout,
+    /// A signal (SIGINT, SIGTERM, SIGHUP) stopped the run.
+    Interrupted,
 }
 
 impl RunStatus {
@@ -35,6 +44,9 @@ impl RunStatus {
         match self {
             Self::Ok => "ok",
             Self::Error => "error",
+            Self::Crashed => "crashed",
+            Self::Timeout => "timeout",
+            Self::Interrupted => "interrupted",
         }
     }
 }
@@ -61,9 +73,9 @@ impl PartialEq<&str> for RunStatus {
 /// add keys.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
 pub struct Summary {
-    /// `"ok"` or `"error"`.
+    /// `"ok"`, `"error"`, `"crashed"`, `"timeout"` or `"interrupted"`.
     pub status: RunStatus,
-    /// The error message when `status` is `"error"`, else null.
+    /// What went wrong when `status` is not `"ok"`, else null.
     pub error: Option<String>,
     /// Simulated time reached, s.
     pub sim_time_s: f64,
@@ -260,6 +272,14 @@ mod tests {
         let json = |status| serde_json::to_string(&status).unwrap_or_default();
         assert_eq!(json(RunStatus::Ok), "\"ok\"");
         assert_eq!(json(RunStatus::Error), "\"error\"");
+        for status in [
+            RunStatus::Crashed,
+            RunStatus::Timeout,
+            RunStatus::Interrupted,
+        ] {
+            assert_eq!(json(status), format!("\"{status}\""));
+        }
+        assert_eq!(json(RunStatus::Timeout), "\"timeout\"");
         assert_eq!(RunStatus::of(&Ok::<(), ()>(())), "ok");
         assert_eq!(RunStatus::of(&Err::<(), ()>(())), RunStatus::Error);
     }

@@ -20,6 +20,7 @@ use crate::notes::ControllerNotes;
 use crate::outputs::{
     remove_stale_outputs, sha256_bytes, sha256_file, write_json, Manifest, RunStatus, Summary,
 };
+use crate::preflight::{build_devices, build_plant, Devices};
 use crate::recorder::RunLog;
 use crate::references::References;
 use crate::sensing::{Measurement, Sensing};
@@ -54,8 +55,26 @@ pub struct StepView<'p> {
     pub force_measured_n: f64,
 }
 
+/// Why an observer stopped a run before its end with a status other than `ok`
+/// ([`RunObserver::interruption`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Interruption {
+    /// A signal asked the run to stop: its name (`SIGINT`, `SIGTERM`, `SIGHUP`), or what else
+    /// asked. The run ends with [`RunError::Interrupted`], status `interrupted`.
+    Signal(String),
+    /// A wall-clock limit of the caller's was reached: which (e.g. `--timeout 5 s`). The run
+    /// ends with [`RunError::Timeout`], status `timeout`.
+    Timeout(String),
+}
+
 /// Receives progress while a run goes (a progress bar, a frame sampler...).
 pub trait RunObserver {
+    /// Called once the run has started, before tick 0: the plugin's instance is created,
+    /// `manifest.json` is written and `log.csv` has its header.
+    fn started(&mut self, _manifest: &Manifest) {}
+    /// A warning about the run, before it starts: the URDF loader's and the scene's (a spring
+    /// too stiff for the physics step), each naming its file and line.
+    fn warning(&mut self, _message: &str) {}
     /// Simulated time reached, s, out of the scene's duration (once per control tick).
     fn progress(&mut self, _sim_time_s: f64, _duration_s: f64) {}
     /// Called after every physics step; keep it cheap.
@@ -64,6 +83,15 @@ pub trait RunObserver {
     /// written; `summary.json` says `"stopped_early": true`).
     fn should_stop(&self) -> bool {
         false
+    }
+    /// Called once at the end of every run, after `summary.json` is written (or failed to be),
+    /// with the summary.
+    fn finished(&mut self, _summary: &Summary) {}
+    /// Asked when [`RunObserver::should_stop`] said `true`: why, if the stop is an interruption
+    /// (a signal, a caller's time limit) rather than the end the caller wanted (`None`, the
+    /// default: status `ok` with `"stopped_early": true`).
+    fn interruption(&self) -> Option<Interruption> {
+        None
     }
 }
 
@@ -106,13 +134,26 @@ pub fn run_scene(
     remove_stale_outputs(&out_dir)?;
     let mut summary = Summary::default();
     let result = Simulation::start(scene, options, &out_dir).and_then(|mut sim| {
+        for warning in sim
+            .prepared
+            .warnings
+            .iter()
+            .chain(&sim.prepared.scene_warnings)
+        {
+            observer.warning(warning);
+        }
+        observer.started(&sim.manifest);
         let outcome = sim.run(observer);
         sim.finish(&mut summary);
         outcome
     });
-    summary.status = RunStatus::of(&result);
+    summary.status = result
+        .as_ref()
+        .err()
+        .map_or(RunStatus::Ok, RunError::status);
     summary.error = result.as_ref().err().map(|e| e.to_string());
     let written = write_json(&out_dir.join("summary.json"), &summary);
+    observer.finished(&summary);
     first_error(result, written).map(|()| RunReport { out_dir, summary })
 }
 
@@ -128,6 +169,7 @@ struct Simulation<'a> {
     references: References,
     events: EventCursor,
     log: RunLog,
+    manifest: Manifest,
     truth: TruthTracker,
     tool: Option<ToolAxis>,
     metrics: Vec<Box<dyn Metric>>,
@@ -143,16 +185,17 @@ struct Simulation<'a> {
 impl<'a> Simulation<'a> {
     fn start(scene: &'a Scene, options: &RunOptions, out_dir: &Path) -> Result<Self, RunError> {
         let prepared = prepare(scene)?;
-        let plant =
-            Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
-                file: scene.path.clone(),
-                source,
-            })?;
+        let plant = build_plant(scene, &prepared)?;
         let search = options
             .search
             .clone()
             .unwrap_or_else(|| PluginSearch::standard(&scene.dir));
         let (controller, plugin) = open_controller(scene, &prepared, &search)?;
+        let Devices {
+            sensing,
+            actuation,
+            processor,
+        } = build_devices(scene, &prepared, &controller)?;
         let layout = Layout::new(
             &prepared.model,
             &prepared.references,
@@ -178,20 +221,6 @@ impl<'a> Simulation<'a> {
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
-        let sensing = Sensing::new(scene, &prepared)?;
-        let actuation = Actuation::new(scene, &prepared.model)?;
-        let processor = scene
-            .processor
-            .as_ref()
-            .map(|p| {
-                ProcessorAccount::new(
-                    p,
-                    scene.timing.control_rate_hz,
-                    controller.routines(),
-                    sensing.models_force_sensor(),
-                )
-            })
-            .transpose()?;
         let tool = ToolAxis::new(&prepared, &plant);
         let metrics = standard_metrics(&MetricSetup {
             scene,
@@ -220,6 +249,7 @@ impl<'a> Simulation<'a> {
             actuation,
             processor,
             log,
+            manifest,
             tool,
             metrics,
         })
@@ -231,16 +261,18 @@ impl<'a> Simulation<'a> {
         let n_ticks = tick_count(self.scene);
         let mut result = Ok(());
         for tick in 0..n_ticks {
-            result = self.tick(tick, observer);
+            result = self
+                .tick(tick, observer)
+                .and_then(|()| self.check_wall_time(tick, &wall));
             if result.is_err() {
                 break;
             }
-            observer.progress(
-                self.plant.steps() as f64 * self.plant.dt_s(),
-                self.scene.duration_s,
-            );
+            observer.progress(self.sim_time_s(), self.scene.duration_s);
             if observer.should_stop() {
                 self.stopped_early = true;
+                result = observer
+                    .interruption()
+                    .map_or(Ok(()), |cause| Err(self.interrupted(tick, cause)));
                 break;
             }
         }
@@ -263,6 +295,7 @@ impl<'a> Simulation<'a> {
         let wall_s = started.elapsed().as_secs_f64();
         record_measurement(&mut self.log, &m);
         let wrench = m.wrench;
+        self.check_step_time(tick, time_s, wall_s)?;
         self.notes.note(tick, outcome?);
         self.check_commands(tick, time_s)?;
         let services = self.controller.take_service_charges();
@@ -296,6 +329,65 @@ impl<'a> Simulation<'a> {
             });
         }
         Ok(())
+    }
+
+    /// Simulated time reached, s.
+    fn sim_time_s(&self) -> f64 {
+        self.plant.steps() as f64 * self.plant.dt_s()
+    }
+
+    /// `controller.max_step_ms`: a step that took longer ends the run at its tick.
+    fn check_step_time(&self, tick: u64, time_s: f64, wall_s: f64) -> Result<(), RunError> {
+        let Some(max_ms) = self.scene.controller.max_step_ms else {
+            return Ok(());
+        };
+        let took_ms = wall_s * 1e3;
+        if took_ms <= max_ms {
+            return Ok(());
+        }
+        Err(RunError::Timeout {
+            tick,
+            time_s,
+            what: format!(
+                "controller `{}` ({}) took {took_ms:.1} ms in step, over controller.max_step_ms = {max_ms} ms",
+                self.manifest.plugin_name,
+                self.manifest.plugin_path.display()
+            ),
+        })
+    }
+
+    /// `safety.max_wall_s`: checked after every tick against the loop's wall-clock time.
+    fn check_wall_time(&self, tick: u64, wall: &Instant) -> Result<(), RunError> {
+        let Some(max_s) = self.scene.safety.max_wall_s else {
+            return Ok(());
+        };
+        let elapsed_s = wall.elapsed().as_secs_f64();
+        if elapsed_s <= max_s {
+            return Ok(());
+        }
+        Err(RunError::Timeout {
+            tick,
+            time_s: tick as f64 * self.scene.timing.control_period_s,
+            what: format!(
+                "the run loop has taken {elapsed_s:.3} s of wall-clock time, over safety.max_wall_s = {max_s} s"
+            ),
+        })
+    }
+
+    /// The error of a run its observer interrupted after `tick`.
+    fn interrupted(&self, tick: u64, cause: Interruption) -> RunError {
+        match cause {
+            Interruption::Signal(signal) => RunError::Interrupted {
+                signal,
+                ticks: self.ticks,
+                time_s: self.sim_time_s(),
+            },
+            Interruption::Timeout(what) => RunError::Timeout {
+                tick,
+                time_s: tick as f64 * self.scene.timing.control_period_s,
+                what,
+            },
+        }
     }
 
     fn check_commands(&self, tick: u64, time_s: f64) -> Result<(), RunError> {
@@ -437,21 +529,20 @@ fn first_error(first: Result<(), RunError>, later: Result<(), RunError>) -> Resu
     match (first, later) {
         (Ok(()), later) => later,
         (Err(first), Ok(())) => Err(first),
-        (Err(first), Err(RunError::Io { path, source })) => Err(RunError::Io {
+        (Err(first), Err(RunError::Io { path, error })) => Err(RunError::Io {
             path,
-            source: std::io::Error::new(source.kind(), format!("{source} (after: {first})")),
+            error: std::io::Error::new(error.kind(), format!("{error} (after: {first})")),
         }),
         (Err(first), Err(later)) => Err(RunError::Io {
             path: PathBuf::new(),
-            source: std::io::Error::other(format!("{first}; then: {later}")),
+            error: std::io::Error::other(format!("{first}; then: {later}")),
         }),
     }
 }
 
 /// Number of control ticks covering the scene's duration.
 fn tick_count(scene: &Scene) -> u64 {
-    let ratio = scene.duration_s / scene.timing.control_period_s;
-    (ratio - 1e-9).ceil().max(0.0) as u64
+    forcelab_scene::tick_count(scene.duration_s, scene.timing.control_period_s)
 }
 
 /// Which plugin a run uses.
@@ -491,18 +582,34 @@ fn open_controller(
     ))
 }
 
-/// Validates everything a run needs without running it: the scene against the robot, the
+/// What `forcelab check` found: a one-line description of the run (its `Display`) and the
+/// warnings (the URDF loader's, then the scene's, each naming its file and line).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SceneCheck {
+    /// `robot `beam_rig` with 1 joints, controller joint_pd 0.1.0 from ..., 2000 ticks of 10
+    /// physics steps`.
+    pub summary: String,
+    /// What may not go as expected, though the run would start.
+    pub warnings: Vec<String>,
+}
+
+impl std::fmt::Display for SceneCheck {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.summary)
+    }
+}
+
+/// Validates everything a run checks before its first step, without running it: the scene
+/// against the robot (names, initial state within the joint limits and the safety bounds), the
 /// plant, the plugin (found, ABI checked) and its parameters (the instance is created and
-/// destroyed). Returns a one-line description.
-pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
+/// destroyed), and the sensor, actuator and processor models.
+pub fn check_scene(scene: &Scene) -> Result<SceneCheck, RunError> {
     let prepared = prepare(scene)?;
-    Plant::new(&prepared.model, &prepared.plant).map_err(|source| RunError::Plant {
-        file: scene.path.clone(),
-        source,
-    })?;
+    build_plant(scene, &prepared)?;
     let (instance, plugin) =
         open_controller(scene, &prepared, &PluginSearch::standard(&scene.dir))?;
-    Ok(format!(
+    build_devices(scene, &prepared, &instance)?;
+    let summary = format!(
         "robot `{}` with {} joints, controller {} {} from {} declaring {} channels, {} ticks of {} physics steps",
         prepared.model.name,
         prepared.model.dof,
@@ -512,5 +619,12 @@ pub fn check_scene(scene: &Scene) -> Result<String, RunError> {
         instance.channels().len(),
         tick_count(scene),
         scene.timing.steps_per_tick
-    ))
+    );
+    let warnings = prepared
+        .warnings
+        .iter()
+        .chain(&prepared.scene_warnings)
+        .cloned()
+        .collect();
+    Ok(SceneCheck { summary, warnings })
 }

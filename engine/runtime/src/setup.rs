@@ -20,6 +20,9 @@ pub struct Prepared {
     pub nominal: RobotModel,
     /// Warnings from the URDF loader.
     pub warnings: Vec<String>,
+    /// Warnings about the scene, each located at its key: springs too stiff for the physics
+    /// step (see `MIN_STEPS_PER_PERIOD`).
+    pub scene_warnings: Vec<String>,
     /// The plant's configuration.
     pub plant: PlantConfig,
     /// The controller's view of the robot.
@@ -61,8 +64,10 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     };
     let robot = describe(&model, tool_link, sensor_link, command_kind);
     let nominal = crate::nominal::nominal_model(scene, &model)?;
+    let scene_warnings = crate::preflight::stiffness_warnings(scene, &model, &plant.initial_q);
     Ok(Prepared {
         nominal,
+        scene_warnings,
         references: scene.references.iter().map(|r| r.name.clone()).collect(),
         warnings: loaded.warnings,
         model,
@@ -112,6 +117,40 @@ fn per_dof(
     Ok(out)
 }
 
+/// `robot.initial_q` per dof, each within its joint's URDF limits: a start beyond them makes
+/// the plant's limit constraint throw the joint back at the first physics step.
+fn initial_q(scene: &Scene, model: &RobotModel) -> Result<Vec<f64>, RunError> {
+    let q = per_dof(scene, model, "robot.initial_q", &scene.robot.initial_q)?;
+    for joint in model.moving_joints() {
+        let Some(&value) = joint.dof.and_then(|i| q.get(i)) else {
+            continue;
+        };
+        if (joint.lower..=joint.upper).contains(&value) {
+            continue;
+        }
+        let unit = if joint.kind == JointKind::Prismatic {
+            "m"
+        } else {
+            "rad"
+        };
+        let key = format!("robot.initial_q.{}", joint.name);
+        let given = if scene.robot.initial_q.contains_key(&joint.name) {
+            "".to_string()
+        } else {
+            " (the default, 0)".to_string()
+        };
+        return Err(mismatch(
+            scene,
+            &key,
+            format!(
+                "joint `{}` starts at {value} {unit}{given}, outside its URDF limits [{}, {}] {unit}",
+                joint.name, joint.lower, joint.upper
+            ),
+        ));
+    }
+    Ok(q)
+}
+
 fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunError> {
     let robot = &scene.robot;
     for (i, link) in robot.contact_links.iter().enumerate() {
@@ -131,7 +170,7 @@ fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunErr
     Ok(PlantConfig {
         dt_s: scene.timing.physics_dt_s,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
-        initial_q: per_dof(scene, model, "robot.initial_q", &robot.initial_q)?,
+        initial_q: initial_q(scene, model)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,
         joint_dynamics: robot.joint_dynamics,
         damping_scale: scene.actuators.damping_scale,

@@ -81,6 +81,18 @@ impl fmt::Display for SceneError {
 
 impl std::error::Error for SceneError {}
 
+/// Longest text quoted from a scene in a message, characters.
+const QUOTE_MAX_CHARS: usize = 60;
+
+/// `text` as a message quotes it: whole when short, else its first characters and its length
+/// (a megabyte-long key gives a one-line message).
+pub(crate) fn quote(text: &str) -> String {
+    match text.char_indices().nth(QUOTE_MAX_CHARS) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}… ({} bytes)", &text[..end], text.len()),
+    }
+}
+
 /// 1-based line and character column of byte `offset` in `text` (clamped to the text).
 pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let mut end = offset.min(text.len());

@@ -1,5 +1,6 @@
 //! `[references.NAME]` channels and `[[events]]`.
 
+use crate::error::quote;
 use crate::model::{Event, EventAction, Reference};
 use crate::profile::read_profile;
 use crate::reader::{Bounds, Field, Result, Table};
@@ -25,7 +26,8 @@ fn is_channel_name(name: &str) -> bool {
 fn read_reference(name: &str, field: &Field<'_>) -> Result<Reference> {
     if !is_channel_name(name) {
         return Err(field.error(format!(
-            "invalid reference name `{name}`: use letters, digits and `_` only"
+            "invalid reference name `{}`: use letters, digits and `_` only",
+            quote(name)
         )));
     }
     let mut table = field.table()?;
@@ -71,7 +73,7 @@ fn read_event(item: &Field<'_>, rules: &EventRules<'_>) -> Result<Event> {
         "move_surface" => {
             require_environment(&action_field, rules)?;
             EventAction::MoveSurface {
-                delta_m: t.req("delta_m")?.number()?,
+                delta_m: t.req("delta_m")?.number_in(crate::ranges::OFFSET_M)?,
             }
         }
         "set_environment" => {
@@ -81,7 +83,8 @@ fn read_event(item: &Field<'_>, rules: &EventRules<'_>) -> Result<Event> {
         "set_reference" => read_set_reference(&mut t, at_s, rules)?,
         other => {
             return Err(action_field.error(format!(
-                "unknown action `{other}`; expected one of {ACTIONS}"
+                "unknown action `{}`; expected one of {ACTIONS}",
+                quote(other)
             )))
         }
     };
@@ -127,7 +130,7 @@ fn read_set_reference(t: &mut Table<'_>, at_s: f64, rules: &EventRules<'_>) -> R
         } else {
             format!("defined: {}", known.join(", "))
         };
-        return Err(field.error(format!("unknown reference `{name}` ({known})")));
+        return Err(field.error(format!("unknown reference `{}` ({known})", quote(name))));
     }
     Ok(EventAction::SetReference {
         name: name.to_string(),

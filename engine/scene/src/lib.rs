@@ -13,6 +13,7 @@ mod events;
 mod locations;
 mod model;
 mod profile;
+mod ranges;
 mod reader;
 mod realism;
 mod sections;
@@ -34,18 +35,21 @@ pub use model::{
     OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
 };
 pub use profile::Profile;
+pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};
 pub use realism::{ActuatorSpec, ModelErrorSpec, SensorsSpec, VelocitySpec};
+pub use timing::tick_count;
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 
 use events::{read_events, read_references, EventRules};
-use reader::{Bounds, Ctx, Field, Table};
+use reader::{Ctx, Field, Table};
 use sections::{read_controller, read_environment, read_output, read_robot, read_safety};
 use timing::read_timing;
 
-/// Reads and validates the scene file at `path`.
+/// Reads and validates the scene file at `path`: a regular file (a FIFO, device or directory
+/// is refused before reading) of at most [`forcelab_files::Cap::SCENE`] (64 MiB).
 pub fn load_scene(path: &Path) -> Result<Scene, SceneError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| SceneError::io(path, format!("cannot read scene file: {e}")))?;
+    let bytes = forcelab_files::read_bytes(path, forcelab_files::Cap::SCENE)
+        .map_err(|e| SceneError::io(path, format!("cannot read the scene file: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
         let text = String::from_utf8_lossy(e.as_bytes());
@@ -101,15 +105,14 @@ fn scene_dir(path: &Path) -> PathBuf {
 
 /// Reads the document root; `path` and `dir` are filled in by the caller.
 fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
-    let name = t.req("name")?.nonempty_text()?.to_string();
+    let name = scene_name(&t.req("name")?)?;
     let description = t
         .opt_with("description", |f| f.text().map(str::to_string))?
         .unwrap_or_default();
-    let duration_s = t
-        .req("duration_s")?
-        .number_in(Bounds::POSITIVE.at_most(3600.0))?;
+    let duration_field = t.req("duration_s")?;
+    let duration_s = duration_field.number_in(ranges::DURATION_S)?;
     let seed = t.opt_with("seed", Field::u64)?.unwrap_or(0);
-    let timing = read_timing(t.req("timing")?.table()?)?;
+    let timing = read_timing(t.req("timing")?.table()?, &duration_field, duration_s)?;
     let robot = read_robot(t.req("robot")?.table()?)?;
     let environment = t.opt_with("environment", |f| read_environment(f.table()?))?;
     let controller = read_controller(ctx, t.req("controller")?.table()?)?;
@@ -130,6 +133,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
     let safety = t
         .opt_with("safety", |f| read_safety(f.table()?))?
         .unwrap_or_default();
+    check_initial_speeds(ctx, &robot, &safety)?;
     let sensors = t
         .opt_with("sensors", |f| {
             realism::read_sensors(f.table()?, robot.sensor.is_some())
@@ -140,7 +144,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         .unwrap_or_default();
     let processor = t.opt_with("processor", |f| realism::read_processor(f.table()?))?;
     let model_error = t.opt_with("model_error", |f| realism::read_model_error(f.table()?))?;
-    let video = t.opt_with("video", |f| video::read_video(f.table()?))?;
+    let video = t.opt_with("video", |f| video::read_video(f.table()?, duration_s))?;
     t.finish()?;
     Ok(Scene {
         path: PathBuf::new(),
@@ -165,6 +169,58 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         video,
         locations: Locations::default(),
     })
+}
+
+/// `name`: a name, not a path, since `out/<name>` is the default output directory:
+/// `[A-Za-z0-9_.-]+`, neither `.` nor containing `..`.
+fn scene_name(field: &Field<'_>) -> Result<String, SceneError> {
+    let name = field.nonempty_text()?;
+    if name == "." || name.contains("..") {
+        return Err(field.error(format!(
+            "the scene name `{}` would leave the out/ directory: no `..` and not `.` (choose a \
+             directory with `--out` or `output.dir`)",
+            error::quote(name)
+        )));
+    }
+    let allowed = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '-');
+    if let Some(bad) = name.chars().find(|c| !allowed(*c)) {
+        let what = match bad {
+            '/' | '\\' => "a path separator".to_string(),
+            c if c.is_whitespace() || c.is_control() => format!("{:?}", c.to_string()),
+            c => format!("`{c}`"),
+        };
+        return Err(field.error(format!(
+            "the scene name `{}` contains {what}: a name is letters, digits, `_`, `.` and `-` \
+             only (outputs go to out/<name>; choose a directory with `--out` or `output.dir`)",
+            error::quote(name)
+        )));
+    }
+    Ok(name.to_string())
+}
+
+/// Each `robot.initial_qd` within `safety.max_joint_speed_rad_s`: a faster start would stop
+/// the run at its first physics step.
+fn check_initial_speeds(
+    ctx: &Ctx<'_>,
+    robot: &RobotSpec,
+    safety: &Safety,
+) -> Result<(), SceneError> {
+    let limit = safety.max_joint_speed_rad_s;
+    let Some((joint, qd)) = robot.initial_qd.iter().find(|(_, qd)| qd.abs() > limit) else {
+        return Ok(());
+    };
+    let key = format!("robot.initial_qd.{joint}");
+    let offset = ctx.locations.borrow().offset(&key).unwrap_or(0);
+    Err(ctx.error(
+        offset,
+        &key,
+        format!(
+            "{} is faster than safety.max_joint_speed_rad_s = {}: the run would stop at its first \
+             physics step",
+            reader::number_text(*qd),
+            reader::number_text(limit)
+        ),
+    ))
 }
 
 impl Scene {

@@ -233,6 +233,9 @@ pub struct ControllerSpec {
     pub command: CommandKind,
     /// Free-form parameters handed to the plugin.
     pub params: BTreeMap<String, ParamValue>,
+    /// Longest wall-clock time one `step` call may take, ms (`controller.max_step_ms`): a
+    /// slower step ends the run with status `timeout`; none without the key.
+    pub max_step_ms: Option<f64>,
 }
 
 /// What a controller's output means.
@@ -318,6 +321,9 @@ pub struct Safety {
     pub max_kinetic_energy_j: f64,
     /// Maximum speed of any joint, rad/s (or m/s).
     pub max_joint_speed_rad_s: f64,
+    /// Longest wall-clock time of the run loop, s (`safety.max_wall_s`): past it the run ends
+    /// with status `timeout`; none without the key.
+    pub max_wall_s: Option<f64>,
 }
 
 impl Default for Safety {
@@ -325,6 +331,7 @@ impl Default for Safety {
         Safety {
             max_kinetic_energy_j: 1e4,
             max_joint_speed_rad_s: 50.0,
+            max_wall_s: None,
         }
     }
 }

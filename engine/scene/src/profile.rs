@@ -2,7 +2,8 @@
 
 use std::f64::consts::TAU;
 
-use crate::reader::{Bounds, Field, Result, Table};
+use crate::ranges::{FREQUENCY_HZ, PHASE_RAD, REFERENCE_TIME_S, REFERENCE_VALUE};
+use crate::reader::{number_text, Bounds, Field, Result, Table};
 
 /// A scalar signal of time.
 #[derive(Debug, Clone, PartialEq)]
@@ -115,8 +116,8 @@ const KINDS: &str = "constant, step, ramp, table, sine";
 /// also the time of a `step` profile (the two would otherwise share one key).
 pub(crate) fn read_profile(table: &mut Table<'_>, event_at_s: Option<f64>) -> Result<Profile> {
     let kind_field = table.req("profile")?;
-    let number = |t: &mut Table<'_>, key| t.req(key)?.number();
-    let time = |t: &mut Table<'_>, key| t.req(key)?.number_in(Bounds::NON_NEGATIVE);
+    let number = |t: &mut Table<'_>, key| t.req(key)?.number_in(REFERENCE_VALUE);
+    let time = |t: &mut Table<'_>, key| t.req(key)?.number_in(REFERENCE_TIME_S);
     match kind_field.text()? {
         "constant" => Ok(Profile::Constant {
             value: number(table, "value")?,
@@ -136,21 +137,22 @@ pub(crate) fn read_profile(table: &mut Table<'_>, event_at_s: Option<f64>) -> Re
         "sine" => Ok(Profile::Sine {
             offset: number(table, "offset")?,
             amplitude: number(table, "amplitude")?,
-            frequency_hz: table.req("frequency_hz")?.number_in(Bounds::NON_NEGATIVE)?,
-            phase_rad: table.opt_with("phase_rad", Field::number)?.unwrap_or(0.0),
+            frequency_hz: table.req("frequency_hz")?.number_in(FREQUENCY_HZ)?,
+            phase_rad: table.number_in_or("phase_rad", PHASE_RAD, 0.0)?,
         }),
         other => Err(kind_field.error(format!(
-            "unknown profile `{other}`; expected one of {KINDS}"
+            "unknown profile `{}`; expected one of {KINDS}",
+            crate::error::quote(other)
         ))),
     }
 }
 
 fn read_ramp(table: &mut Table<'_>) -> Result<Profile> {
-    let from = table.req("from")?.number()?;
-    let to = table.req("to")?.number()?;
-    let start_s = table.req("start_s")?.number_in(Bounds::NON_NEGATIVE)?;
+    let from = table.req("from")?.number_in(REFERENCE_VALUE)?;
+    let to = table.req("to")?.number_in(REFERENCE_VALUE)?;
+    let start_s = table.req("start_s")?.number_in(REFERENCE_TIME_S)?;
     let end_field = table.req("end_s")?;
-    let end_s = end_field.number()?;
+    let end_s = end_field.number_in(REFERENCE_TIME_S)?;
     if end_s <= start_s {
         return Err(end_field.error(format!(
             "{end_s} is out of range: must be > start_s = {start_s}"
@@ -164,7 +166,8 @@ fn read_ramp(table: &mut Table<'_>) -> Result<Profile> {
     })
 }
 
-/// `[[t, v], …]` with at least one point, t ≥ 0 and strictly increasing.
+/// `[[t, v], …]` with at least one point, t ≥ 0 and strictly increasing (t within
+/// [`REFERENCE_TIME_S`], v within [`REFERENCE_VALUE`]).
 fn read_points(field: &Field<'_>) -> Result<Vec<(f64, f64)>> {
     let items = field.items()?;
     if items.is_empty() {
@@ -175,6 +178,20 @@ fn read_points(field: &Field<'_>) -> Result<Vec<(f64, f64)>> {
         let [t, v] = item.fixed::<2>(Bounds::ANY)?;
         match points.last() {
             _ if t < 0.0 => return Err(item.error(format!("t = {t} must be ≥ 0"))),
+            _ if !REFERENCE_TIME_S.contains(t) => {
+                return Err(item.error(format!(
+                    "t = {} is out of range: {}",
+                    number_text(t),
+                    REFERENCE_TIME_S.describe()
+                )))
+            }
+            _ if !REFERENCE_VALUE.contains(v) => {
+                return Err(item.error(format!(
+                    "value {} is out of range: {}",
+                    number_text(v),
+                    REFERENCE_VALUE.describe()
+                )))
+            }
             Some(&(prev, _)) if t <= prev => {
                 return Err(item.error(format!(
                     "t = {t} must be greater than the previous point's t = {prev}"

@@ -10,6 +10,7 @@ use forcelab_devices::DeviceError;
 use toml::de::{DeInteger, DeTable, DeValue};
 use toml::Spanned;
 
+pub(crate) use forcelab_devices::bounds::number_text;
 pub(crate) use forcelab_devices::Bounds;
 
 use crate::error::SceneError;
@@ -55,10 +56,17 @@ fn kind_of(value: &DeValue<'_>) -> &'static str {
     }
 }
 
-/// The value of a TOML integer, if it fits an `i128`.
-fn integer_value(i: &DeInteger<'_>) -> Option<i128> {
+/// The value of a TOML integer; TOML requires an error for one beyond the 64-bit signed range.
+fn integer_value(i: &DeInteger<'_>) -> std::result::Result<i64, String> {
     let digits: String = i.as_str().chars().filter(|c| *c != '_').collect();
-    i128::from_str_radix(&digits, i.radix()).ok()
+    i64::from_str_radix(&digits, i.radix()).map_err(|_| {
+        format!(
+            "integer {} is beyond the range of a TOML integer ({} … {})",
+            crate::error::quote(i.as_str()),
+            i64::MIN,
+            i64::MAX
+        )
+    })
 }
 
 /// `key_path` of `key` inside the table at `parent` (`""` for the document root).
@@ -102,10 +110,14 @@ impl<'a> Field<'a> {
         ))
     }
 
-    /// A finite number (integers are accepted).
+    /// A finite number (integers are accepted, within the TOML integer range).
     pub fn number(&self) -> Result<f64> {
         let parsed = match self.value {
-            DeValue::Integer(i) => integer_value(i).map(|v| v as f64),
+            DeValue::Integer(i) => Some(integer_value(i).map_err(|m| {
+                self.error(format!(
+                    "{m}; write a float (`1.8e19`) for a number that large"
+                ))
+            })? as f64),
             DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
             _ => return Err(self.type_error("a number")),
         };
@@ -121,20 +133,24 @@ impl<'a> Field<'a> {
         if bounds.contains(v) {
             Ok(v)
         } else {
-            Err(self.error(format!("{v} is out of range: {}", bounds.describe())))
+            Err(self.error(format!(
+                "{} is out of range: {}",
+                number_text(v),
+                bounds.describe()
+            )))
         }
     }
 
-    /// A non-negative integer.
+    /// A non-negative integer (at most 2^63 − 1, the TOML integer range).
     pub fn u64(&self) -> Result<u64> {
         let DeValue::Integer(i) = self.value else {
             return Err(self.type_error("an integer"));
         };
-        let v = integer_value(i).ok_or_else(|| self.error("integer does not fit 128 bits"))?;
+        let v = integer_value(i).map_err(|m| self.error(m))?;
         u64::try_from(v).map_err(|_| {
             self.error(format!(
                 "{v} is out of range: must be ≥ 0 and ≤ {}",
-                u64::MAX
+                i64::MAX
             ))
         })
     }
@@ -326,7 +342,7 @@ impl<'a> Table<'a> {
         } = &e
         {
             if let Some(v) = self.map.get(*parameter) {
-                let message = format!("{value} is out of range: {reason}");
+                let message = format!("{} is out of range: {reason}", number_text(*value));
                 return self
                     .ctx
                     .error(v.span().start, &self.path_of(parameter), message);
@@ -361,7 +377,11 @@ impl<'a> Table<'a> {
         Err(self.ctx.error(
             key.span().start,
             &self.path_of(name),
-            format!("unknown key `{name}`; allowed keys: {}", allowed.join(", ")),
+            format!(
+                "unknown key `{}`; allowed keys: {}",
+                crate::error::quote(name),
+                allowed.join(", ")
+            ),
         ))
     }
 }

@@ -15,6 +15,8 @@ use forcelab_devices::resolver::ResolverConfig;
 use forcelab_devices::strain_gauge::StrainGaugeConfig;
 use forcelab_devices::DeviceError;
 
+use crate::error::quote;
+use crate::ranges;
 use crate::reader::{Bounds, Field, Result, Table};
 
 /// `[sensors]`: each detail's config is the device's own type (`forcelab_devices`), with its
@@ -131,7 +133,8 @@ fn read_delivery(t: &mut Table<'_>) -> Result<Delivery> {
             "on_request" => true,
             other => {
                 return Err(f.error(format!(
-                    "unknown delivery `{other}`; expected one of stream, on_request"
+                    "unknown delivery `{}`; expected one of stream, on_request",
+                    quote(other)
                 )))
             }
         },
@@ -213,8 +216,16 @@ pub(crate) fn read_actuators(mut t: Table<'_>) -> Result<ActuatorSpec> {
     };
     let spec = ActuatorSpec {
         amplifier,
-        friction_scale: t.number_in_or("friction_scale", Bounds::NON_NEGATIVE, d.friction_scale)?,
-        damping_scale: t.number_in_or("damping_scale", Bounds::NON_NEGATIVE, d.damping_scale)?,
+        friction_scale: t.number_in_or(
+            "friction_scale",
+            ranges::JOINT_LOSS_SCALE,
+            d.friction_scale,
+        )?,
+        damping_scale: t.number_in_or(
+            "damping_scale",
+            ranges::JOINT_LOSS_SCALE,
+            d.damping_scale,
+        )?,
         rate_servo: t.opt_with("rate_servo", |f| read_rate_servo(f.table()?))?,
     };
     t.finish_with(spec, |s| s.amplifier.validate())
@@ -272,7 +283,8 @@ pub(crate) fn read_processor(mut t: Table<'_>) -> Result<ProcessorConfig> {
             ProcessorSet::from_name(name).ok_or_else(|| {
                 let known: Vec<&str> = ProcessorSet::ALL.iter().map(|s| s.name()).collect();
                 f.error(format!(
-                    "unknown processor model `{name}`; expected {}",
+                    "unknown processor model `{}`; expected {}",
+                    quote(name),
                     known.join(", ")
                 ))
             })?
@@ -297,7 +309,8 @@ pub(crate) fn read_processor(mut t: Table<'_>) -> Result<ProcessorConfig> {
                 .find(|i| i.text().ok() == Some(&name));
             let at = item.as_ref().unwrap_or(&field);
             Err(at.error(format!(
-                "unknown routine `{name}`; the cost table has: {known}"
+                "unknown routine `{}`; the cost table has: {known}",
+                quote(&name)
             )))
         }
         (Err(e), _) => Err(t.device_error(e)),
@@ -307,28 +320,30 @@ pub(crate) fn read_processor(mut t: Table<'_>) -> Result<ProcessorConfig> {
 
 /// Reads `[model_error]`.
 pub(crate) fn read_model_error(mut t: Table<'_>) -> Result<ModelErrorSpec> {
-    let triples = |f: &Field<'_>| -> Result<BTreeMap<String, [f64; 3]>> {
-        f.table()?
-            .entries()
-            .into_iter()
-            .map(|(k, v)| Ok((k.to_string(), v.fixed(Bounds::ANY)?)))
-            .collect()
+    let triples = |bounds: Bounds| {
+        move |f: &Field<'_>| -> Result<BTreeMap<String, [f64; 3]>> {
+            f.table()?
+                .entries()
+                .into_iter()
+                .map(|(k, v)| Ok((k.to_string(), v.fixed(bounds)?)))
+                .collect()
+        }
     };
     let spec = ModelErrorSpec {
         joint_origin_rpy_rad: t
-            .opt_with("joint_origin_rpy_rad", triples)?
+            .opt_with("joint_origin_rpy_rad", triples(ranges::ORIGIN_RPY_RAD))?
             .unwrap_or_default(),
         joint_origin_xyz_m: t
-            .opt_with("joint_origin_xyz_m", triples)?
+            .opt_with("joint_origin_xyz_m", triples(ranges::ORIGIN_XYZ_M))?
             .unwrap_or_default(),
-        mass_scale: t.number_in_or("mass_scale", Bounds::POSITIVE, 1.0)?,
-        inertia_scale: t.number_in_or("inertia_scale", Bounds::POSITIVE, 1.0)?,
+        mass_scale: t.number_in_or("mass_scale", ranges::MODEL_SCALE, 1.0)?,
+        inertia_scale: t.number_in_or("inertia_scale", ranges::MODEL_SCALE, 1.0)?,
         link_mass_kg: t
             .opt_with("link_mass_kg", |f| {
                 f.table()?
                     .entries()
                     .into_iter()
-                    .map(|(k, v)| Ok((k.to_string(), v.number_in(Bounds::POSITIVE)?)))
+                    .map(|(k, v)| Ok((k.to_string(), v.number_in(ranges::LINK_MASS_KG)?)))
                     .collect()
             })?
             .unwrap_or_default(),

@@ -5,10 +5,12 @@ use std::path::PathBuf;
 
 use toml::de::DeValue;
 
+use crate::error::quote;
 use crate::model::{
     CommandKind, ControllerSpec, EnvironmentSpec, Hardening, Material, OutputSpec, ParamValue,
     Preset, RobotSpec, Safety, SensorSpec,
 };
+use crate::ranges;
 use crate::reader::{Bounds, Ctx, Field, Result, Table};
 
 /// Reads `[robot]`.
@@ -16,14 +18,18 @@ pub(crate) fn read_robot(mut t: Table<'_>) -> Result<RobotSpec> {
     let robot = RobotSpec {
         urdf: t.req("urdf")?.resolved_path()?,
         package_paths: t.opt_with("package_paths", paths)?.unwrap_or_default(),
-        initial_q: t.opt_with("initial_q", joint_values)?.unwrap_or_default(),
-        initial_qd: t.opt_with("initial_qd", joint_values)?.unwrap_or_default(),
+        initial_q: t
+            .opt_with("initial_q", |f| joint_values(f, ranges::INITIAL_Q))?
+            .unwrap_or_default(),
+        initial_qd: t
+            .opt_with("initial_qd", |f| joint_values(f, ranges::INITIAL_QD))?
+            .unwrap_or_default(),
         tool_link: t.opt_with("tool_link", |f| Ok(f.nonempty_text()?.to_string()))?,
         contact_links: t
             .opt_with("contact_links", Field::texts)?
             .unwrap_or_default(),
         gravity_m_s2: t
-            .opt_with("gravity_m_s2", |f| f.fixed(Bounds::ANY))?
+            .opt_with("gravity_m_s2", |f| f.fixed(ranges::GRAVITY_M_S2))?
             .unwrap_or([0.0, 0.0, -9.81]),
         joint_dynamics: t
             .opt_with("joint_dynamics", Field::boolean)?
@@ -39,13 +45,13 @@ fn paths(field: &Field<'_>) -> Result<Vec<PathBuf>> {
     field.items()?.iter().map(Field::resolved_path).collect()
 }
 
-/// A table of joint name → number.
-fn joint_values(field: &Field<'_>) -> Result<BTreeMap<String, f64>> {
+/// A table of joint name → number within `bounds`.
+fn joint_values(field: &Field<'_>, bounds: Bounds) -> Result<BTreeMap<String, f64>> {
     let table = field.table()?;
     table
         .entries()
         .into_iter()
-        .map(|(key, value)| Ok((key.to_string(), value.number()?)))
+        .map(|(key, value)| Ok((key.to_string(), value.number_in(bounds)?)))
         .collect()
 }
 
@@ -57,22 +63,22 @@ fn read_sensor(mut t: Table<'_>) -> Result<SensorSpec> {
     let stiffness_n_m = triple(
         "stiffness_n_m",
         SensorSpec::DEFAULT_STIFFNESS_N_M,
-        Bounds::POSITIVE,
+        ranges::SENSOR_STIFFNESS_N_M,
     )?;
     let stiffness_nm_rad = triple(
         "stiffness_nm_rad",
         SensorSpec::DEFAULT_STIFFNESS_NM_RAD,
-        Bounds::POSITIVE,
+        ranges::SENSOR_STIFFNESS_NM_RAD,
     )?;
     let damping_n_s_m = triple(
         "damping_n_s_m",
         SensorSpec::DEFAULT_DAMPING_N_S_M,
-        Bounds::NON_NEGATIVE,
+        ranges::SENSOR_DAMPING_N_S_M,
     )?;
     let damping_nm_s_rad = triple(
         "damping_nm_s_rad",
         SensorSpec::DEFAULT_DAMPING_NM_S_RAD,
-        Bounds::NON_NEGATIVE,
+        ranges::SENSOR_DAMPING_NM_S_RAD,
     )?;
     let sensor = SensorSpec {
         joint: t.req("joint")?.nonempty_text()?.to_string(),
@@ -91,28 +97,29 @@ pub(crate) fn preset(field: &Field<'_>) -> Result<Preset> {
     Preset::from_name(name).ok_or_else(|| {
         let names: Vec<&str> = Preset::ALL.iter().map(|p| p.name()).collect();
         field.error(format!(
-            "unknown preset `{name}`; expected one of {}",
+            "unknown preset `{}`; expected one of {}",
+            quote(name),
             names.join(", ")
         ))
     })
 }
 
-/// A stiffness in N/m (> 0).
+/// An environment stiffness in N/m ([`ranges::ENV_STIFFNESS_N_M`]).
 pub(crate) fn stiffness(field: &Field<'_>) -> Result<f64> {
-    field.number_in(Bounds::POSITIVE)
+    field.number_in(ranges::ENV_STIFFNESS_N_M)
 }
 
-/// A damping in N·s/m (≥ 0).
+/// An environment damping in N·s/m ([`ranges::ENV_DAMPING_N_S_M`]).
 pub(crate) fn damping(field: &Field<'_>) -> Result<f64> {
-    field.number_in(Bounds::NON_NEGATIVE)
+    field.number_in(ranges::ENV_DAMPING_N_S_M)
 }
 
-/// `hardening_depth_m` (m, > 0) and `hardened_stiffness_n_m` (N/m, > 0) of table `t`: both
-/// or neither.
+/// `hardening_depth_m` (m, [`ranges::HARDENING_DEPTH_M`]) and `hardened_stiffness_n_m` (N/m,
+/// as [`stiffness`]) of table `t`: both or neither.
 pub(crate) fn hardening(t: &mut Table<'_>) -> Result<Option<Hardening>> {
     let depth = t.opt("hardening_depth_m");
     let stiff = t.opt("hardened_stiffness_n_m");
-    let depth_m = |f: &Field<'_>| f.number_in(Bounds::POSITIVE);
+    let depth_m = |f: &Field<'_>| f.number_in(ranges::HARDENING_DEPTH_M);
     match (depth, stiff) {
         (None, None) => Ok(None),
         (Some(d), Some(k)) => Ok(Some(Hardening {
@@ -139,23 +146,27 @@ pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
     let preset = t.req("preset").and_then(|f| preset(&f))?;
     let base = preset.material();
     let material = Material {
-        stiffness_n_m: t.number_in_or("stiffness_n_m", Bounds::POSITIVE, base.stiffness_n_m)?,
-        damping_n_s_m: t.number_in_or("damping_n_s_m", Bounds::NON_NEGATIVE, base.damping_n_s_m)?,
-        mass_kg: t.number_in_or("mass_kg", Bounds::POSITIVE, base.mass_kg)?,
+        stiffness_n_m: t
+            .opt_with("stiffness_n_m", stiffness)?
+            .unwrap_or(base.stiffness_n_m),
+        damping_n_s_m: t
+            .opt_with("damping_n_s_m", damping)?
+            .unwrap_or(base.damping_n_s_m),
+        mass_kg: t.number_in_or("mass_kg", ranges::ENV_MASS_KG, base.mass_kg)?,
         hardening: hardening(&mut t)?.or(base.hardening),
     };
     let env = EnvironmentSpec {
         preset,
         material,
-        friction: t.number_in_or("friction", Bounds::NON_NEGATIVE, 0.3)?,
-        surface_point_m: t.req("surface_point_m")?.fixed(Bounds::ANY)?,
+        friction: t.number_in_or("friction", ranges::FRICTION, 0.3)?,
+        surface_point_m: t.req("surface_point_m")?.fixed(ranges::SURFACE_POINT_M)?,
         surface_normal: t
             .opt_with("surface_normal", unit_vector)?
             .unwrap_or([0.0, 0.0, 1.0]),
         size_m: t
-            .opt_with("size_m", |f| f.fixed(Bounds::POSITIVE))?
+            .opt_with("size_m", |f| f.fixed(ranges::SIZE_M))?
             .unwrap_or([0.2, 0.2, 0.05]),
-        d0_m: t.opt_with("d0_m", Field::number)?.unwrap_or(0.0),
+        d0_m: t.number_in_or("d0_m", ranges::OFFSET_M, 0.0)?,
     };
     t.finish()?;
     Ok(env)
@@ -163,7 +174,7 @@ pub(crate) fn read_environment(mut t: Table<'_>) -> Result<EnvironmentSpec> {
 
 /// A non-zero 3-vector, normalised.
 fn unit_vector(field: &Field<'_>) -> Result<[f64; 3]> {
-    let v: [f64; 3] = field.fixed(Bounds::ANY)?;
+    let v: [f64; 3] = field.fixed(ranges::SURFACE_NORMAL)?;
     let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
     if norm > 0.0 && norm.is_finite() {
         Ok(v.map(|x| x / norm))
@@ -183,10 +194,14 @@ pub(crate) fn read_controller(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Control
         params: t
             .opt_with("params", |f| params(ctx, f))?
             .unwrap_or_default(),
+        max_step_ms: t.opt_with("max_step_ms", |f| f.number_in(MAX_STEP_MS))?,
     };
     t.finish()?;
     Ok(spec)
 }
+
+/// `controller.max_step_ms`: more than 0, at most a minute.
+const MAX_STEP_MS: Bounds = Bounds::POSITIVE.at_most(60_000.0);
 
 /// A plugin name stays as written; a path (a separator or a library extension) is resolved.
 fn plugin_location(ctx: &Ctx<'_>, plugin: &str) -> String {
@@ -207,7 +222,8 @@ fn command_kind(field: &Field<'_>) -> Result<CommandKind> {
         "torque" => Ok(CommandKind::JointTorque),
         "rate" => Ok(CommandKind::JointRate),
         other => Err(field.error(format!(
-            "unknown command `{other}`; expected one of torque, rate"
+            "unknown command `{}`; expected one of torque, rate",
+            quote(other)
         ))),
     }
 }
@@ -251,14 +267,15 @@ pub(crate) fn read_safety(mut t: Table<'_>) -> Result<Safety> {
     let safety = Safety {
         max_kinetic_energy_j: t.number_in_or(
             "max_kinetic_energy_j",
-            Bounds::POSITIVE,
+            ranges::MAX_KINETIC_ENERGY_J,
             defaults.max_kinetic_energy_j,
         )?,
         max_joint_speed_rad_s: t.number_in_or(
             "max_joint_speed_rad_s",
-            Bounds::POSITIVE,
+            ranges::MAX_JOINT_SPEED_RAD_S,
             defaults.max_joint_speed_rad_s,
         )?,
+        max_wall_s: t.opt_with("max_wall_s", |f| f.number_in(Bounds::POSITIVE))?,
     };
     t.finish()?;
     Ok(safety)

@@ -380,7 +380,7 @@ fn rejects_out_of_range_values() {
         5,
         19,
         "timing.control_rate_hz",
-        "must be > 0 and ≤ 100000",
+        "must be ≥ 1 and ≤ 100000",
     );
     let safety = with("[safety]\nmax_joint_speed_rad_s = -5\n");
     assert_error(
@@ -440,7 +440,7 @@ fn rejects_a_physics_dt_that_does_not_divide_the_period() {
         6,
         16,
         "timing.physics_dt_s",
-        "must be > 0 and ≤ 0.001",
+        "must be ≥ 1e-7 and ≤ 0.001",
     );
 }
 
@@ -680,7 +680,7 @@ fn rejects_bad_hardening() {
         16,
         26,
         "environment.hardened_stiffness_n_m",
-        "must be > 0",
+        "must be ≥ 1 and ≤ 1e8",
     );
     assert_error(
         &with(&format!("{env}hardened_stiffness_n_m = \"stiff\"\n")),
@@ -1176,4 +1176,351 @@ fn strain_gauge_excludes_the_lord_sensor_and_needs_a_sensor_joint() {
     assert_eq!(e.key_path, "sensors.strain_gauge", "{e}");
     assert_eq!((e.line, e.column), (12, 1), "{e}");
     assert!(e.message.contains("[robot.sensor]"), "{e}");
+}
+
+#[test]
+fn watchdog_limits_are_optional_and_positive() {
+    let s = scene(BASE);
+    assert_eq!(
+        (s.controller.max_step_ms, s.safety.max_wall_s),
+        (None, None)
+    );
+    let s = scene(&with("max_step_ms = 50\n\n[safety]\nmax_wall_s = 2.5\n"));
+    assert_eq!(
+        (s.controller.max_step_ms, s.safety.max_wall_s),
+        (Some(50.0), Some(2.5))
+    );
+    assert_error(
+        &with("max_step_ms = 0\n"),
+        12,
+        15,
+        "controller.max_step_ms",
+        "must be > 0 and ≤ 60000",
+    );
+    assert_error(
+        &with("[safety]\nmax_wall_s = -1\n"),
+        13,
+        14,
+        "safety.max_wall_s",
+        "must be > 0",
+    );
+}
+
+// ---- bounded scenes (issue 11): every number in its range, a name that is no path ----------
+
+#[test]
+fn integers_beyond_the_toml_range_are_errors() {
+    let big = format!("seed = 18446744073709551616\n{BASE}");
+    assert_error(&big, 1, 8, "seed", "beyond the range of a TOML integer");
+    let max = format!("seed = 9223372036854775807\n{BASE}");
+    assert_eq!(scene(&max).seed, i64::MAX as u64);
+    // Also where any number goes (integers become numbers).
+    let param = with("[controller.params]\nk = 9223372036854775808\n");
+    assert_error(
+        &param,
+        13,
+        5,
+        "controller.params.k",
+        "integer 9223372036854775808 is beyond the range of a TOML integer",
+    );
+    let hex = with("[controller.params]\nk = 0xffff_ffff_ffff_ffff\n");
+    assert_error(&hex, 13, 5, "controller.params.k", "beyond the range");
+}
+
+#[test]
+fn out_of_range_numbers_give_the_range_in_compact_form() {
+    let env = "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 0, 0]\n";
+    assert_error(
+        &with(&format!("{env}stiffness_n_m = 1.8e19\n")),
+        15,
+        17,
+        "environment.stiffness_n_m",
+        "1.8e19 is out of range: must be ≥ 1 and ≤ 1e8",
+    );
+    assert_error(
+        &with("[references.force_n]\nprofile = \"constant\"\nvalue = 1.8e19\n"),
+        14,
+        9,
+        "references.force_n.value",
+        "1.8e19 is out of range: must be ≥ -1e6 and ≤ 1e6",
+    );
+    let cases: [(&str, usize, usize, &str, &str); 12] = [
+        (
+            "[robot.sensor]\njoint = \"s\"\nstiffness_n_m = [1e7, 1e19, 1e7]\n",
+            14,
+            23,
+            "robot.sensor.stiffness_n_m[1]",
+            "must be ≥ 1 and ≤ 1e10",
+        ),
+        (
+            &format!("{env}mass_kg = 0\n"),
+            15,
+            11,
+            "environment.mass_kg",
+            "must be ≥ 1e-4 and ≤ 1000",
+        ),
+        (
+            &format!("{env}friction = 100\n"),
+            15,
+            12,
+            "environment.friction",
+            "must be ≥ 0 and ≤ 10",
+        ),
+        (
+            "[environment]\npreset = \"aluminium\"\nsurface_point_m = [0, 1e9, 0]\n",
+            14,
+            23,
+            "environment.surface_point_m[1]",
+            "must be ≥ -100 and ≤ 100",
+        ),
+        (
+            &format!("{env}size_m = [0.2, 0.2, 0]\n"),
+            15,
+            21,
+            "environment.size_m[2]",
+            "must be ≥ 1e-4 and ≤ 100",
+        ),
+        (
+            &format!("{env}[[events]]\nat_s = 1\naction = \"move_surface\"\ndelta_m = 100\n"),
+            18,
+            11,
+            "events[0].delta_m",
+            "must be ≥ -10 and ≤ 10",
+        ),
+        (
+            "[references.x]\nprofile = \"sine\"\noffset = 0\namplitude = 1\nfrequency_hz = 1e9\n",
+            16,
+            16,
+            "references.x.frequency_hz",
+            "must be ≥ 0 and ≤ 100000",
+        ),
+        (
+            "[references.x]\nprofile = \"table\"\npoints = [[0, 1], [1, 1e300]]\n",
+            14,
+            19,
+            "references.x.points[1]",
+            "value 1e300 is out of range",
+        ),
+        (
+            "[safety]\nmax_kinetic_energy_j = 1e300\n",
+            13,
+            24,
+            "safety.max_kinetic_energy_j",
+            "must be > 0 and ≤ 1e15",
+        ),
+        (
+            "[model_error]\nmass_scale = 1e9\n",
+            13,
+            14,
+            "model_error.mass_scale",
+            "must be ≥ 0.001 and ≤ 1000",
+        ),
+        (
+            "[actuators]\nfriction_scale = 1e9\n",
+            13,
+            18,
+            "actuators.friction_scale",
+            "must be ≥ 0 and ≤ 1000",
+        ),
+        (
+            "[sensors.force_torque]\nforce_noise_n = 1e9\n",
+            13,
+            17,
+            "sensors.force_torque.force_noise_n",
+            "1e9 is out of range: must be ≥ 0 and ≤ 10000",
+        ),
+    ];
+    for (tail, line, column, key, needle) in cases {
+        let text = if tail.starts_with("[sensors") {
+            with_sensor_joint(tail)
+        } else {
+            with(tail)
+        };
+        let line = if text.starts_with(BASE) {
+            line
+        } else {
+            line + 2
+        };
+        assert_error(&text, line, column, key, needle);
+    }
+    let gravity = BASE.replace(
+        "urdf = \"robot.urdf\"\n",
+        "urdf = \"robot.urdf\"\ngravity_m_s2 = [0, 0, -1e5]\n",
+    );
+    assert_error(
+        &gravity,
+        9,
+        23,
+        "robot.gravity_m_s2[2]",
+        "must be ≥ -1000 and ≤ 1000",
+    );
+}
+
+#[test]
+fn the_scene_name_is_a_name_not_a_path() {
+    for bad in [
+        "/abs/dir", "../../x", "a/b", "a\\\\b", "..", ".", "x..y", "my scene", "é",
+    ] {
+        let text = BASE.replace("name = \"t\"", &format!("name = \"{bad}\""));
+        let e = error(&text);
+        assert_eq!(
+            (e.line, e.column, e.key_path.as_str()),
+            (1, 8, "name"),
+            "{e}"
+        );
+        assert!(e.message.contains("--out"), "{e}");
+    }
+    let e = error(&BASE.replace("name = \"t\"", "name = \"../../x\""));
+    assert!(e.message.contains("would leave the out/ directory"), "{e}");
+    let e = error(&BASE.replace("name = \"t\"", "name = \"/abs/dir\""));
+    assert!(e.message.contains("contains a path separator"), "{e}");
+    for good in ["arm_press", "v1.2-final", "A.b_c-9"] {
+        let text = BASE.replace("name = \"t\"", &format!("name = \"{good}\""));
+        assert_eq!(scene(&text).name, good);
+    }
+}
+
+#[test]
+fn a_scene_shorter_than_one_control_period_is_an_error() {
+    // The issue's cases: a 1000 s period (hung for 1e7 steps) and sub-tick durations.
+    assert_error(
+        &BASE.replace("control_rate_hz = 1000.0", "control_rate_hz = 0.001"),
+        5,
+        19,
+        "timing.control_rate_hz",
+        "0.001 is out of range: must be ≥ 1 and ≤ 100000",
+    );
+    assert_error(
+        &BASE.replace("control_rate_hz = 1000.0", "control_rate_hz = 1e-300"),
+        5,
+        19,
+        "timing.control_rate_hz",
+        "must be ≥ 1",
+    );
+    assert_error(
+        &BASE.replace("duration_s = 2.0", "duration_s = 5e-324"),
+        2,
+        14,
+        "duration_s",
+        "5e-324 s is shorter than one control period (1/control_rate_hz = 0.001 s)",
+    );
+    assert_error(
+        &BASE
+            .replace("duration_s = 2.0", "duration_s = 0.5")
+            .replace("control_rate_hz = 1000.0", "control_rate_hz = 1.0"),
+        2,
+        14,
+        "duration_s",
+        "make duration_s at least 1 s",
+    );
+    // Exactly one period is one tick.
+    let one = BASE.replace("duration_s = 2.0", "duration_s = 0.001");
+    assert_eq!(tick_count(0.001, scene(&one).timing.control_period_s), 1);
+}
+
+#[test]
+fn a_run_of_more_physics_steps_than_the_maximum_is_an_error() {
+    let text = BASE
+        .replace("duration_s = 2.0", "duration_s = 3600")
+        .replace(
+            "control_rate_hz = 1000.0",
+            "control_rate_hz = 1000.0\nphysics_dt_s = 1e-7",
+        );
+    assert_error(
+        &text,
+        6,
+        16,
+        "timing.physics_dt_s",
+        "the run would take 36000000000 physics steps (3600000 control ticks of 10000), more than the 1000000000",
+    );
+    // The longest scene at the default step is well within it.
+    let long = BASE.replace("duration_s = 2.0", "duration_s = 3600");
+    assert_eq!(scene(&long).timing.steps_per_tick, 10);
+}
+
+#[test]
+fn an_initial_speed_over_the_safety_bound_is_an_error_at_its_joint() {
+    let text = with("[safety]\nmax_joint_speed_rad_s = 3\n").replace(
+        "urdf = \"robot.urdf\"\n",
+        "urdf = \"robot.urdf\"\n[robot.initial_qd]\nj1 = 1\nj2 = -5\n",
+    );
+    assert_error(
+        &text,
+        11,
+        6,
+        "robot.initial_qd.j2",
+        "-5 is faster than safety.max_joint_speed_rad_s = 3",
+    );
+}
+
+#[test]
+fn a_video_of_too_many_frames_is_an_error() {
+    assert_error(
+        &with("[video]\nfps = 240\nspeed = 1e-4\n"),
+        14,
+        9,
+        "video.speed",
+        "2 s at 240 fps and speed 1e-4 is 4.800001e6 frames, more than the 1000000",
+    );
+    assert_error(
+        &with("[video]\nspeed = 1e-300\n"),
+        13,
+        9,
+        "video.speed",
+        "must be ≥ 1e-4 and ≤ 1000",
+    );
+    assert_eq!(
+        VideoSpec::default().check_frames(2.0),
+        Ok(()),
+        "61 frames are fine"
+    );
+}
+
+#[test]
+fn a_huge_unknown_key_gives_a_short_message() {
+    let key = "k".repeat(100_000);
+    let e = error(&format!("{BASE}{key} = 1\n"));
+    assert_eq!((e.line, e.column), (12, 1), "{e}");
+    assert!(e.message.len() < 400, "{} bytes", e.message.len());
+    assert!(e.message.contains("… (100000 bytes)"), "{e}");
+}
+
+#[test]
+fn scene_paths_that_are_not_regular_files_are_refused_before_reading() {
+    let e = load_scene(&std::env::temp_dir()).unwrap_err();
+    assert_eq!((e.line, e.column), (0, 0));
+    assert!(
+        e.to_string()
+            .ends_with(": cannot read the scene file: it is a directory, not a regular file"),
+        "{e}"
+    );
+    #[cfg(unix)]
+    {
+        let e = load_scene(Path::new("/dev/zero")).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "/dev/zero: cannot read the scene file: it is a character device, not a regular file"
+        );
+    }
+}
+
+#[test]
+fn every_bundled_scene_is_within_the_ranges() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let mut dirs = vec![root];
+    let mut loaded = 0;
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|e| e == "toml") {
+                if let Err(e) = load_scene(&path) {
+                    panic!("bundled scene rejected: {e}");
+                }
+                loaded += 1;
+            }
+        }
+    }
+    assert!(loaded >= 29, "{loaded} scenes");
 }

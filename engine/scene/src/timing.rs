@@ -1,7 +1,8 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
 use crate::model::Timing;
-use crate::reader::{Bounds, Field, Result, Table};
+use crate::ranges::{CONTROL_RATE_HZ, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S};
+use crate::reader::{number_text, Bounds, Field, Result, Table};
 
 /// The largest default physics step, s.
 const MAX_DEFAULT_DT_S: f64 = 1e-4;
@@ -10,16 +11,40 @@ const RATIO_TOLERANCE: f64 = 1e-9;
 /// Most physics steps per control tick accepted.
 const MAX_STEPS_PER_TICK: f64 = 1e6;
 
-/// Reads and checks `[timing]`.
-pub(crate) fn read_timing(mut table: Table<'_>) -> Result<Timing> {
-    let control_rate_hz = table
-        .req("control_rate_hz")?
-        .number_in(Bounds::POSITIVE.at_most(1e5))?;
+/// Reads and checks `[timing]` for a scene of `duration_s` (read from `duration`): at least
+/// one control period long, and at most [`MAX_PHYSICS_STEPS`] physics steps.
+pub(crate) fn read_timing(
+    mut table: Table<'_>,
+    duration: &Field<'_>,
+    duration_s: f64,
+) -> Result<Timing> {
+    let rate_field = table.req("control_rate_hz")?;
+    let control_rate_hz = rate_field.number_in(CONTROL_RATE_HZ)?;
     let control_period_s = 1.0 / control_rate_hz;
-    let steps = match table.opt("physics_dt_s") {
-        Some(field) => steps_for_dt(&field, control_period_s)?,
+    let ticks = tick_count(duration_s, control_period_s);
+    if duration_s / control_period_s < 1.0 - RATIO_TOLERANCE {
+        return Err(duration.error(format!(
+            "{} s is shorter than one control period (1/control_rate_hz = {} s): the run would \
+             have no control tick; make duration_s at least {} s",
+            number_text(duration_s),
+            number_text(control_period_s),
+            number_text(control_period_s)
+        )));
+    }
+    let dt_field = table.opt("physics_dt_s");
+    let steps = match &dt_field {
+        Some(field) => steps_for_dt(field, control_period_s)?,
         None => default_steps(control_period_s),
     };
+    let total = ticks.saturating_mul(u64::from(steps));
+    if total > MAX_PHYSICS_STEPS {
+        let at = dt_field.as_ref().unwrap_or(&rate_field);
+        return Err(at.error(format!(
+            "the run would take {total} physics steps ({ticks} control ticks of {steps}), more \
+             than the {MAX_PHYSICS_STEPS} a run may take: shorten duration_s or lengthen the \
+             physics step"
+        )));
+    }
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
     Ok(Timing {
@@ -31,18 +56,26 @@ pub(crate) fn read_timing(mut table: Table<'_>) -> Result<Timing> {
     })
 }
 
+/// Control ticks of a run of `duration_s` at `period_s`: tick k at k·T for every k·T before
+/// the end (to within 1e-9 of a period), the same count as the runtime's loop.
+pub fn tick_count(duration_s: f64, period_s: f64) -> u64 {
+    let ratio = duration_s / period_s;
+    // ratio ≤ 3600 s × 1e5 Hz: the cast is exact.
+    (ratio - RATIO_TOLERANCE).ceil().max(0.0) as u64
+}
+
 /// Steps of the largest dt ≤ 1e-4 s that divides `period_s`.
 pub(crate) fn default_steps(period_s: f64) -> u32 {
     let n = (period_s / MAX_DEFAULT_DT_S - RATIO_TOLERANCE)
         .ceil()
         .max(1.0);
-    // period_s ≥ 1e-5 s (rate ≤ 1e5 Hz) keeps this small; the cast saturates regardless.
+    // 1e-5 s ≤ period_s ≤ 1 s (rate 1 Hz … 100 kHz) keeps this ≤ 10 000.
     n as u32
 }
 
 /// Steps per tick for the given `physics_dt_s`, which must divide `period_s`.
 fn steps_for_dt(field: &Field<'_>, period_s: f64) -> Result<u32> {
-    let dt = field.number_in(Bounds::POSITIVE.at_most(period_s))?;
+    let dt = field.number_in(Bounds::between(MIN_PHYSICS_DT_S, period_s))?;
     let ratio = period_s / dt;
     let steps = ratio.round();
     if steps > MAX_STEPS_PER_TICK {

@@ -3,7 +3,8 @@
 //! defaults (`forcelab_render::RenderSettings::default()`, 30 fps, real time).
 
 use crate::error::SceneError;
-use crate::reader::{Bounds, Field, Result, Table};
+use crate::ranges::{self, VIDEO_MAX_FRAMES, VIDEO_SPEED};
+use crate::reader::{number_text, Bounds, Field, Result, Table};
 
 /// `[video]`: how a run is filmed.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,7 +15,7 @@ pub struct VideoSpec {
     pub height_px: u32,
     /// Video frames per second, in (0, 240] (30).
     pub fps: f64,
-    /// Simulated seconds per video second, > 0 (1; 0.05 = 20× slow motion).
+    /// Simulated seconds per video second, in [`VIDEO_SPEED`] (1; 0.05 = 20× slow motion).
     pub speed: f64,
     /// Background colour, RGBA 0…1.
     pub background_rgba: [f64; 4],
@@ -60,13 +61,39 @@ impl Default for VideoSpec {
     }
 }
 
+impl VideoSpec {
+    /// Frames a video of `duration_s` simulated seconds holds: ⌊duration · fps / speed⌋ + 1
+    /// (frame 0 at t = 0). A float: unchecked settings can ask for more than any integer.
+    pub fn frame_count(&self, duration_s: f64) -> f64 {
+        (duration_s * self.fps / self.speed).floor() + 1.0
+    }
+
+    /// Whether a video of `duration_s` stays within [`VIDEO_MAX_FRAMES`]; the error says how
+    /// many frames it would have and what to change.
+    pub fn check_frames(&self, duration_s: f64) -> std::result::Result<(), String> {
+        let frames = self.frame_count(duration_s);
+        if frames <= VIDEO_MAX_FRAMES as f64 {
+            return Ok(());
+        }
+        Err(format!(
+            "{} s at {} fps and speed {} is {} frames, more than the {VIDEO_MAX_FRAMES} a video \
+             may have: raise the speed or lower the fps",
+            number_text(duration_s),
+            number_text(self.fps),
+            number_text(self.speed),
+            number_text(frames)
+        ))
+    }
+}
+
 /// Smallest and largest image side, pixels.
 pub const VIDEO_SIDE_PX: (u32, u32) = (16, 7680);
 /// Highest frame rate, frames per second.
 pub const VIDEO_MAX_FPS: f64 = 240.0;
 
-/// Reads `[video]`.
-pub(crate) fn read_video(mut t: Table<'_>) -> Result<VideoSpec> {
+/// Reads `[video]` of a scene of `duration_s` (whose video must stay within
+/// [`VIDEO_MAX_FRAMES`]).
+pub(crate) fn read_video(mut t: Table<'_>, duration_s: f64) -> Result<VideoSpec> {
     let d = VideoSpec::default();
     let mut spec = VideoSpec {
         width_px: opt_or(&mut t, "width_px", side_px, d.width_px)?,
@@ -77,7 +104,7 @@ pub(crate) fn read_video(mut t: Table<'_>) -> Result<VideoSpec> {
             Bounds::POSITIVE.at_most(VIDEO_MAX_FPS),
             d.fps,
         )?,
-        speed: number_or(&mut t, "speed", Bounds::POSITIVE.at_most(1e3), d.speed)?,
+        speed: number_or(&mut t, "speed", VIDEO_SPEED, d.speed)?,
         background_rgba: opt_or(&mut t, "background_rgba", unit_fixed, d.background_rgba)?,
         ..d
     };
@@ -85,6 +112,17 @@ pub(crate) fn read_video(mut t: Table<'_>) -> Result<VideoSpec> {
     read_overlays(&mut t, &mut spec)?;
     spec.msaa = opt_or(&mut t, "msaa", msaa, d.msaa)?;
     t.finish()?;
+    if let Err(message) = spec.check_frames(duration_s) {
+        let key = if t.opt("speed").is_some() {
+            "speed"
+        } else {
+            "fps"
+        };
+        return Err(match t.opt(key) {
+            Some(f) => f.error(message),
+            None => t.error(key, message),
+        });
+    }
     Ok(spec)
 }
 
@@ -93,13 +131,13 @@ fn read_camera(t: &mut Table<'_>, spec: &mut VideoSpec) -> Result<()> {
     let eye = t.opt("camera_eye_m");
     let target = t.opt("camera_target_m");
     let up = t.opt("camera_up");
-    for (field, value) in [
-        (&eye, &mut spec.camera_eye_m),
-        (&target, &mut spec.camera_target_m),
-        (&up, &mut spec.camera_up),
+    for (field, value, bounds) in [
+        (&eye, &mut spec.camera_eye_m, ranges::CAMERA_POINT_M),
+        (&target, &mut spec.camera_target_m, ranges::CAMERA_POINT_M),
+        (&up, &mut spec.camera_up, ranges::CAMERA_UP),
     ] {
         if let Some(f) = field {
-            *value = f.fixed(Bounds::ANY)?;
+            *value = f.fixed(bounds)?;
         }
     }
     let view = sub(spec.camera_target_m, spec.camera_eye_m);
@@ -141,7 +179,7 @@ fn read_overlays(t: &mut Table<'_>, spec: &mut VideoSpec) -> Result<()> {
     spec.force_arrow_m_per_n = number_or(
         t,
         "force_arrow_m_per_n",
-        Bounds::POSITIVE,
+        ranges::FORCE_ARROW_M_PER_N,
         spec.force_arrow_m_per_n,
     )?;
     spec.overlay_time = flag(t, "overlay_time", spec.overlay_time)?;

@@ -2,7 +2,8 @@
 //! the [`VideoOverrides`] of the scene's `[video]` table and the [`VideoTarget`] of a run.
 
 use anyhow::{bail, Context, Result};
-use forcelab_scene::{Scene, VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
+use forcelab_devices::bounds::number_text;
+use forcelab_scene::{Scene, VideoSpec, MAX_DURATION_S, VIDEO_MAX_FPS, VIDEO_SIDE_PX, VIDEO_SPEED};
 use std::path::{Path, PathBuf};
 
 /// The command-line overrides of the scene's `[video]` table.
@@ -31,6 +32,15 @@ impl VideoOverrides {
         spec.fps = self.fps.unwrap_or(spec.fps);
         spec.speed = self.speed.unwrap_or(spec.speed);
         spec
+    }
+
+    /// Whether the video of `scene` with these overrides stays within the frame count a
+    /// video may have (`forcelab_scene::VIDEO_MAX_FRAMES`), as the scene's own `[video]`
+    /// table must.
+    pub fn check(&self, scene: &Scene) -> Result<()> {
+        self.apply(scene)
+            .check_frames(scene.duration_s)
+            .map_err(|e| anyhow::anyhow!("--fps/--speed: {e}"))
     }
 }
 
@@ -111,6 +121,19 @@ pub fn parse_fps(text: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// `--speed S`: within the range of the scene's `video.speed` (1e-4 … 1000).
+pub fn parse_speed(text: &str) -> Result<f64, String> {
+    let v = parse_positive(text)?;
+    if !VIDEO_SPEED.contains(v) {
+        return Err(format!(
+            "{}: the speed {}",
+            number_text(v),
+            VIDEO_SPEED.describe()
+        ));
+    }
+    Ok(v)
+}
+
 /// A finite number > 0.
 pub fn parse_positive(text: &str) -> Result<f64, String> {
     match text.trim().parse::<f64>() {
@@ -119,7 +142,8 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
     }
 }
 
-/// `--at T`: seconds of simulated time, `1.5s`, `1.5` or `1500ms`.
+/// `--at T`: seconds of simulated time, `1.5s`, `1.5` or `1500ms`, at most the longest scene
+/// (3600 s; the scene's own duration is checked once it is read).
 pub fn parse_time(text: &str) -> Result<f64, String> {
     let t = text.trim();
     let (number, scale) = if let Some(ms) = t.strip_suffix("ms") {
@@ -127,10 +151,10 @@ pub fn parse_time(text: &str) -> Result<f64, String> {
     } else {
         (t.strip_suffix('s').unwrap_or(t), 1.0)
     };
-    match number.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v * scale),
+    match number.trim().parse::<f64>().map(|v| v * scale) {
+        Ok(t) if t.is_finite() && (0.0..=MAX_DURATION_S).contains(&t) => Ok(t),
         _ => Err(format!(
-            "`{text}`: expected a time ≥ 0 such as 1.5s, 1.5 or 1500ms"
+            "`{text}`: expected a time ≥ 0 and ≤ {MAX_DURATION_S} s such as 1.5s, 1.5 or 1500ms"
         )),
     }
 }
@@ -171,5 +195,18 @@ mod tests {
         assert!(parse_fps("1000").is_err());
         assert_eq!(parse_positive("0.05"), Ok(0.05));
         assert!(parse_positive("nan").is_err());
+        // --speed: the scene's range.
+        assert_eq!(parse_speed("0.05"), Ok(0.05));
+        assert_eq!(parse_speed("1000"), Ok(1000.0));
+        assert_eq!(
+            parse_speed("1001"),
+            Err("1001: the speed must be ≥ 1e-4 and ≤ 1000".to_string())
+        );
+        assert!(parse_speed("1e-300").is_err());
+        assert!(parse_fps("241").is_err());
+        // --at: at most the longest scene.
+        assert!(parse_time("3601s").is_err());
+        assert!(parse_time("1e300ms").is_err());
+        assert_eq!(parse_time("3600s"), Ok(3600.0));
     }
 }

@@ -6,5 +6,7 @@ pub mod adapter;
 pub mod args;
 pub mod recorder;
 
-pub use args::{parse_fps, parse_positive, parse_size, parse_time, VideoOverrides, VideoTarget};
+pub use args::{
+    parse_fps, parse_positive, parse_size, parse_speed, parse_time, VideoOverrides, VideoTarget,
+};
 pub use recorder::{VideoRecorder, VideoReport};

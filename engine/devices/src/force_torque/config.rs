@@ -46,8 +46,12 @@ impl ForceTorqueConfig {
     pub fn validate(&self) -> Result<(), DeviceError> {
         self.sensor.validate()?;
         self.delivery.validate()?;
-        Bounds::NON_NEGATIVE.check("sgtoft", "tool_mass_kg", self.tool_mass_kg)?;
-        Bounds::NON_NEGATIVE.check("sgtoft", "tool_length_m", self.tool_length_m)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e3)
+            .check("sgtoft", "tool_mass_kg", self.tool_mass_kg)?;
+        Bounds::NON_NEGATIVE
+            .at_most(10.0)
+            .check("sgtoft", "tool_length_m", self.tool_length_m)?;
         Ok(())
     }
 

@@ -25,11 +25,12 @@ impl Delivery {
     /// The request-rate limit of the paper's sensor, Hz (§6.2: the clock skew allows 250 Hz).
     pub const PAPER_MAX_REQUEST_RATE_HZ: f64 = 250.0;
 
-    /// Checks the request rate (`max_request_rate_hz` in a scene): finite and > 0.
+    /// Checks the request rate (`max_request_rate_hz` in a scene): > 0 and ≤ 100 kHz.
     pub fn validate(&self) -> Result<(), DeviceError> {
         match *self {
             Self::Stream => Ok(()),
             Self::OnRequest { max_rate_hz } => Bounds::POSITIVE
+                .at_most(1e5)
                 .check("ft_delivery", "max_request_rate_hz", max_rate_hz)
                 .map(drop),
         }

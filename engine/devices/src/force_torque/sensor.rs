@@ -262,8 +262,12 @@ impl FtSensorConfig {
                 ));
             }
         }
-        Bounds::NON_NEGATIVE.check(DEVICE, "force_noise_n", self.force_noise_n)?;
-        Bounds::NON_NEGATIVE.check(DEVICE, "torque_noise_nm", self.torque_noise_nm)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e4)
+            .check(DEVICE, "force_noise_n", self.force_noise_n)?;
+        Bounds::NON_NEGATIVE
+            .at_most(1e3)
+            .check(DEVICE, "torque_noise_nm", self.torque_noise_nm)?;
         Bounds::POSITIVE.check(DEVICE, "counts_per_gauge_unit", self.counts_per_gauge_unit)?;
         Bounds::UNIT
             .at_most(0.5)

@@ -30,11 +30,14 @@ pub struct LoadedModel {
     pub warnings: Vec<String>,
 }
 
-/// Reads and loads the URDF file at `path`.
+/// Reads and loads the URDF file at `path` (a regular file of at most
+/// [`forcelab_files::Cap::URDF`], 64 MiB).
 pub fn load_urdf(path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-        file: path.to_path_buf(),
-        source,
+    let text = forcelab_files::read_text(path, forcelab_files::Cap::URDF).map_err(|error| {
+        ModelError::Io {
+            file: path.to_path_buf(),
+            error,
+        }
     })?;
     parse_urdf(&text, path, opts)
 }
@@ -533,16 +536,25 @@ impl<'a> Builder<'a> {
         } else {
             vec![dir.join(filename)]
         };
-        tried
-            .iter()
-            .find(|p| p.is_file())
-            .cloned()
-            .ok_or_else(|| ModelError::MissingMesh {
-                loc: self.loc(self.link_line(i)),
-                link: self.robot.links[i].name.clone(),
-                filename: filename.to_owned(),
-                tried,
-            })
+        // The first path that exists is the mesh; it must be a regular file (a FIFO or a
+        // device would block or never end when the renderer reads it).
+        if let Some(found) = tried.iter().find(|p| p.exists()) {
+            return match forcelab_files::regular_file(found) {
+                Ok(_) => Ok(found.clone()),
+                Err(e) => Err(self.invalid(
+                    "link",
+                    &self.robot.links[i].name,
+                    self.link_line(i),
+                    &format!("mesh \"{filename}\" ({}): {e}", found.display()),
+                )),
+            };
+        }
+        Err(ModelError::MissingMesh {
+            loc: self.loc(self.link_line(i)),
+            link: self.robot.links[i].name.clone(),
+            filename: filename.to_owned(),
+            tried,
+        })
     }
 
     /// Converts joint `j` (old index), renumbering links with `new_link` and assigning the next

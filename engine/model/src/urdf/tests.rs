@@ -165,6 +165,46 @@ fn package_meshes_resolve_through_package_paths() {
 }
 
 #[test]
+fn a_mesh_that_is_not_a_regular_file_is_named_with_what_it_is() {
+    let dir = std::env::temp_dir().join(format!("forcelab-model-dirmesh-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes/a.stl")).unwrap();
+    let child = format!(
+        r#"<link name="b">{INERTIAL}<visual><geometry><mesh filename="meshes/a.stl"/></geometry></visual></link>"#
+    );
+    let text = two_links(&child, &revolute("<axis xyz=\"0 0 1\"/>"));
+    let e = parse_urdf(&text, &dir.join("x.urdf"), &LoadOptions::default()).unwrap_err();
+    assert_mentions(
+        &e.to_string(),
+        &[
+            "x.urdf:3",
+            "link \"b\"",
+            "mesh \"meshes/a.stl\"",
+            "it is a directory, not a regular file",
+        ],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn urdf_paths_that_are_not_regular_files_are_refused_at_once() {
+    let e = load_urdf(&std::env::temp_dir(), &LoadOptions::default()).unwrap_err();
+    let message = e.to_string();
+    assert_mentions(
+        &message,
+        &["cannot read the URDF file: it is a directory, not a regular file"],
+    );
+    assert_eq!(message.matches("directory").count(), 1, "{message}");
+    #[cfg(unix)]
+    {
+        let e = load_urdf(Path::new("/dev/zero"), &LoadOptions::default()).unwrap_err();
+        assert_mentions(
+            &e.to_string(),
+            &["/dev/zero: cannot read the URDF file: it is a character device"],
+        );
+    }
+}
+
+#[test]
 fn io_error_names_the_file() {
     let e = load_urdf(Path::new("/nonexistent/r.urdf"), &LoadOptions::default()).unwrap_err();
     assert_mentions(&e.to_string(), &["/nonexistent/r.urdf", "cannot read"]);

@@ -31,17 +31,25 @@ impl PluginSearch {
         Self { dirs }
     }
 
-    /// Resolves a scene's `plugin` value: a path is used as is, a name is searched for.
+    /// Resolves a scene's `plugin` value: a path is used as is (it must be a regular file: a
+    /// directory, FIFO or device is named as such), a name is searched for.
     pub fn resolve(&self, plugin: &str) -> Result<PathBuf, HostError> {
         if looks_like_path(plugin) {
             let path = PathBuf::from(plugin);
-            return if path.is_file() {
-                Ok(path)
-            } else {
-                Err(HostError::NotFound {
-                    name: plugin.to_string(),
-                    searched: vec![path],
-                })
+            return match forcelab_files::regular_file(&path) {
+                Ok(_) => Ok(path),
+                Err(forcelab_files::FileError::Io(e))
+                    if e.kind() == std::io::ErrorKind::NotFound =>
+                {
+                    Err(HostError::NotFound {
+                        name: plugin.to_string(),
+                        searched: vec![path],
+                    })
+                }
+                Err(e) => Err(HostError::LoadFailed {
+                    path,
+                    message: e.to_string(),
+                }),
             };
         }
         let file = libloading::library_filename(plugin);
@@ -55,6 +63,21 @@ impl PluginSearch {
                 searched,
             })
     }
+}
+
+/// The dynamic loader's own reason (`invalid ELF header`, `wrong ELF class: ELFCLASS32`,
+/// `libfoo.so: cannot open shared object file: ...`), without the library path it starts with
+/// (the message names it already) and after libloading's bare `dlopen failed`.
+fn loader_reason(path: &Path, e: &libloading::Error) -> String {
+    let Some(source) = std::error::Error::source(e) else {
+        return e.to_string();
+    };
+    let reason = source.to_string();
+    let shown = path.display().to_string();
+    reason
+        .strip_prefix(&shown)
+        .and_then(|r| r.strip_prefix(": "))
+        .map_or(reason.clone(), str::to_string)
 }
 
 fn looks_like_path(plugin: &str) -> bool {
@@ -91,7 +114,7 @@ impl PluginLibrary {
         let library =
             unsafe { libloading::Library::new(path) }.map_err(|e| HostError::LoadFailed {
                 path: path.to_path_buf(),
-                message: e.to_string(),
+                message: loader_reason(path, &e),
             })?;
         // SAFETY: the symbol's type is fixed by the ABI header (`fl_descriptor_fn`).
         let entry: FlDescriptorFn = unsafe { library.get::<FlDescriptorFn>(DESCRIPTOR_SYMBOL) }
@@ -261,5 +284,44 @@ mod tests {
             "{text}"
         );
         assert!(search.resolve("/nonexistent/x.so").is_err());
+    }
+
+    #[test]
+    fn a_plugin_path_that_is_not_a_regular_file_says_what_it_is() {
+        let dir = std::env::temp_dir().join(format!("forcelab-host-dir-{}.so", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let err = PluginSearch::default()
+            .resolve(&dir.to_string_lossy())
+            .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "cannot load plugin {}: it is a directory, not a regular file",
+                dir.display()
+            )
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_file_that_is_no_library_gets_the_loaders_reason_once() {
+        let path =
+            std::env::temp_dir().join(format!("forcelab-host-text-{}.so", std::process::id()));
+        std::fs::write(
+            &path,
+            "this is not an ELF file, just text long enough to be read\n".repeat(40),
+        )
+        .unwrap();
+        let err = PluginLibrary::open(&path).unwrap_err();
+        let text = err.to_string();
+        let shown = path.display().to_string();
+        assert!(
+            text.starts_with(&format!("cannot load plugin {shown}: ")),
+            "{text}"
+        );
+        assert!(text.contains("invalid ELF header"), "{text}");
+        assert_eq!(text.matches(&shown).count(), 1, "{text}");
+        std::fs::remove_file(&path).unwrap();
     }
 }

@@ -1,0 +1,91 @@
+//! The process that runs the simulation: [`execute`] does a job under a [`Watch`], as the
+//! supervised child (`forcelab __child run ...`) or in forcelab's own process
+//! (`--in-process`).
+
+use super::exit::ExitClass;
+use super::protocol::{Report, Start};
+use super::watch::Watch;
+use crate::commands::{self, VideoArgs};
+use crate::jobs::Job;
+use crate::still::{self, StillRequest};
+use crate::video::VideoOverrides;
+use anyhow::Result;
+use forcelab_runtime::{output_dir, PluginSearch, RunOptions};
+use forcelab_scene::Scene;
+use std::path::PathBuf;
+
+/// Does `job` under `watch`; prints its error, if any, and returns how it ended.
+pub fn execute(job: Job, watch: &mut Watch) -> ExitClass {
+    match run_job(job, watch) {
+        Ok(()) => ExitClass::Ok,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitClass::of_error(&e)
+        }
+    }
+}
+
+/// Loads the scene, reports the start, and does the job.
+fn run_job(job: Job, watch: &mut Watch) -> Result<()> {
+    let scene = forcelab_scene::load_scene(job.scene())?;
+    match job {
+        Job::Run(a) => {
+            let options = RunOptions {
+                out_dir: a.out.clone(),
+                search: None,
+            };
+            watch.start(start(&scene, Some(output_dir(&scene, &options)), false));
+            let video = VideoArgs {
+                video: a.video,
+                frames: a.frames,
+                ffmpeg: a.ffmpeg,
+                overrides: VideoOverrides {
+                    size: a.size,
+                    fps: a.fps,
+                    speed: a.speed,
+                },
+            };
+            commands::run(&scene, &a.scene, a.out, a.quiet, video, watch)
+        }
+        Job::Render(a) => {
+            let request = StillRequest {
+                scene: a.scene,
+                at_s: a.at,
+                png: a.png,
+                out: a.out,
+                size: a.size,
+                quiet: a.quiet,
+            };
+            let scratch = still::scratch_dir(&request);
+            let dir = request.out.clone().or_else(|| scratch.clone());
+            watch.start(start(&scene, dir, scratch.is_some()));
+            still::render_still(&request, &scene, watch)
+        }
+        Job::Check(a) => {
+            watch.start(start(&scene, None, false));
+            let checked = commands::check(&scene, &a.scene);
+            watch.send(&Report::Finished {
+                status: if checked.is_ok() { "ok" } else { "error" }.into(),
+            });
+            checked
+        }
+    }
+}
+
+/// The start report of `scene`, its outputs going to `out_dir`.
+fn start(scene: &Scene, out_dir: Option<PathBuf>, scratch: bool) -> Start {
+    let plugin = &scene.controller.plugin;
+    Start {
+        scene: scene.path.clone(),
+        plugin: plugin.clone(),
+        // Only to name the plugin if the child dies: the run resolves it again and reports
+        // a failure itself.
+        plugin_path: PluginSearch::standard(&scene.dir).resolve(plugin).ok(),
+        out_dir,
+        scratch,
+        control_period_s: scene.timing.control_period_s,
+        steps_per_tick: scene.timing.steps_per_tick,
+        max_step_ms: scene.controller.max_step_ms,
+        max_wall_s: scene.safety.max_wall_s,
+    }
+}

@@ -1,0 +1,340 @@
+//! What the parent makes of the child's end: nothing when the child finished as it said it
+//! would; otherwise the error (what happened, the plugin, the last tick reported), the run's
+//! outputs made whole (`log.csv` cut to its last complete row, `summary.json` with the
+//! status and the error, `plot.png` drawn from what exists) and the exit status.
+
+use super::exit::{signal_meaning, signal_name, ExitClass};
+use super::parent::{End, Kill, STEP_GRACE, WALL_GRACE};
+use crate::jobs::Job;
+use crate::plot_cmd::plot_run;
+use anyhow::{Context, Result};
+use forcelab_runtime::{write_json, Summary};
+use std::fs::OpenOptions;
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::os::unix::process::ExitStatusExt;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The exit status of the job whose child ended as `end` says, after the outputs are made
+/// whole and the error printed when it did not end as it said it would.
+pub fn conclude(job: &Job, end: &End) -> ExitCode {
+    if let Some(code) = announced_exit(end) {
+        return ExitCode::from(code);
+    }
+    let (class, what) = what_happened(end);
+    let mut error = format!("{what} {}", when(end));
+    if let (Some(signal), None) = (end.forwarded, &end.killed) {
+        error.push_str(&format!(
+            ", after {} had asked it to stop",
+            signal_name(signal)
+        ));
+    }
+    let mut message = format!(
+        "{} of {} {}: {error}",
+        job.name(),
+        job.scene().display(),
+        class.status()
+    );
+    if let Some(start) = &end.seen.start {
+        match &start.out_dir {
+            Some(dir) if start.scratch => {
+                // The temporary outputs of `render`: nothing in them is asked for.
+                let _ = std::fs::remove_dir_all(dir);
+            }
+            Some(dir) if dir.is_dir() => {
+                keep_outputs(dir, end, class, &error);
+                message.push_str(&format!("; what was written is in {}", dir.display()));
+            }
+            _ => {}
+        }
+    }
+    eprintln!("error: {message}");
+    class.into()
+}
+
+/// The exit status the child announced, when it then exited with it (and was not killed).
+fn announced_exit(end: &End) -> Option<u8> {
+    let done = end.seen.done.filter(|_| end.killed.is_none())?;
+    (end.status.code() == Some(i32::from(done))).then_some(done)
+}
+
+/// The class of an abnormal end, and what happened.
+fn what_happened(end: &End) -> (ExitClass, String) {
+    match &end.killed {
+        Some(Kill::Step {
+            waited_s,
+            max_step_ms,
+        }) => (
+            ExitClass::Timeout,
+            format!(
+                "{} did not return from step: no tick reported for {waited_s:.2} s \
+                 (controller.max_step_ms = {max_step_ms} ms + {} s grace); killed with SIGKILL",
+                plugin(end),
+                STEP_GRACE.as_secs_f64()
+            ),
+        ),
+        Some(Kill::Wall { limit }) => (
+            ExitClass::Timeout,
+            format!(
+                "the run did not stop within {} s of its wall-clock limit {limit}; killed with SIGKILL",
+                WALL_GRACE.as_secs_f64()
+            ),
+        ),
+        Some(Kill::SecondSignal { first, second }) => (
+            ExitClass::Interrupted(*first),
+            format!(
+                "interrupted by {}, then killed with SIGKILL at a second signal ({})",
+                signal_name(*first),
+                signal_name(*second)
+            ),
+        ),
+        None => (ExitClass::Crashed, crash(end)),
+    }
+}
+
+/// What ended a child that died by itself.
+fn crash(end: &End) -> String {
+    let status = &end.status;
+    if let Some(signal) = status.signal() {
+        let name = signal_name(signal);
+        let core = if status.core_dumped() {
+            ", core dumped"
+        } else {
+            ""
+        };
+        let said = end
+            .last_words
+            .as_ref()
+            .map(|w| format!(" (it said: {w})"))
+            .unwrap_or_default();
+        return format!(
+            "the simulation process was killed by {name} ({}{core}) in {}{said}",
+            signal_meaning(&name),
+            plugin(end)
+        );
+    }
+    let code = status
+        .code()
+        .map_or_else(|| status.to_string(), |c| format!("status {c}"));
+    match end.seen.done {
+        Some(announced) => format!(
+            "the simulation process exited with {code} after announcing {announced} (in {})",
+            plugin(end)
+        ),
+        None => format!(
+            "the simulation process exited with {code} before the run finished: an exit() \
+             from inside {}",
+            plugin(end)
+        ),
+    }
+}
+
+/// `controller `name` (path)` as far as it is known.
+fn plugin(end: &End) -> String {
+    if let Some((name, path)) = &end.seen.running {
+        return format!("controller `{name}` ({})", path.display());
+    }
+    match &end.seen.start {
+        Some(start) => match &start.plugin_path {
+            Some(path) => format!("controller `{}` ({})", start.plugin, path.display()),
+            None => format!("controller `{}`", start.plugin),
+        },
+        None => "the simulation process (before it had loaded its scene)".into(),
+    }
+}
+
+/// When, as far as the child reported.
+fn when(end: &End) -> String {
+    let seen = &end.seen;
+    if seen.finished.is_some() {
+        return "after the run had ended (its summary was written)".into();
+    }
+    match (seen.last_tick, &seen.running, &seen.start) {
+        (Some((ticks, time_s)), _, _) => format!(
+            "after tick {} (t = {time_s:.6} s), the last tick it reported",
+            ticks.saturating_sub(1)
+        ),
+        (None, Some(_), _) => "before tick 0 was over".into(),
+        (None, None, Some(_)) => {
+            "while setting the run up (URDF, plant, loading the plugin and creating its instance)"
+                .into()
+        }
+        (None, None, None) => "while loading the scene".into(),
+    }
+}
+
+/// Makes the outputs in `dir` whole after an abnormal end; what cannot be done is warned
+/// about (the error of the run is what the command reports).
+fn keep_outputs(dir: &Path, end: &End, class: ExitClass, error: &str) {
+    let log = match repair_log(dir) {
+        Ok(exists) => exists,
+        Err(e) => {
+            eprintln!(
+                "warning: cannot repair {}: {e:#}",
+                dir.join("log.csv").display()
+            );
+            false
+        }
+    };
+    if let Err(e) = write_summary(dir, end, class, error) {
+        eprintln!("warning: {e:#}");
+    }
+    if log {
+        if let Err(e) = plot_run(dir) {
+            eprintln!("warning: no plot.png: {e:#}");
+        }
+    }
+}
+
+/// `summary.json`: the child's, when it had written it, with the status and error of this
+/// end; otherwise what the parent knows (status, error, the ticks and simulated time last
+/// reported, wall time), every other key empty.
+fn write_summary(dir: &Path, end: &End, class: ExitClass, error: &str) -> Result<()> {
+    let path = dir.join("summary.json");
+    if end.seen.finished.is_some() {
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let mut summary: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not JSON", path.display()))?;
+        summary["status"] = class.status().as_str().into();
+        summary["error"] = error.into();
+        return Ok(write_json(&path, &summary)?);
+    }
+    let (ticks, sim_time_s) = end.seen.last_tick.unwrap_or((0, 0.0));
+    let steps_per_tick = end.seen.start.as_ref().map_or(0, |s| s.steps_per_tick);
+    let wall_time_s = end.ticks_wall_s.unwrap_or(0.0);
+    let summary = Summary {
+        status: class.status(),
+        error: Some(error.to_string()),
+        sim_time_s,
+        physics_steps: ticks * u64::from(steps_per_tick),
+        control_ticks: ticks,
+        wall_time_s,
+        real_time_factor: if wall_time_s > 0.0 {
+            sim_time_s / wall_time_s
+        } else {
+            0.0
+        },
+        stopped_early: matches!(class, ExitClass::Interrupted(_)),
+        ..Summary::default()
+    };
+    Ok(write_json(&path, &summary)?)
+}
+
+/// Cuts `log.csv` in `dir` after its last newline, so that a row being written when the child
+/// died goes; a log without a whole header line gets the header from `manifest.json`.
+/// Returns whether there is a `log.csv`.
+pub fn repair_log(dir: &Path) -> Result<bool> {
+    let path = dir.join("log.csv");
+    let mut file = match OpenOptions::new().read(true).write(true).open(&path) {
+        Ok(file) => file,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(e).with_context(|| format!("cannot open {}", path.display())),
+    };
+    let len = file.metadata()?.len();
+    let keep = end_of_last_line(&mut file, len)?;
+    if keep < len {
+        file.set_len(keep)?;
+    }
+    if keep == 0 {
+        if let Some(header) = manifest_header(dir) {
+            file.seek(SeekFrom::Start(0))?;
+            file.write_all(header.as_bytes())?;
+        }
+    }
+    file.sync_all()?;
+    Ok(true)
+}
+
+/// The offset just past the last `\n` of the first `len` bytes of `file` (0 if none), read
+/// backwards in blocks.
+fn end_of_last_line(file: &mut std::fs::File, len: u64) -> std::io::Result<u64> {
+    const BLOCK: u64 = 1 << 16;
+    let mut buf = vec![0u8; BLOCK as usize];
+    let mut end = len;
+    while end > 0 {
+        let start = end.saturating_sub(BLOCK);
+        let chunk = &mut buf[..usize::try_from(end - start).unwrap_or(0)];
+        file.seek(SeekFrom::Start(start))?;
+        file.read_exact(chunk)?;
+        if let Some(i) = chunk.iter().rposition(|&b| b == b'\n') {
+            return Ok(start + i as u64 + 1);
+        }
+        end = start;
+    }
+    Ok(0)
+}
+
+/// The header line of `log.csv` from the channels of `manifest.json` in `dir`, if it is there.
+fn manifest_header(dir: &Path) -> Option<String> {
+    // Without a readable manifest the log stays empty: nothing else says what its columns are.
+    let text = std::fs::read_to_string(dir.join("manifest.json")).ok()?;
+    let manifest: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let names: Vec<&str> = manifest
+        .get("channels")?
+        .as_array()?
+        .iter()
+        .filter_map(|c| c.get("name")?.as_str())
+        .collect();
+    (!names.is_empty()).then(|| names.join(",") + "\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dir(name: &str) -> std::path::PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("forcelab-repair-{}-{name}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    #[test]
+    fn a_torn_row_goes_and_whole_rows_stay() {
+        let dir = dir("torn");
+        let log = dir.join("log.csv");
+        std::fs::write(&log, "time_s,x_m\n0,1\n0.001,2\n0.002,3.1").unwrap();
+        assert!(repair_log(&dir).unwrap());
+        assert_eq!(
+            std::fs::read_to_string(&log).unwrap(),
+            "time_s,x_m\n0,1\n0.001,2\n"
+        );
+        // Whole already: unchanged.
+        assert!(repair_log(&dir).unwrap());
+        assert_eq!(
+            std::fs::read_to_string(&log).unwrap(),
+            "time_s,x_m\n0,1\n0.001,2\n"
+        );
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn a_log_without_its_header_gets_the_manifests() {
+        let dir = dir("header");
+        let log = dir.join("log.csv");
+        std::fs::write(&log, "time_s,x").unwrap();
+        std::fs::write(
+            dir.join("manifest.json"),
+            r#"{"channels":[{"name":"time_s","unit":"s"},{"name":"x_m","unit":"m"}]}"#,
+        )
+        .unwrap();
+        assert!(repair_log(&dir).unwrap());
+        assert_eq!(std::fs::read_to_string(&log).unwrap(), "time_s,x_m\n");
+        std::fs::remove_file(&log).unwrap();
+        assert!(!repair_log(&dir).unwrap(), "no log, nothing made up");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    #[test]
+    fn the_last_line_is_found_across_blocks() {
+        let dir = dir("blocks");
+        let log = dir.join("log.csv");
+        let mut text = "h\n".to_string();
+        text.push_str(&"7".repeat(200_000));
+        std::fs::write(&log, &text).unwrap();
+        assert!(repair_log(&dir).unwrap());
+        assert_eq!(std::fs::read_to_string(&log).unwrap(), "h\n");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
