@@ -44,7 +44,10 @@ pub fn load_urdf(path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelEr
 
 /// Loads a URDF from `text`; `path` is used in messages and to resolve relative mesh paths.
 pub fn parse_urdf(text: &str, path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelError> {
-    let raw = scan::scan(text);
+    let raw = match scan::scan(text) {
+        Err(e) if e.refused => return Err(xml_error(path, &e.message)),
+        scanned => scanned.map_err(|e| e.message),
+    };
     if let Ok(root) = &raw {
         check_joint_types(path, root)?;
     }
@@ -146,10 +149,24 @@ fn pose_is_finite(p: &urdf_rs::Pose) -> bool {
     p.xyz.iter().chain(p.rpy.iter()).all(|v| v.is_finite())
 }
 
+/// Largest link mass accepted, kg (a heavier one is a unit error, and overflows the dynamics).
+const MAX_MASS_KG: f64 = 1e6;
+/// Largest inertia tensor entry accepted, kg·m².
+const MAX_INERTIA_KG_M2: f64 = 1e6;
+/// Largest geometry size (box side, radius, length) accepted, m.
+const MAX_SIZE_M: f64 = 1e3;
+/// Largest `<dynamics>` damping (N·m·s/rad or N·s/m) and friction (N·m or N) accepted.
+const MAX_JOINT_DYNAMICS: f64 = 1e6;
+
 /// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality.
 fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
     if i.iter().any(|v| !v.is_finite()) {
         return Err("it has non-finite entries".to_owned());
+    }
+    if i.iter().any(|v| v.abs() > MAX_INERTIA_KG_M2) {
+        return Err(format!(
+            "an entry exceeds {MAX_INERTIA_KG_M2:e} kg·m² in magnitude"
+        ));
     }
     let mut e: Vec<f64> = i.symmetric_eigen().eigenvalues.iter().copied().collect();
     e.sort_by(f64::total_cmp);
@@ -168,6 +185,34 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
         ));
     }
     Ok(())
+}
+
+/// What is wrong with a geometry's sizes, if anything: every box side, radius, length and
+/// mesh scale must be finite and positive (a scale may be negative: a mirrored mesh), and no
+/// size beyond [`MAX_SIZE_M`].
+fn geometry_problem(geometry: &urdf_rs::Geometry) -> Option<String> {
+    let size_ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_SIZE_M;
+    let (what, values): (&str, Vec<f64>) = match geometry {
+        urdf_rs::Geometry::Box { size } => ("<box> size", size.0.to_vec()),
+        urdf_rs::Geometry::Cylinder { radius, length } => {
+            ("<cylinder> radius and length", vec![*radius, *length])
+        }
+        urdf_rs::Geometry::Sphere { radius } => ("<sphere> radius", vec![*radius]),
+        urdf_rs::Geometry::Capsule { radius, length } => {
+            ("<capsule> radius and length", vec![*radius, *length])
+        }
+        urdf_rs::Geometry::Mesh { scale, .. } => {
+            let scale = scale.map_or([1.0; 3], |s| s.0);
+            let scale_ok = |v: f64| v.is_finite() && v != 0.0 && v.abs() <= MAX_SIZE_M;
+            return (!scale.iter().all(|v| scale_ok(*v))).then(|| {
+                format!(
+                    "<mesh> scale {scale:?} must be finite, non-zero and at most {MAX_SIZE_M:e}"
+                )
+            });
+        }
+    };
+    (!values.iter().all(|v| size_ok(*v)))
+        .then(|| format!("{what} {values:?} must be finite, positive and at most {MAX_SIZE_M:e} m"))
 }
 
 /// State of one load: the inputs and the warnings collected so far.
@@ -426,6 +471,10 @@ impl<'a> Builder<'a> {
             );
             return Ok(None);
         }
+        if m > MAX_MASS_KG && m.is_finite() {
+            let what = format!("its mass {m:e} kg exceeds {MAX_MASS_KG:e} kg");
+            return Err(self.invalid("link", &name, line, &what));
+        }
         if !(m > 0.0 && m.is_finite()) {
             return Err(ModelError::NonPositiveMass {
                 loc: self.loc(line),
@@ -476,6 +525,9 @@ impl<'a> Builder<'a> {
         if !pose_is_finite(origin) {
             return Err(self.invalid("link", &name, line, "a geometry <origin> is not finite"));
         }
+        if let Some(bad) = geometry_problem(geometry) {
+            return Err(self.invalid("link", &name, line, &bad));
+        }
         let shape = match geometry {
             urdf_rs::Geometry::Box { size } => Shape::Box {
                 size_m: Vector3::new(size[0], size[1], size[2]),
@@ -519,11 +571,14 @@ impl<'a> Builder<'a> {
         }
     }
 
-    /// Resolves a mesh filename: `package://` through the package paths, `file://` as absolute,
+    /// Resolves a mesh filename: `package://` (or `package:///`) through the package paths, `file://` as absolute,
     /// anything else relative to the URDF's directory. Never asks ROS.
     fn resolve_mesh(&self, i: usize, filename: &str) -> Result<PathBuf, ModelError> {
         let dir = self.path.parent().unwrap_or(Path::new(""));
-        let tried: Vec<PathBuf> = if let Some(rest) = filename.strip_prefix("package://") {
+        let package = filename
+            .strip_prefix("package:///")
+            .or_else(|| filename.strip_prefix("package://"));
+        let tried: Vec<PathBuf> = if let Some(rest) = package {
             self.opts
                 .package_paths
                 .iter()
@@ -587,6 +642,14 @@ impl<'a> Builder<'a> {
         let axis = self.axis(j, moving)?;
         let (lower, upper, effort_limit, velocity_limit) = self.limits(j, kind)?;
         let dynamics = src.dynamics.clone().unwrap_or_default();
+        let dynamics_ok = |v: f64| v.is_finite() && (0.0..=MAX_JOINT_DYNAMICS).contains(&v);
+        if !dynamics_ok(dynamics.damping) || !dynamics_ok(dynamics.friction) {
+            let what = format!(
+                "its <dynamics> damping {} and friction {} must be finite, ≥ 0 and at most {MAX_JOINT_DYNAMICS:e}",
+                dynamics.damping, dynamics.friction
+            );
+            return Err(self.invalid("joint", &src.name, line, &what));
+        }
         let index = moving.then(|| {
             *dof += 1;
             *dof - 1
@@ -675,6 +738,23 @@ impl<'a> Builder<'a> {
                 format!("joint \"{name}\" has lower == upper = {lower}: it cannot move"),
             );
         }
+        let (effort, velocity) = (
+            self.zero_is_unlimited(&name, line, "effort", effort),
+            self.zero_is_unlimited(&name, line, "velocity", velocity),
+        );
         Ok((lower, upper, effort, velocity))
+    }
+
+    /// A `<limit>` `effort` or `velocity` of 0 — what many published files write for "no
+    /// limit" — taken as unlimited, with a warning; other values as they are.
+    fn zero_is_unlimited(&mut self, joint: &str, line: Option<usize>, attr: &str, v: f64) -> f64 {
+        if v != 0.0 {
+            return v;
+        }
+        self.warn(
+            line,
+            format!("joint \"{joint}\" has {attr}=\"0\" in its <limit>; taken as unlimited"),
+        );
+        f64::INFINITY
     }
 }

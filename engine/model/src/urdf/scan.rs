@@ -38,8 +38,31 @@ impl RawElement {
     }
 }
 
-/// Scans `text` and returns its root element, or a message with the line of the problem.
-pub(crate) fn scan(text: &str) -> Result<RawElement, String> {
+/// Deepest element nesting accepted (a URDF needs about 6); deeper text is refused before any
+/// parser recurses into it.
+pub(crate) const MAX_DEPTH: usize = 64;
+
+/// Why `text` could not be scanned.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) struct ScanError {
+    /// What is wrong, starting with `line N:` where there is a line.
+    pub message: String,
+    /// The text is refused outright (nesting deeper than [`MAX_DEPTH`], a second root
+    /// element): report it before the XML parser sees the text.
+    pub refused: bool,
+}
+
+impl From<String> for ScanError {
+    fn from(message: String) -> Self {
+        Self {
+            message,
+            refused: false,
+        }
+    }
+}
+
+/// Scans `text` and returns its root element, or the problem with its line.
+pub(crate) fn scan(text: &str) -> Result<RawElement, ScanError> {
     let mut s = Scanner {
         text,
         pos: 0,
@@ -64,26 +87,45 @@ pub(crate) fn scan(text: &str) -> Result<RawElement, String> {
                 .ok_or_else(|| s.err("end tag without start tag"))?;
             if done.name != name {
                 let opened = format!("<{}> opened on line {}", done.name, done.line);
-                return Err(s.err(&format!("</{name}> closes {opened}")));
+                return Err(s.err(&format!("</{name}> closes {opened}")).into());
             }
             s.pos += end + 1;
             attach(&mut stack, &mut root, done);
             continue;
         }
         let (element, self_closing) = s.start_tag()?;
+        if stack.is_empty() && root.is_some() {
+            let first = root.as_ref().map_or("", |r| r.name.as_str());
+            return Err(refused(format!(
+                "line {}: a second root element <{}> after <{first}>: a URDF has one <robot>",
+                element.line, element.name
+            )));
+        }
         if self_closing {
             attach(&mut stack, &mut root, element);
+        } else if stack.len() >= MAX_DEPTH {
+            return Err(refused(format!(
+                "line {}: <{}> is nested {} elements deep; at most {MAX_DEPTH} are accepted",
+                element.line,
+                element.name,
+                stack.len() + 1
+            )));
         } else {
             stack.push(element);
         }
     }
     if let Some(open) = stack.last() {
-        return Err(format!(
-            "line {}: <{}> is never closed",
-            open.line, open.name
-        ));
+        return Err(format!("line {}: <{}> is never closed", open.line, open.name).into());
     }
-    root.ok_or_else(|| "no XML element found".to_owned())
+    root.ok_or_else(|| "no XML element found".to_owned().into())
+}
+
+/// A [`ScanError`] that refuses the text outright.
+fn refused(message: String) -> ScanError {
+    ScanError {
+        message,
+        refused: true,
+    }
 }
 
 /// For comments, processing instructions, CDATA and DOCTYPE: `Some(Some(len))` to skip,
@@ -217,6 +259,26 @@ mod tests {
     #[test]
     fn reports_unclosed_element() {
         let err = scan("<robot>\n<link name=\"a\">\n</robot>").unwrap_err();
-        assert!(err.contains("line"), "{err}");
+        assert!(err.message.contains("line") && !err.refused, "{err:?}");
+    }
+
+    #[test]
+    fn refuses_deep_nesting_and_a_second_root() {
+        let deep = format!("<robot>{}{}</robot>", "<a>".repeat(100), "</a>".repeat(100));
+        let err = scan(&deep).unwrap_err();
+        assert!(
+            err.refused && err.message.contains("nested 65 elements deep"),
+            "{err:?}"
+        );
+        let two = scan("<robot name=\"a\"/>\n<robot name=\"b\"/>").unwrap_err();
+        assert!(two.refused, "{two:?}");
+        assert!(
+            two.message
+                .starts_with("line 2: a second root element <robot>"),
+            "{two:?}"
+        );
+        // Exactly MAX_DEPTH levels are fine.
+        let ok = format!("{}{}", "<a>".repeat(MAX_DEPTH), "</a>".repeat(MAX_DEPTH));
+        assert!(scan(&ok).is_ok());
     }
 }

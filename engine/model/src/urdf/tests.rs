@@ -344,3 +344,103 @@ fn truncated_or_garbled_files_give_errors_not_panics() {
         let _ = parse(&garbled);
     }
 }
+
+#[test]
+fn geometry_sizes_must_be_finite_and_positive() {
+    for geometry in [
+        r#"<cylinder radius="nan" length="1"/>"#,
+        r#"<box size="0.6 -1 0.12"/>"#,
+        r#"<sphere radius="0"/>"#,
+        r#"<box size="1 1 1e9"/>"#,
+        r#"<mesh filename="m.stl" scale="nan 1 1"/>"#,
+    ] {
+        let child = format!(
+            "<link name=\"b\">{INERTIAL}<collision><geometry>{geometry}</geometry></collision></link>"
+        );
+        let message = err(&two_links(&child, &revolute("")));
+        assert_mentions(
+            &message,
+            &["robots/x.urdf:3", "link \"b\"", "must be finite"],
+        );
+    }
+}
+
+#[test]
+fn joint_dynamics_must_be_finite_and_non_negative() {
+    for dynamics in [
+        r#"<dynamics damping="nan"/>"#,
+        r#"<dynamics damping="-1e308"/>"#,
+        r#"<dynamics friction="inf"/>"#,
+    ] {
+        let message = err(&two_links(&link_b(), &revolute(dynamics)));
+        assert_mentions(&message, &["robots/x.urdf:4", "joint \"j\"", "<dynamics>"]);
+    }
+}
+
+#[test]
+fn masses_and_inertias_beyond_physics_are_errors() {
+    let heavy = r#"<link name="b"><inertial><mass value="1e308"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#;
+    assert_mentions(
+        &err(&two_links(heavy, &revolute(""))),
+        &["robots/x.urdf:3", "link \"b\"", "exceeds 1e6 kg"],
+    );
+    let big = r#"<link name="b"><inertial><mass value="1"/><inertia ixx="1e308" ixy="0" ixz="0" iyy="1e308" iyz="0" izz="1e308"/></inertial></link>"#;
+    assert_mentions(
+        &err(&two_links(big, &revolute(""))),
+        &["robots/x.urdf:3", "exceeds 1e6 kg·m²"],
+    );
+}
+
+#[test]
+fn zero_effort_and_velocity_mean_unlimited_with_a_warning() {
+    let joint = r#"<joint name="j" type="revolute"><parent link="base"/><child link="b"/><limit lower="-1" upper="1" effort="0" velocity="0"/></joint>"#;
+    let loaded = parse(&two_links(&link_b(), joint)).expect("loads");
+    let j = &loaded.model.joints[loaded.model.joint_index("j").expect("j")];
+    assert_eq!(
+        (j.effort_limit, j.velocity_limit),
+        (f64::INFINITY, f64::INFINITY)
+    );
+    let warnings = loaded.warnings.join("\n");
+    assert_mentions(&warnings, &["effort=\"0\"", "velocity=\"0\"", "unlimited"]);
+}
+
+#[test]
+fn two_roots_and_deep_nesting_are_refused_with_their_line() {
+    let two = "<robot name=\"a\"><link name=\"l\"/></robot>\n<robot name=\"b\"/>";
+    assert_mentions(
+        &err(two),
+        &["robots/x.urdf", "line 2", "second root element <robot>"],
+    );
+    let deep = format!(
+        "<robot name=\"r\">\n{}{}</robot>",
+        "<link>".repeat(100_000),
+        "</link>".repeat(100_000)
+    );
+    assert_mentions(&err(&deep), &["line 2", "at most 64"]);
+}
+
+#[test]
+fn package_uris_with_three_slashes_resolve_like_two() {
+    let dir = std::env::temp_dir().join(format!("forcelab-pkg-{}", std::process::id()));
+    let mesh_dir = dir.join("pkg/meshes");
+    std::fs::create_dir_all(&mesh_dir).expect("dir");
+    std::fs::write(mesh_dir.join("m.stl"), "solid m\nendsolid m\n").expect("mesh");
+    let child = format!(
+        "<link name=\"b\">{INERTIAL}<visual><geometry><mesh filename=\"package:///pkg/meshes/m.stl\"/></geometry></visual></link>"
+    );
+    let opts = LoadOptions {
+        package_paths: vec![dir.clone()],
+    };
+    let loaded = parse_urdf(
+        &two_links(&child, &revolute("")),
+        Path::new("x.urdf"),
+        &opts,
+    );
+    let model = loaded.expect("the mesh is found").model;
+    let b = &model.links[model.link_index("b").expect("b")];
+    match &b.visuals[0].shape {
+        Shape::Mesh { path, .. } => assert_eq!(path, &mesh_dir.join("m.stl")),
+        other => panic!("expected a mesh, got {other:?}"),
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
