@@ -3,6 +3,7 @@
 //!
 //! Inertias are taken exactly as written; nothing is recomputed from geometry.
 
+mod bodies;
 mod scan;
 #[cfg(test)]
 mod tests;
@@ -158,8 +159,38 @@ const MAX_SIZE_M: f64 = 1e3;
 /// Largest `<dynamics>` damping (N·m·s/rad or N·s/m) and friction (N·m or N) accepted.
 const MAX_JOINT_DYNAMICS: f64 = 1e6;
 
-/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality.
-fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+/// Checks that `i` can be a link's share of a body's inertia: finite, within bounds, positive
+/// semi-definite (a point mass or a zero inertia on a welded frame is fine).
+fn check_link_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+    check_entries(i)?;
+    let e = moments(i);
+    let tolerance = 1e-12 * e[2].abs().max(f64::MIN_POSITIVE);
+    if e[0] < -tolerance {
+        return Err(format!(
+            "{} include a negative one (not positive definite, nor semi-definite)",
+            describe(&e)
+        ));
+    }
+    Ok(())
+}
+
+/// The principal moments of `i`, ascending, kg·m².
+fn moments(i: &Matrix3<f64>) -> [f64; 3] {
+    let mut e: Vec<f64> = i.symmetric_eigen().eigenvalues.iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    [e[0], e[1], e[2]]
+}
+
+/// `principal moments a, b, c kg·m²`.
+fn describe(e: &[f64; 3]) -> String {
+    format!(
+        "principal moments {:.4e}, {:.4e}, {:.4e} kg·m²",
+        e[0], e[1], e[2]
+    )
+}
+
+/// Finite entries within [`MAX_INERTIA_KG_M2`].
+fn check_entries(i: &Matrix3<f64>) -> Result<(), String> {
     if i.iter().any(|v| !v.is_finite()) {
         return Err("it has non-finite entries".to_owned());
     }
@@ -168,20 +199,23 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
             "an entry exceeds {MAX_INERTIA_KG_M2:e} kg·m² in magnitude"
         ));
     }
-    let mut e: Vec<f64> = i.symmetric_eigen().eigenvalues.iter().copied().collect();
-    e.sort_by(f64::total_cmp);
-    let moments = format!(
-        "principal moments {:.4e}, {:.4e}, {:.4e} kg·m²",
-        e[0], e[1], e[2]
-    );
+    Ok(())
+}
+
+/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality.
+fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
+    check_entries(i)?;
+    let e = moments(i);
     if e[0] <= 0.0 {
         return Err(format!(
-            "{moments} are not all positive (not positive definite)"
+            "{} are not all positive (not positive definite)",
+            describe(&e)
         ));
     }
     if e[2] > (e[0] + e[1]) * (1.0 + 1e-9) {
         return Err(format!(
-            "{moments} violate the triangle inequality (the largest exceeds the sum of the other two)"
+            "{} violate the triangle inequality (the largest exceeds the sum of the other two)",
+            describe(&e)
         ));
     }
     Ok(())
@@ -315,6 +349,7 @@ impl<'a> Builder<'a> {
             links[joint.child].parent_joint = Some(new);
             joints.push(joint);
         }
+        self.check_bodies(&order, &links, &joints)?;
         let model = RobotModel {
             name: self.robot.name.clone(),
             source: self.path.to_path_buf(),
@@ -327,6 +362,49 @@ impl<'a> Builder<'a> {
             model,
             warnings: self.warnings,
         })
+    }
+
+    /// Checks every moving body (a moving link with the links welded to it): a mass, and the
+    /// inertia of a rigid body. Errors name the body's moving link, its joint and its line.
+    fn check_bodies(
+        &self,
+        order: &Order,
+        links: &[Link],
+        joints: &[Joint],
+    ) -> Result<(), ModelError> {
+        for body in bodies::moving_bodies(links, joints) {
+            let old = order.links[body.link];
+            let (name, loc) = (links[body.link].name.clone(), self.loc(self.link_line(old)));
+            let welded: Vec<&str> = body.members[1..]
+                .iter()
+                .map(|&l| links[l].name.as_str())
+                .collect();
+            let with = match welded.is_empty() {
+                true => String::new(),
+                false => format!(" (with the links welded to it: {})", welded.join(", ")),
+            };
+            let massless = body.members.iter().all(|&l| links[l].inertial.is_none());
+            if massless {
+                return Err(ModelError::MissingInertial {
+                    loc,
+                    link: name,
+                    joint: joints[body.joint].name.clone(),
+                });
+            }
+            if body.mass_kg.is_nan() || body.mass_kg <= 0.0 {
+                return Err(ModelError::NonPositiveMass {
+                    loc,
+                    link: name,
+                    mass_kg: body.mass_kg,
+                });
+            }
+            check_inertia(&body.inertia_kg_m2).map_err(|reason| ModelError::InvalidInertia {
+                loc,
+                link: name,
+                reason: format!("{reason}{with}"),
+            })?;
+        }
+        Ok(())
     }
 
     /// Checks the tree (known links, one parent each, one root, no cycle) and orders it
@@ -421,20 +499,14 @@ impl<'a> Builder<'a> {
     /// Converts link `i`; `moved_by` is its parent joint (old index).
     fn link(&mut self, i: usize, moved_by: Option<usize>) -> Result<Link, ModelError> {
         let src = &self.robot.links[i];
-        let line = self.link_line(i);
         let moving =
             moved_by.filter(|&j| self.robot.joints[j].joint_type != urdf_rs::JointType::Fixed);
         let has_inertial = self.raw_links[i].is_none_or(|r| r.child("inertial").is_some());
-        let inertial = match (has_inertial, moving) {
-            (true, _) => self.inertial(i, moving.is_some())?,
-            (false, Some(j)) => {
-                return Err(ModelError::MissingInertial {
-                    loc: self.loc(line),
-                    link: src.name.clone(),
-                    joint: self.robot.joints[j].name.clone(),
-                })
-            }
-            (false, None) => None,
+        // A moving link without <inertial> may get its mass from the links welded to it: the
+        // bodies are checked once the tree is built.
+        let inertial = match has_inertial {
+            true => self.inertial(i, moving.is_some())?,
+            false => None,
         };
         let visuals = src
             .visual
@@ -464,18 +536,23 @@ impl<'a> Builder<'a> {
         let tensor = Matrix3::new(
             t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
         );
-        if m == 0.0 && tensor == Matrix3::zeros() && !moving {
-            self.warn(
-                line,
-                format!("link \"{name}\" has a zero-mass <inertial>; taken as a massless frame"),
-            );
+        if m == 0.0 && tensor == Matrix3::zeros() {
+            if !moving {
+                self.warn(
+                    line,
+                    format!(
+                        "link \"{name}\" has a zero-mass <inertial>; taken as a massless frame"
+                    ),
+                );
+            }
             return Ok(None);
         }
         if m > MAX_MASS_KG && m.is_finite() {
             let what = format!("its mass {m:e} kg exceeds {MAX_MASS_KG:e} kg");
             return Err(self.invalid("link", &name, line, &what));
         }
-        if !(m > 0.0 && m.is_finite()) {
+        // Zero is fine for a link: the mass is checked on the body it is welded into.
+        if !(m >= 0.0 && m.is_finite()) {
             return Err(ModelError::NonPositiveMass {
                 loc: self.loc(line),
                 link: name,
@@ -491,7 +568,7 @@ impl<'a> Builder<'a> {
         if !pose_is_finite(origin) {
             return Err(invalid("the <inertial><origin> is not finite".to_owned()));
         }
-        check_inertia(&tensor).map_err(invalid)?;
+        check_link_inertia(&tensor).map_err(invalid)?;
         let r = rpy(&origin.rpy).to_rotation_matrix();
         Ok(Some(Inertial {
             mass_kg: m,

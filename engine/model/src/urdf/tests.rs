@@ -444,3 +444,44 @@ fn package_uris_with_three_slashes_resolve_like_two() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The two-link robot plus `extra` (links and joints) before `</robot>`.
+fn with_welded(child: &str, extra: &str) -> String {
+    format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n{child}\n{}\n{extra}\n</robot>",
+        revolute("")
+    )
+}
+
+/// A fixed joint welding link `c` to `b`, 0.1 m along x.
+const WELD_C: &str = r#"<joint name="w" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0.1 0 0"/></joint>"#;
+
+#[test]
+fn mass_properties_are_checked_on_the_merged_bodies() {
+    // A point mass (zero inertia) welded to b loads: the body is b with it.
+    let point = r#"<link name="c"><inertial><mass value="0.5"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#;
+    let loaded = parse(&with_welded(&link_b(), &format!("{point}\n{WELD_C}"))).expect("loads");
+    let c = &loaded.model.links[loaded.model.link_index("c").expect("c")];
+    assert_eq!(c.inertial.map(|i| i.mass_kg), Some(0.5), "kept as written");
+    // A moving link without <inertial> whose welded link has the mass loads too.
+    let massive_c = format!("<link name=\"c\">{INERTIAL}</link>");
+    let bare_b = "<link name=\"b\"/>";
+    assert!(parse(&with_welded(bare_b, &format!("{massive_c}\n{WELD_C}"))).is_ok());
+    // A moving body that is only a point mass is not a rigid body.
+    let point_b = r#"<link name="b"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#;
+    assert_mentions(
+        &err(&two_links(point_b, &revolute(""))),
+        &["robots/x.urdf:3", "link \"b\"", "not positive definite"],
+    );
+    // Nor is a body of a point mass and a massless frame: the message names the welded links.
+    let frame_c = "<link name=\"c\"/>";
+    assert_mentions(
+        &err(&with_welded(point_b, &format!("{frame_c}\n{WELD_C}"))),
+        &["link \"b\"", "welded to it: c"],
+    );
+    // A moving body with no mass anywhere is still a missing <inertial>, naming the joint.
+    assert_mentions(
+        &err(&with_welded(bare_b, &format!("{frame_c}\n{WELD_C}"))),
+        &["link \"b\"", "joint \"j\""],
+    );
+}
