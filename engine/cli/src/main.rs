@@ -12,6 +12,7 @@ mod plot_cmd;
 mod progress;
 mod still;
 mod supervise;
+mod sweep_cmd;
 mod video;
 
 use clap::{Parser, Subcommand};
@@ -51,6 +52,15 @@ enum Command {
     /// process: a plugin that crashes there gets exit status 3, not a dead forcelab.
     #[command(after_long_help = jobs::EXIT_STATUS_HELP)]
     Check(jobs::CheckArgs),
+    /// Run every variant of a sweep file (a base scene and axes over its keys) and write
+    /// sweep.csv with one row per variant.
+    ///
+    /// Each variant's resolved scene is written to DIR/runs/<id>/scene.toml, where its
+    /// outputs go; it re-runs alone with `forcelab run`. Variants run in parallel (--jobs),
+    /// each as its own supervised `forcelab run` process: one that crashes, hangs or
+    /// errors gets its status and error in its row, and the others go on.
+    #[command(after_long_help = sweep_cmd::SWEEP_EXIT_HELP)]
+    Sweep(sweep_cmd::SweepArgs),
     /// Plot columns of a finished run's log.csv (PNG or SVG by the extension of --out).
     Plot {
         /// The log file.
@@ -114,6 +124,7 @@ fn main() -> ExitCode {
         Command::Run(args) => supervise::main(Job::Run(args)),
         Command::Render(args) => supervise::main(Job::Render(args)),
         Command::Check(args) => supervise::main(Job::Check(args)),
+        Command::Sweep(args) => sweep_cmd::sweep(&args),
         Command::Child { job } => supervise::child_main(job.into()),
         Command::Plot { log, channels, out } => exit_status(plot_cmd::plot(&log, channels, out)),
         Command::Bench {
