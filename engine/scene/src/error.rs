@@ -93,8 +93,9 @@ pub(crate) fn quote(text: &str) -> String {
     }
 }
 
-/// 1-based line and character column of byte `offset` in `text` (clamped to the text).
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+/// 1-based line and character column of byte `offset` in `text` (clamped to the text): how
+/// every located error of a TOML file (a scene, a sweep) names its place.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let mut end = offset.min(text.len());
     while !text.is_char_boundary(end) {
         end -= 1;

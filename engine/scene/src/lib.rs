@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 
 use toml::de::DeTable;
 
-pub use error::SceneError;
+pub use error::{line_column, SceneError};
 pub use locations::Locations;
 pub use model::{
     CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Hardening, Material,

@@ -42,16 +42,6 @@ fn key_prefix(key_path: &str) -> String {
     }
 }
 
-/// 1-based line and column (in characters) of byte `offset` of `text`.
-pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = text.get(..offset).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
-    (line, column)
-}
-
 impl SweepError {
     /// An error at byte `offset` of the sweep `text`.
     pub(crate) fn at(
@@ -61,7 +51,7 @@ impl SweepError {
         key_path: &str,
         message: String,
     ) -> Self {
-        let (line, column) = line_column(text, offset);
+        let (line, column) = forcelab_scene::line_column(text, offset);
         Self::At {
             file: file.to_path_buf(),
             line,
