@@ -45,6 +45,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     }
     let opts = LoadOptions {
         package_paths: scene.robot.package_paths.clone(),
+        balance_inertia: scene.robot.balance_inertia,
     };
     let loaded = load_urdf(&scene.robot.urdf, &opts)?;
     let mut model = loaded.model;

@@ -86,6 +86,9 @@ pub struct RobotSpec {
     pub gravity_m_s2: [f64; 3],
     /// Whether the plant applies URDF `<dynamics>` damping and friction.
     pub joint_dynamics: bool,
+    /// Repair URDF inertias that violate the triangle inequality beyond the loader's tolerance
+    /// (MuJoCo's `balanceinertia`); off: they are errors.
+    pub balance_inertia: bool,
     /// The fixed joint made into a compliant 6-axis force/torque sensor, if any.
     pub sensor: Option<SensorSpec>,
 }

@@ -31,6 +31,9 @@ pub(crate) fn read_robot(mut t: Table<'_>) -> Result<RobotSpec> {
         gravity_m_s2: t
             .opt_with("gravity_m_s2", |f| f.fixed(ranges::GRAVITY_M_S2))?
             .unwrap_or([0.0, 0.0, -9.81]),
+        balance_inertia: t
+            .opt_with("balance_inertia", Field::boolean)?
+            .unwrap_or(false),
         joint_dynamics: t
             .opt_with("joint_dynamics", Field::boolean)?
             .unwrap_or(true),

@@ -20,7 +20,17 @@ use std::path::{Path, PathBuf};
 pub struct LoadOptions {
     /// Directories searched for `package://pkg/rest`, looked up as `<dir>/pkg/rest` in order.
     pub package_paths: Vec<PathBuf>,
+    /// Repair a link inertia that violates the triangle inequality by more than
+    /// [`TRIANGLE_TOLERANCE`] (the scene's `robot.balance_inertia`, like MuJoCo's
+    /// `balanceinertia`): the two smaller principal moments are raised equally until the
+    /// largest equals their sum, with a warning saying by how much. Off: such a link is an error.
+    pub balance_inertia: bool,
 }
+
+/// How much (relative to the sum of the two smaller ones) the largest principal moment of a
+/// link may exceed the sum of the other two and still load as written, with a warning: CAD
+/// exports round their inertias.
+pub const TRIANGLE_TOLERANCE: f64 = 1e-3;
 
 /// A loaded robot and the non-fatal problems found on the way.
 #[derive(Debug, Clone)]
@@ -202,7 +212,19 @@ fn check_entries(i: &Matrix3<f64>) -> Result<(), String> {
     Ok(())
 }
 
-/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality.
+/// By how much the largest principal moment of `e` exceeds the sum of the other two, relative
+/// to that sum (≤ 0 when the triangle inequality holds; 0 for an all-zero inertia).
+fn triangle_excess(e: &[f64; 3]) -> f64 {
+    let sum = e[0] + e[1];
+    if sum > 0.0 {
+        (e[2] - sum) / sum
+    } else {
+        0.0
+    }
+}
+
+/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality
+/// (within [`TRIANGLE_TOLERANCE`]).
 fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
     check_entries(i)?;
     let e = moments(i);
@@ -212,7 +234,7 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
             describe(&e)
         ));
     }
-    if e[2] > (e[0] + e[1]) * (1.0 + 1e-9) {
+    if triangle_excess(&e) > TRIANGLE_TOLERANCE {
         return Err(format!(
             "{} violate the triangle inequality (the largest exceeds the sum of the other two)",
             describe(&e)
@@ -560,8 +582,9 @@ impl<'a> Builder<'a> {
             });
         }
         let origin = &src.inertial.origin;
+        let loc = self.loc(line);
         let invalid = |reason: String| ModelError::InvalidInertia {
-            loc: self.loc(line),
+            loc: loc.clone(),
             link: name.clone(),
             reason,
         };
@@ -569,12 +592,56 @@ impl<'a> Builder<'a> {
             return Err(invalid("the <inertial><origin> is not finite".to_owned()));
         }
         check_link_inertia(&tensor).map_err(invalid)?;
-        let r = rpy(&origin.rpy).to_rotation_matrix();
+        let (rpy_in, xyz) = (origin.rpy, origin.xyz);
+        let tensor = self.triangle(i, tensor).map_err(invalid)?;
+        let r = rpy(&rpy_in).to_rotation_matrix();
         Ok(Some(Inertial {
             mass_kg: m,
-            com_m: Vector3::new(origin.xyz[0], origin.xyz[1], origin.xyz[2]),
+            com_m: Vector3::new(xyz[0], xyz[1], xyz[2]),
             inertia_kg_m2: r * tensor * r.transpose(),
         }))
+    }
+
+    /// `tensor` of link `i` if it satisfies the triangle inequality; within
+    /// [`TRIANGLE_TOLERANCE`] as written, with a warning; beyond it repaired (with
+    /// `balance_inertia`, and a warning saying by how much) or an error naming the scene key.
+    fn triangle(&mut self, i: usize, tensor: Matrix3<f64>) -> Result<Matrix3<f64>, String> {
+        let eigen = tensor.symmetric_eigen();
+        let e = moments(&tensor);
+        let excess = triangle_excess(&e);
+        if excess <= 1e-9 {
+            return Ok(tensor);
+        }
+        let (line, name) = (self.link_line(i), self.robot.links[i].name.clone());
+        let violation = format!(
+            "{} violate the triangle inequality: the largest exceeds the sum of the other two by {excess:.3e} of it",
+            describe(&e)
+        );
+        if excess <= TRIANGLE_TOLERANCE {
+            self.warn(
+                line,
+                format!("link \"{name}\": {violation}, within the {TRIANGLE_TOLERANCE:e} tolerated; used as written"),
+            );
+            return Ok(tensor);
+        }
+        if !self.opts.balance_inertia {
+            return Err(format!(
+                "{violation}, more than the {TRIANGLE_TOLERANCE:e} tolerated; set `robot.balance_inertia = true` in the scene to repair it"
+            ));
+        }
+        // Raise the two smaller moments by half the deficit each, along their own axes.
+        let deficit = e[2] - (e[0] + e[1]);
+        let mut order: Vec<usize> = (0..3).collect();
+        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
+        let raise = order[..2].iter().fold(Matrix3::zeros(), |acc, &k| {
+            let v = eigen.eigenvectors.column(k);
+            acc + v * v.transpose() * (deficit / 2.0)
+        });
+        self.warn(
+            line,
+            format!("link \"{name}\": {violation}; repaired (robot.balance_inertia): the two smaller principal moments raised by {:.4e} kg·m² each", deficit / 2.0),
+        );
+        Ok(tensor + raise)
     }
 
     /// The colour of a visual: its own `<color>` or that of the named top-level `<material>`.

@@ -140,6 +140,7 @@ fn package_meshes_resolve_through_package_paths() {
     let text = two_links(&child, &revolute("<axis xyz=\"0 0 1\"/>"));
     let opts = LoadOptions {
         package_paths: vec![dir.join("nothing"), dir.clone()],
+        ..LoadOptions::default()
     };
     let loaded = parse_urdf(&text, Path::new("x.urdf"), &opts).unwrap();
     let Shape::Mesh { path, scale } = &loaded.model.links[1].visuals[0].shape else {
@@ -430,6 +431,7 @@ fn package_uris_with_three_slashes_resolve_like_two() {
     );
     let opts = LoadOptions {
         package_paths: vec![dir.clone()],
+        ..LoadOptions::default()
     };
     let loaded = parse_urdf(
         &two_links(&child, &revolute("")),
@@ -483,5 +485,53 @@ fn mass_properties_are_checked_on_the_merged_bodies() {
     assert_mentions(
         &err(&with_welded(bare_b, &format!("{frame_c}\n{WELD_C}"))),
         &["link \"b\"", "joint \"j\""],
+    );
+}
+
+#[test]
+fn the_triangle_inequality_has_a_tolerance_and_a_repair() {
+    let link = |izz: f64| {
+        format!(
+            r#"<link name="b"><inertial><mass value="1"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="{izz}"/></inertial></link>"#
+        )
+    };
+    // 0.05 % over (CAD rounding): loads as written, with a warning giving the amount.
+    let loaded = parse(&two_links(&link(0.2001), &revolute(""))).expect("within tolerance");
+    let b = &loaded.model.links[loaded.model.link_index("b").expect("b")];
+    assert_eq!(b.inertial.map(|i| i.inertia_kg_m2[(2, 2)]), Some(0.2001));
+    assert_mentions(
+        &loaded.warnings.join("\n"),
+        &["link \"b\"", "5.000e-4", "used as written"],
+    );
+    // 50 % over: an error that names the scene key.
+    assert_mentions(
+        &err(&two_links(&link(0.3), &revolute(""))),
+        &[
+            "robots/x.urdf:3",
+            "triangle inequality",
+            "robot.balance_inertia = true",
+        ],
+    );
+    // With balance_inertia: repaired to equality, and said.
+    let opts = LoadOptions {
+        balance_inertia: true,
+        ..LoadOptions::default()
+    };
+    let loaded = parse_urdf(
+        &two_links(&link(0.3), &revolute("")),
+        Path::new("x.urdf"),
+        &opts,
+    )
+    .expect("repaired");
+    let b = &loaded.model.links[loaded.model.link_index("b").expect("b")];
+    let i = b.inertial.expect("inertial").inertia_kg_m2;
+    assert!(
+        (i[(0, 0)] - 0.15).abs() < 1e-12 && (i[(1, 1)] - 0.15).abs() < 1e-12,
+        "{i}"
+    );
+    assert_eq!(i[(2, 2)], 0.3);
+    assert_mentions(
+        &loaded.warnings.join("\n"),
+        &["repaired", "5.0000e-2 kg·m² each"],
     );
 }
