@@ -111,6 +111,9 @@ pub struct Summary {
     pub controller_messages: Vec<String>,
     /// URDF loader warnings.
     pub model_warnings: Vec<String>,
+    /// Every warning found before the run, each once: the URDF loader's, then the scene's
+    /// (springs too stiff for the physics step); the same list as `manifest.json`'s.
+    pub warnings: Vec<String>,
     /// The run was ended by its observer before the scene's duration (e.g. `forcelab render`).
     pub stopped_early: bool,
     /// The processor budget, when the scene has a `[processor]` table (else null).
@@ -177,6 +180,8 @@ pub struct Manifest {
     pub steps_per_tick: u32,
     /// The columns of `log.csv` with their units.
     pub channels: Vec<Channel>,
+    /// Every warning found before the run (URDF loader, scene), each once.
+    pub warnings: Vec<String>,
 }
 
 /// Hex SHA-256 of a file.
@@ -298,7 +303,7 @@ mod tests {
         let expected = "status error sim_time_s physics_steps control_ticks wall_time_s \
             real_time_factor torque_saturations force_sensor_saturations peak_contact_force_n \
             contact_losses first_contact_time_s final_force_error_n controller_warnings \
-            controller_discards controller_messages model_warnings stopped_early processor \
+            controller_discards controller_messages model_warnings warnings stopped_early processor \
             velocity_lag_s oscillation_hz velocity_phase_deg velocity_window_n \
             velocity_lag_expected_s velocity_loop_delay_expected_s velocity_lag_paper_s \
             rise_time_s overshoot_rel steady_state_error_rel rms_force_error_n settle_time_s \

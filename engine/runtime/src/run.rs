@@ -134,12 +134,7 @@ pub fn run_scene(
     remove_stale_outputs(&out_dir)?;
     let mut summary = Summary::default();
     let result = Simulation::start(scene, options, &out_dir).and_then(|mut sim| {
-        for warning in sim
-            .prepared
-            .warnings
-            .iter()
-            .chain(&sim.prepared.scene_warnings)
-        {
+        for warning in &sim.manifest.warnings {
             observer.warning(warning);
         }
         observer.started(&sim.manifest);
@@ -218,6 +213,7 @@ impl<'a> Simulation<'a> {
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
             channels: layout.channels.clone(),
+            warnings: prepared.all_warnings(),
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
@@ -488,6 +484,7 @@ impl<'a> Simulation<'a> {
             processor: self.processor.as_ref().map(ProcessorAccount::report),
             stopped_early: self.stopped_early,
             model_warnings: self.prepared.warnings.clone(),
+            warnings: self.manifest.warnings.clone(),
             ..Summary::default()
         };
         self.notes.finish(summary);
@@ -620,11 +617,8 @@ pub fn check_scene(scene: &Scene) -> Result<SceneCheck, RunError> {
         tick_count(scene),
         scene.timing.steps_per_tick
     );
-    let warnings = prepared
-        .warnings
-        .iter()
-        .chain(&prepared.scene_warnings)
-        .cloned()
-        .collect();
-    Ok(SceneCheck { summary, warnings })
+    Ok(SceneCheck {
+        summary,
+        warnings: prepared.all_warnings(),
+    })
 }

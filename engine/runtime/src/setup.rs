@@ -33,6 +33,18 @@ pub struct Prepared {
     pub sensor_link: Option<usize>,
 }
 
+impl Prepared {
+    /// Every warning found before the run: the URDF loader's, then the scene's (stiff springs),
+    /// each once.
+    pub fn all_warnings(&self) -> Vec<String> {
+        self.warnings
+            .iter()
+            .chain(&self.scene_warnings)
+            .cloned()
+            .collect()
+    }
+}
+
 /// Loads the URDF and checks and converts the scene.
 pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     let rate = scene.controller.command == CommandKind::JointRate;
