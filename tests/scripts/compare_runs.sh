@@ -3,7 +3,7 @@
 # same header and bit-identical values (a change of number formatting alone is no difference;
 # `--bytes` asks for byte-identical files) and their `summary.json` the same values, apart from
 # the wall-time keys (`wall_time_s`, `real_time_factor`). Used to show that a change altered no
-# behaviour:
+# behaviour (summary keys the second binary adds are listed, not counted as differences):
 #
 #   cp target/release/forcelab /tmp/forcelab-before        # on the old commit
 #   cargo build --release --workspace                       # on the new one
@@ -21,11 +21,19 @@ cd "$(dirname "$0")/../.."
 if [ "$#" -gt 0 ]; then scenes=("$@"); else mapfile -t scenes < <(find scenes -name '*.toml' | sort); fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-strip_wall() {
+same_summary() { # a.json b.json: the same values, apart from the wall-time keys; keys that
+  # only the second has are additions (the schema only ever adds keys) and are named, not failed
   python3 -c 'import json,sys
-d=json.load(open(sys.argv[1]))
-for k in ("wall_time_s","real_time_factor"): d.pop(k,None)
-print(json.dumps(d,indent=1,sort_keys=True))' "$1"
+a,b=(json.load(open(p)) for p in sys.argv[1:3])
+for d in (a,b):
+    for k in ("wall_time_s","real_time_factor"): d.pop(k,None)
+added=sorted(set(b)-set(a))
+for k in added: b.pop(k)
+if added: print("  (keys added: "+", ".join(added)+")")
+if a!=b:
+    for k in sorted(set(a)|set(b)):
+        if a.get(k)!=b.get(k): print("  summary key %s: %r -> %r"%(k,a.get(k),b.get(k)))
+    sys.exit(1)' "$1" "$2"
 }
 same_values() { # a.csv b.csv: same header, same number of rows, bit-identical values
   python3 -c 'import struct,sys
@@ -54,12 +62,12 @@ for scene in "${scenes[@]}"; do
       else same_values "$a/$f" "$b/$f" || same=no; fi
     fi
   done
-  if ! diff -q <(strip_wall "$a/summary.json") <(strip_wall "$b/summary.json") >/dev/null; then same=no; fi
+  notes=$(same_summary "$a/summary.json" "$b/summary.json") || same=no
   if [ "$same" = yes ]; then
-    echo "same      $scene ($(wc -l <"$a/log.csv" 2>/dev/null || echo 0) rows)"
+    echo "same      $scene ($(wc -l <"$a/log.csv" 2>/dev/null || echo 0) rows)${notes:+ $notes}"
   else
     echo "DIFFERENT $scene"; failed=1
-    diff <(strip_wall "$a/summary.json") <(strip_wall "$b/summary.json") | head -20 || true
+    echo "$notes" | head -20
   fi
 done
 exit "$failed"
