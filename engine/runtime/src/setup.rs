@@ -62,7 +62,8 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     let loaded = load_urdf(&scene.robot.urdf, &opts)?;
     let mut model = loaded.model;
     model.gravity_m_s2 = Vector3::from(scene.robot.gravity_m_s2);
-    let plant = plant_config(scene, &model)?;
+    let mut scene_warnings = Vec::new();
+    let plant = plant_config(scene, &model, &mut scene_warnings)?;
     let sensor_link = scene
         .robot
         .sensor
@@ -77,7 +78,11 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     };
     let robot = describe(&model, tool_link, sensor_link, command_kind);
     let nominal = crate::nominal::nominal_model(scene, &model)?;
-    let scene_warnings = crate::preflight::stiffness_warnings(scene, &model, &plant.initial_q);
+    scene_warnings.extend(crate::preflight::stiffness_warnings(
+        scene,
+        &model,
+        &plant.initial_q,
+    ));
     Ok(Prepared {
         nominal,
         scene_warnings,
@@ -131,14 +136,20 @@ fn per_dof(
 }
 
 /// `robot.initial_q` per dof, each within its joint's URDF limits: a start beyond them makes
-/// the plant's limit constraint throw the joint back at the first physics step.
-fn initial_q(scene: &Scene, model: &RobotModel) -> Result<Vec<f64>, RunError> {
-    let q = per_dof(scene, model, "robot.initial_q", &scene.robot.initial_q)?;
+/// the plant's limit constraint throw the joint back at the first physics step. With
+/// `robot.clamp_initial_q` such a start is clamped into the limits and a warning added to
+/// `warnings`.
+fn initial_q(
+    scene: &Scene,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<f64>, RunError> {
+    let mut q = per_dof(scene, model, "robot.initial_q", &scene.robot.initial_q)?;
     for joint in model.moving_joints() {
-        let Some(&value) = joint.dof.and_then(|i| q.get(i)) else {
+        let Some(value) = joint.dof.and_then(|i| q.get_mut(i)) else {
             continue;
         };
-        if (joint.lower..=joint.upper).contains(&value) {
+        if (joint.lower..=joint.upper).contains(value) {
             continue;
         }
         let unit = if joint.kind == JointKind::Prismatic {
@@ -152,19 +163,26 @@ fn initial_q(scene: &Scene, model: &RobotModel) -> Result<Vec<f64>, RunError> {
         } else {
             " (the default, 0)".to_string()
         };
-        return Err(mismatch(
-            scene,
-            &key,
-            format!(
-                "joint `{}` starts at {value} {unit}{given}, outside its URDF limits [{}, {}] {unit}",
-                joint.name, joint.lower, joint.upper
-            ),
-        ));
+        let outside = format!(
+            "joint `{}` starts at {value} {unit}{given}, outside its URDF limits [{}, {}] {unit}",
+            joint.name, joint.lower, joint.upper
+        );
+        if !scene.robot.clamp_initial_q {
+            let hint = "; set `robot.clamp_initial_q = true` to clamp it into them";
+            return Err(mismatch(scene, &key, format!("{outside}{hint}")));
+        }
+        *value = value.clamp(joint.lower, joint.upper);
+        let e = scene.error_at(&key, format!("{outside}; clamped to {value} {unit}"));
+        warnings.push(e.to_string());
     }
     Ok(q)
 }
 
-fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunError> {
+fn plant_config(
+    scene: &Scene,
+    model: &RobotModel,
+    warnings: &mut Vec<String>,
+) -> Result<PlantConfig, RunError> {
     let robot = &scene.robot;
     for (i, link) in robot.contact_links.iter().enumerate() {
         if model.link_index(link).is_none() {
@@ -183,7 +201,7 @@ fn plant_config(scene: &Scene, model: &RobotModel) -> Result<PlantConfig, RunErr
     Ok(PlantConfig {
         dt_s: scene.timing.physics_dt_s,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
-        initial_q: initial_q(scene, model)?,
+        initial_q: initial_q(scene, model, warnings)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,
         joint_dynamics: robot.joint_dynamics,
         damping_scale: scene.actuators.damping_scale,
@@ -276,5 +294,43 @@ fn describe(
         sensor_link,
         urdf_path: model.source.display().to_string(),
         command_kind,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// The beam rig (`beam_joint` limited to [−2, 0.6] rad) starting at `q`, with `extra` keys
+    /// in `[robot]`; the scene sits in `scenes/` so that the URDF path resolves.
+    fn beam_scene(q: f64, extra: &str) -> Scene {
+        let text = format!(
+            "name = \"x\"\nduration_s = 0.1\n[timing]\ncontrol_rate_hz = 100.0\n[robot]\n\
+             urdf = \"../robots/beam_rig/beam_rig.urdf\"\n{extra}\n[robot.initial_q]\n\
+             beam_joint = {q}\n[controller]\nplugin = \"p\"\n"
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/x.toml");
+        forcelab_scene::parse_scene(&text, &path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn an_initial_q_outside_the_limits_is_an_error_or_clamped_on_request() {
+        let e = prepare(&beam_scene(7.0, "")).expect_err("outside the limits");
+        let message = e.to_string();
+        assert!(message.contains("x.toml:9:14:"), "{message}");
+        assert!(message.contains("[-2, 0.6] rad"), "{message}");
+        assert!(
+            message.contains("robot.clamp_initial_q = true"),
+            "{message}"
+        );
+        let prepared = prepare(&beam_scene(7.0, "clamp_initial_q = true")).expect("clamped");
+        assert_eq!(prepared.plant.initial_q, [0.6]);
+        let warnings = prepared.all_warnings().join("\n");
+        assert!(warnings.contains("clamped to 0.6 rad"), "{warnings}");
+        assert!(
+            warnings.contains("`robot.initial_q.beam_joint`"),
+            "{warnings}"
+        );
     }
 }

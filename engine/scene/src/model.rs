@@ -89,6 +89,9 @@ pub struct RobotSpec {
     /// Repair URDF inertias that violate the triangle inequality beyond the loader's tolerance
     /// (MuJoCo's `balanceinertia`); off: they are errors.
     pub balance_inertia: bool,
+    /// Clamp initial joint positions outside the URDF limits into them (with a warning);
+    /// off: such a start is an error.
+    pub clamp_initial_q: bool,
     /// The fixed joint made into a compliant 6-axis force/torque sensor, if any.
     pub sensor: Option<SensorSpec>,
 }

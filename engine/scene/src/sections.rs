@@ -34,6 +34,9 @@ pub(crate) fn read_robot(mut t: Table<'_>) -> Result<RobotSpec> {
         balance_inertia: t
             .opt_with("balance_inertia", Field::boolean)?
             .unwrap_or(false),
+        clamp_initial_q: t
+            .opt_with("clamp_initial_q", Field::boolean)?
+            .unwrap_or(false),
         joint_dynamics: t
             .opt_with("joint_dynamics", Field::boolean)?
             .unwrap_or(true),
