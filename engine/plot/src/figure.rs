@@ -111,6 +111,34 @@ pub(crate) fn render(
     out: &Path,
     opts: &PlotOptions,
 ) -> Result<Vec<Geometry>, PlotError> {
+    output(&TimeFigure(fig, opts), out, opts)
+}
+
+/// Something drawn on a whole image, PNG or SVG.
+pub(crate) trait Drawing {
+    /// What drawing tells (where panels landed, for tests).
+    type Out;
+    /// Draws on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<Self::Out, String>;
+}
+
+/// The time-axis figure as a [`Drawing`].
+struct TimeFigure<'f, 'a>(&'f Figure<'a>, &'f PlotOptions);
+
+impl Drawing for TimeFigure<'_, '_> {
+    type Out = Vec<Geometry>;
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<Self::Out, String> {
+        finish(root, self.0, self.1)
+    }
+}
+
+/// Draws `drawing` in memory and writes it to `out` (PNG or SVG by extension): a failed
+/// write is the operating system's own message.
+pub(crate) fn output<D: Drawing>(
+    drawing: &D,
+    out: &Path,
+    opts: &PlotOptions,
+) -> Result<D::Out, PlotError> {
     check_size(opts)?;
     font::register();
     let draw_err = |e: String| PlotError::Draw {
@@ -126,19 +154,18 @@ pub(crate) fn render(
         path: out.to_path_buf(),
         message,
     };
-    // Drawn in memory, then written: a failed write is the operating system's own message.
-    let (geometry, bytes) = match ext.as_deref() {
+    let (told, bytes) = match ext.as_deref() {
         Some("png") => {
             let (w, h) = size;
             let mut rgb = vec![0u8; w as usize * h as usize * 3];
             let area = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-            let geometry = finish(area, fig, opts).map_err(draw_err)?;
-            (geometry, encode_png(&rgb, size).map_err(write_err)?)
+            let told = drawing.draw(area).map_err(draw_err)?;
+            (told, encode_png(&rgb, size).map_err(write_err)?)
         }
         Some("svg") => {
             let mut svg = String::new();
             let area = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-            (finish(area, fig, opts).map_err(draw_err)?, svg.into_bytes())
+            (drawing.draw(area).map_err(draw_err)?, svg.into_bytes())
         }
         _ => {
             return Err(PlotError::UnsupportedFormat {
@@ -147,7 +174,7 @@ pub(crate) fn render(
         }
     };
     std::fs::write(out, bytes).map_err(|e| write_err(e.to_string()))?;
-    Ok(geometry)
+    Ok(told)
 }
 
 /// The PNG file of an RGB image of `size` pixels.

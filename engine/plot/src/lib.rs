@@ -5,6 +5,8 @@
 //!   regimes from a `ctl_*regime*` column as coloured strips along the top of each panel.
 //! * [`channels_figure`]: any columns, **one panel per unit** (columns sharing a unit share a panel,
 //!   panels in order of first appearance).
+//! * [`grid_figure`]: a family of runs, panels in a grid, each a heat map over two categories or
+//!   lines against one axis ([`GridFigure`]; `forcelab sweep`'s `sweep.png`).
 //!
 //! Units come from the column-name suffix (`_n` N, `_nm` N·m, `_rad` rad, `_rad_s` rad/s, `_m` m, …);
 //! a unitless reference `ref_X` takes the unit of its measured column `X_<unit>`. Output is PNG or
@@ -17,6 +19,7 @@
 mod error;
 mod figure;
 mod font;
+mod grid_figure;
 mod log;
 mod select;
 mod units;
@@ -26,6 +29,7 @@ mod tests;
 
 pub use error::PlotError;
 pub use figure::NotDrawn;
+pub use grid_figure::{grid_figure, GridFigure, GridPanel, PanelBody, XAxis};
 pub use log::{Log, TIME};
 pub use units::{suffix_unit, unit_of};
 
