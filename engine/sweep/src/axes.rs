@@ -13,16 +13,61 @@ pub enum Combine {
     Zip,
 }
 
-/// One axis: a scene key by its dotted path and the values it takes.
+/// One axis: a scene key by its dotted path (or a group of keys set together, or the base
+/// scene itself) and the values it takes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
-    /// The scene key's dotted path (`environment.stiffness_n_m`, `seed`); its last part
-    /// carries the unit, and it is the axis's column name in `sweep.csv`.
+    /// The axis's name: the column name in `sweep.csv` and the name in ids. For a one-key
+    /// axis, the scene key's dotted path (`environment.stiffness_n_m`, `seed`), whose last
+    /// part carries the unit; for a group, its `name`; `base` for the base-scene axis.
     pub key: String,
-    /// The values, in order.
+    /// The values shown in ids and in `sweep.csv`, in order: the key's values; a group's
+    /// labels; the base scenes' file stems.
     pub values: Vec<toml::Value>,
-    /// Byte span of the key in the sweep file.
+    /// What the axis sets in a variant's scene.
+    pub(crate) target: Target,
+    /// Byte span of the key (or name) in the sweep file.
     pub(crate) key_span: Range<usize>,
+}
+
+/// What an axis sets in the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Target {
+    /// The scene key [`Axis::key`] to each of [`Axis::values`].
+    Key,
+    /// Several keys together: value `i` sets `keys[j]` to `groups[i][j]`.
+    Group {
+        /// The scene keys, dotted.
+        keys: Vec<String>,
+        /// One value per key, for each of the axis's values.
+        groups: Vec<Vec<toml::Value>>,
+    },
+    /// The base scene: value `i` is the sweep's base scene `i`.
+    Base,
+}
+
+impl Axis {
+    /// The scene keys this axis sets and, for its value at `position`, their values (none
+    /// for the base-scene axis).
+    pub(crate) fn settings(&self, position: usize) -> Vec<(&str, toml::Value)> {
+        match &self.target {
+            Target::Key => self
+                .values
+                .get(position)
+                .map(|v| vec![(self.key.as_str(), v.clone())])
+                .unwrap_or_default(),
+            Target::Group { keys, groups } => groups
+                .get(position)
+                .map(|g| {
+                    keys.iter()
+                        .map(String::as_str)
+                        .zip(g.iter().cloned())
+                        .collect()
+                })
+                .unwrap_or_default(),
+            Target::Base => Vec::new(),
+        }
+    }
 }
 
 /// One point of the sweep.
@@ -33,8 +78,11 @@ pub struct Variant {
     /// Its id, derived from the axis values only: `kp_nm_rad-20__seed-3`. Names
     /// `runs/<id>/`.
     pub id: String,
-    /// The value of each axis, in axis order.
+    /// The value of each axis, in axis order (as shown: a group's label, a base scene's
+    /// file stem).
     pub values: Vec<toml::Value>,
+    /// The position of each axis's value among that axis's values.
+    pub positions: Vec<usize>,
 }
 
 /// A value as written in ids and in `sweep.csv`: numbers in their shortest round-trip form,
@@ -51,7 +99,8 @@ pub fn format_value(value: &toml::Value) -> String {
     }
 }
 
-/// The variants of `axes` combined by `combine`; an error names the offending axis.
+/// The variants of `axes` combined by `combine`; an error names the offending axis (by its
+/// index) and says why.
 pub(crate) fn expand(axes: &[Axis], combine: Combine) -> Result<Vec<Variant>, (usize, String)> {
     if combine == Combine::Grid {
         for (i, axis) in axes.iter().enumerate() {
@@ -70,10 +119,18 @@ pub(crate) fn expand(axes: &[Axis], combine: Combine) -> Result<Vec<Variant>, (u
     let variants: Vec<Variant> = points
         .into_iter()
         .enumerate()
-        .map(|(index, values)| Variant {
-            index,
-            id: variant_id(&names, &values),
-            values,
+        .map(|(index, positions)| {
+            let values: Vec<toml::Value> = axes
+                .iter()
+                .zip(&positions)
+                .map(|(a, p)| a.values[*p].clone())
+                .collect();
+            Variant {
+                index,
+                id: variant_id(&names, &values),
+                values,
+                positions,
+            }
         })
         .collect();
     let mut first_of = BTreeMap::new();
@@ -89,8 +146,8 @@ pub(crate) fn expand(axes: &[Axis], combine: Combine) -> Result<Vec<Variant>, (u
     Ok(variants)
 }
 
-/// The product of the axes' values, the last axis fastest.
-fn grid(axes: &[Axis]) -> Result<Vec<Vec<toml::Value>>, (usize, String)> {
+/// The product of the axes' value positions, the last axis fastest.
+fn grid(axes: &[Axis]) -> Result<Vec<Vec<usize>>, (usize, String)> {
     let mut count: usize = 1;
     for (i, axis) in axes.iter().enumerate() {
         count = count
@@ -104,19 +161,19 @@ fn grid(axes: &[Axis]) -> Result<Vec<Vec<toml::Value>>, (usize, String)> {
     let mut points = Vec::with_capacity(count);
     for n in 0..count {
         let mut rest = n;
-        let mut values = vec![toml::Value::Integer(0); axes.len()];
-        for (slot, axis) in values.iter_mut().zip(axes).rev() {
+        let mut positions = vec![0; axes.len()];
+        for (slot, axis) in positions.iter_mut().zip(axes).rev() {
             let len = axis.values.len();
-            *slot = axis.values[rest % len].clone();
+            *slot = rest % len;
             rest /= len;
         }
-        points.push(values);
+        points.push(positions);
     }
     Ok(points)
 }
 
-/// The i-th values of every axis together.
-fn zip(axes: &[Axis]) -> Result<Vec<Vec<toml::Value>>, (usize, String)> {
+/// The i-th values of every axis together (as positions).
+fn zip(axes: &[Axis]) -> Result<Vec<Vec<usize>>, (usize, String)> {
     let Some(first) = axes.first() else {
         return Ok(vec![Vec::new()]);
     };
@@ -132,9 +189,7 @@ fn zip(axes: &[Axis]) -> Result<Vec<Vec<toml::Value>>, (usize, String)> {
             ),
         ));
     }
-    Ok((0..len)
-        .map(|n| axes.iter().map(|a| a.values[n].clone()).collect())
-        .collect())
+    Ok((0..len).map(|n| vec![n; axes.len()]).collect())
 }
 
 /// The name of each axis in ids: the key's last part, or the whole key where two axes share

@@ -93,15 +93,25 @@ impl Sweep {
 
     /// The resolved text, or the key that could not be set and why.
     fn resolve_text(&self, variant: &Variant) -> (String, Result<String, String>) {
-        let mut doc = self.resolver.base().clone();
-        for (axis, value) in self.axes.iter().zip(&variant.values) {
-            // The keys were checked when the sweep was read; this fails only where a value
-            // of an earlier axis replaced a table by a value.
-            if let Err(message) = set_key(&mut doc, &axis.key, value.clone()) {
-                return (axis.key.clone(), Err(message));
+        let base = self
+            .base_axis
+            .and_then(|a| variant.positions.get(a))
+            .copied()
+            .unwrap_or(0);
+        let Some(resolver) = self.resolvers.get(base) else {
+            return ("base".into(), Err(format!("no base scene {base}")));
+        };
+        let mut doc = resolver.base().clone();
+        for (axis, position) in self.axes.iter().zip(&variant.positions) {
+            for (key, value) in axis.settings(*position) {
+                // The keys were checked when the sweep was read; this fails only where a
+                // value of an earlier axis replaced a table by a value.
+                if let Err(message) = set_key(&mut doc, key, value) {
+                    return (key.to_string(), Err(message));
+                }
             }
         }
-        (String::new(), Ok(self.resolver.text(&doc)))
+        (String::new(), Ok(resolver.text(&doc)))
     }
 }
 
