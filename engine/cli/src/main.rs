@@ -6,6 +6,7 @@
 #[macro_use]
 mod output;
 mod bench;
+mod bench_sweep;
 mod commands;
 mod jobs;
 mod plot_cmd;
@@ -117,6 +118,9 @@ enum BenchTarget {
         #[arg(long)]
         json: bool,
     },
+    /// Time `forcelab sweep`: a beam-rig sweep with --jobs 1 and --jobs 2 (the speed-up),
+    /// the sweep's own overhead beyond its runs, and a merge of its two shards.
+    Sweep(bench_sweep::SweepBenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -130,6 +134,9 @@ fn main() -> ExitCode {
         Command::Bench {
             what: BenchTarget::Routines { json },
         } => exit_status(bench::routines(json)),
+        Command::Bench {
+            what: BenchTarget::Sweep(args),
+        } => exit_status(bench_sweep::sweep(&args)),
     }
 }
 

@@ -1,9 +1,13 @@
 //! `forcelab sweep`: runs every variant of a sweep file, each as its own supervised
-//! `forcelab run` process, in a pool of `--jobs` workers, and writes `sweep.csv`.
+//! `forcelab run` process, in a pool of `--jobs` workers, and writes `sweep.csv`,
+//! `sweep.parquet`, `sweep.json` and `sweep.png`; `forcelab sweep merge` joins shards' outputs.
 
 use anyhow::{Context, Result};
-use clap::Args;
-use forcelab_sweep::{is_complete, load_sweep, write_csv, Shard, Sweep, SweepRow, Variant};
+use clap::{Args, Subcommand};
+use forcelab_sweep::{
+    is_complete, load_sweep, merge_records, record_files, write_outputs, Outputs, Shard, Sweep,
+    SweepRecord, SweepRow, Variant,
+};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::num::NonZeroUsize;
@@ -15,9 +19,14 @@ use std::time::Instant;
 
 /// `forcelab sweep`.
 #[derive(Debug, Clone, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct SweepArgs {
+    /// `merge`: join the outputs of a sweep's shards.
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
     /// The sweep file (TOML; see scenes/SWEEPS.md).
-    pub sweep: PathBuf,
+    #[arg(required = true)]
+    pub sweep: Option<PathBuf>,
     /// Output directory (default: out/<sweep file name without .toml>).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -37,6 +46,34 @@ pub struct SweepArgs {
     #[arg(long)]
     pub quiet: bool,
 }
+
+/// What `forcelab sweep` does besides running a sweep.
+#[derive(Debug, Clone, Subcommand)]
+pub enum SweepAction {
+    /// Join the outputs of a sweep's shards (--shard K/N) into one sweep.csv, sweep.parquet,
+    /// sweep.json and sweep.png.
+    ///
+    /// Each DIR is a sweep's --out directory holding shard records
+    /// (sweep.shard-K-of-N.json, or sweep.json); shards may share one directory. Records of
+    /// different sweep files are refused; variants no shard has are listed.
+    #[command(after_long_help = MERGE_EXIT_HELP)]
+    Merge {
+        /// The shards' output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where the merged outputs go (default: the first DIR).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+/// The exit statuses of `forcelab sweep merge`.
+pub const MERGE_EXIT_HELP: &str = "\
+Exit status:
+  0  every variant of the sweep is there and ended ok
+  1  some variant is missing (no shard had it) or did not end ok, or an output could not be
+     written
+  2  the directories hold no sweep record, an unreadable one, or records of different sweeps";
 
 /// The exit statuses of `forcelab sweep` (shown by `--help`).
 pub const SWEEP_EXIT_HELP: &str = "\
@@ -62,9 +99,16 @@ struct Finished {
     wall_s: f64,
 }
 
-/// `forcelab sweep`.
+/// `forcelab sweep` and `forcelab sweep merge`.
 pub fn sweep(args: &SweepArgs) -> ExitCode {
-    let sweep = match load_sweep(&args.sweep) {
+    if let Some(SweepAction::Merge { dirs, out }) = &args.action {
+        return merge(dirs, out.as_deref());
+    }
+    let Some(file) = &args.sweep else {
+        eprintln!("error: no sweep file");
+        return ExitCode::from(2);
+    };
+    let sweep = match load_sweep(file) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
@@ -84,8 +128,8 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
 /// Runs the selected variants; `Ok(true)` when all of them ended `ok`.
 fn run_sweep(sweep: &Sweep, args: &SweepArgs) -> Result<bool> {
     let out = args.out.clone().unwrap_or_else(|| {
-        let stem = args
-            .sweep
+        let stem = sweep
+            .file
             .file_stem()
             .map(PathBuf::from)
             .unwrap_or_default();
@@ -114,26 +158,105 @@ fn run_sweep(sweep: &Sweep, args: &SweepArgs) -> Result<bool> {
     }
     let total = jobs.len();
     run_pool(jobs, &mut rows, args)?;
-    let csv = match args.shard {
-        Some(s) => out.join(format!("sweep.shard-{}-of-{}.csv", s.index, s.count)),
-        None => out.join("sweep.csv"),
+    let record = SweepRecord::new(sweep, args.shard, &rows);
+    let stem = match args.shard {
+        Some(s) => format!("sweep.shard-{}-of-{}", s.index, s.count),
+        None => "sweep".to_string(),
     };
-    write_csv(&csv, &sweep.axes, &rows)
-        .with_context(|| format!("cannot write {}", csv.display()))?;
-    let count = |s: &str| rows.iter().filter(|r| r.status == s).count();
-    let ok = count("ok");
+    let outputs = write_outputs(&out, &stem, &record)
+        .with_context(|| format!("cannot write the sweep's outputs in {}", out.display()))?;
+    let plotted = report_plot(&outputs);
+    let c = &record.counts;
     say!(
         "{}: {} variants: {} ran, {} skipped; {} ok, {} invalid, {} failed; {}",
         sweep.file.display(),
-        rows.len(),
+        c.variants,
         total,
         skipped,
-        ok,
-        count("invalid"),
-        rows.len() - ok - count("invalid"),
-        csv.display()
+        c.ok,
+        c.invalid,
+        c.failed,
+        outputs.csv.display()
     );
-    Ok(ok == rows.len())
+    Ok(c.ok == c.variants && plotted)
+}
+
+/// Says where `sweep.png` went, or why it could not be drawn; false for the latter.
+fn report_plot(outputs: &Outputs) -> bool {
+    match &outputs.plot {
+        Some(Err(e)) => {
+            eprintln!("error: sweep.png not drawn: {e}");
+            false
+        }
+        Some(Ok(png)) => {
+            say!("plot in {}", png.display());
+            true
+        }
+        None => true,
+    }
+}
+
+/// `forcelab sweep merge DIR... [--out DIR]`.
+fn merge(dirs: &[PathBuf], out: Option<&Path>) -> ExitCode {
+    let mut files = Vec::new();
+    for dir in dirs {
+        match record_files(dir) {
+            Ok(f) => files.extend(f),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    let merged = match merge_records(&files) {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let Some(out) = out.or(dirs.first().map(PathBuf::as_path)) else {
+        return ExitCode::from(2);
+    };
+    let outputs =
+        match std::fs::create_dir_all(out).and_then(|()| write_outputs(out, "sweep", &merged)) {
+            Ok(o) => o,
+            Err(e) => {
+                eprintln!(
+                    "error: cannot write the merged outputs in {}: {e}",
+                    out.display()
+                );
+                return ExitCode::FAILURE;
+            }
+        };
+    let plotted = report_plot(&outputs);
+    for id in merged.missing.iter().take(20) {
+        eprintln!("missing: {id} (no shard has it)");
+    }
+    if merged.missing.len() > 20 {
+        eprintln!(
+            "missing: … {} more (sweep.json lists them all)",
+            merged.missing.len() - 20
+        );
+    }
+    let c = &merged.counts;
+    say!(
+        "merged {} records: {} of {} variants; {} ok, {} invalid, {} failed, {} missing; {} (results {})",
+        files.len(),
+        c.variants,
+        merged.variant_count,
+        c.ok,
+        c.invalid,
+        c.failed,
+        merged.missing.len(),
+        outputs.csv.display(),
+        &merged.results_sha256[..12.min(merged.results_sha256.len())]
+    );
+    if c.ok == merged.variant_count && merged.missing.is_empty() && plotted {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }
 
 /// Writes the variant's resolved scene into `dir`; returns its row (final when it is
