@@ -18,7 +18,7 @@ before=${1:?usage: compare_runs.sh [--bytes] BEFORE_BINARY AFTER_BINARY [SCENE..
 after=${2:?usage: compare_runs.sh [--bytes] BEFORE_BINARY AFTER_BINARY [SCENE...]}
 shift 2
 cd "$(dirname "$0")/../.."
-if [ "$#" -gt 0 ]; then scenes=("$@"); else mapfile -t scenes < <(find scenes -name '*.toml' | sort); fi
+if [ "$#" -gt 0 ]; then scenes=("$@"); else mapfile -t scenes < <(find scenes -name '*.toml' -not -path '*/sweeps/*' | sort); fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 same_summary() { # a.json b.json: the same values, apart from the wall-time keys; keys that

@@ -1513,7 +1513,10 @@ fn every_bundled_scene_is_within_the_ranges() {
         for entry in std::fs::read_dir(&dir).unwrap() {
             let path = entry.unwrap().path();
             if path.is_dir() {
-                dirs.push(path);
+                // Sweep files (scenes/SWEEPS.md) are not scenes; forcelab-sweep checks them.
+                if !path.ends_with("sweeps") {
+                    dirs.push(path);
+                }
             } else if path.extension().is_some_and(|e| e == "toml") {
                 if let Err(e) = load_scene(&path) {
                     panic!("bundled scene rejected: {e}");
