@@ -5,7 +5,10 @@
 //! with a byte-identical `log.csv` and the same summary (apart from wall-time fields), that
 //! `--jobs 1`, `--jobs 2` and both halves of `--shard K/2` write identical logs, that
 //! `--resume` skips complete variants and re-runs an incomplete one, and that an axis naming
-//! an unknown key is refused at its line before anything runs.
+//! an unknown key is refused at its line before anything runs. A 2 × 2 grid with a group axis
+//! and a `[plot]`: its two shards merged by `forcelab sweep merge` give the unsharded
+//! `results_sha256` and `sweep.csv` (wall-clock columns aside); one shard alone names the
+//! missing variants; a shard of another sweep file is refused.
 
 use forcelab_tests::{forcelab, repo_path, TempDir};
 use std::ffi::OsStr;
@@ -284,4 +287,158 @@ fn an_axis_naming_an_unknown_key_is_refused_before_anything_runs() {
         "{stderr}"
     );
     assert!(!out.exists(), "nothing ran");
+}
+
+/// A 2 × 2 grid of runs that all end ok: a group axis (the block's material: preset,
+/// stiffness and damping together) × the seed, with a heat map of two summary keys.
+const GRID: &str = r#"base = "base/base.toml"
+
+[[axis]]
+name = "material"
+keys = ["environment.preset", "environment.stiffness_n_m", "environment.damping_n_s_m"]
+labels = ["hard", "soft"]
+values = [["aluminium", 2.0e6, 20.0], ["soft_spring", 7.5, 0.05]]
+
+[[axis]]
+key = "seed"
+values = [3, 4]
+
+[plot]
+kind = "heatmap"
+metrics = ["physics_steps", "peak_contact_force_n"]
+x = "seed"
+y = "material"
+"#;
+
+/// `results_sha256` of the record `sweep*.json` at `path`.
+fn results_sha256(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let record: serde_json::Value = serde_json::from_str(&text).expect("a JSON record");
+    record["results_sha256"]
+        .as_str()
+        .expect("results_sha256")
+        .to_string()
+}
+
+/// `sweep.csv` without the wall-clock columns.
+fn results_csv(path: &Path) -> Vec<Vec<String>> {
+    let t = Table::read(path);
+    let keep: Vec<usize> = (0..t.header.len())
+        .filter(|&i| {
+            !["run_wall_s", "wall_time_s", "real_time_factor"].contains(&t.header[i].as_str())
+        })
+        .collect();
+    std::iter::once(&t.header)
+        .chain(&t.rows)
+        .map(|r| keep.iter().map(|&i| r[i].clone()).collect())
+        .collect()
+}
+
+#[test]
+fn two_shards_merged_equal_the_unsharded_sweep() {
+    let (dir, file) = setup("sweep-merge", GRID);
+    let whole = dir.join("whole");
+    let (code, stdout, stderr) = sweep(&file, &whole, &["--jobs", "2"]);
+    assert_eq!(code, Some(0), "{stdout}\n{stderr}");
+    for name in ["sweep.csv", "sweep.parquet", "sweep.json", "sweep.png"] {
+        assert!(whole.join(name).is_file(), "{name}");
+    }
+    let csv = Table::read(&whole.join("sweep.csv"));
+    assert_eq!(
+        column(&csv, "id"),
+        [
+            "material-hard__seed-3",
+            "material-hard__seed-4",
+            "material-soft__seed-3",
+            "material-soft__seed-4"
+        ]
+    );
+    assert_eq!(column(&csv, "material"), ["hard", "hard", "soft", "soft"]);
+    let scene =
+        std::fs::read_to_string(whole.join("runs/material-soft__seed-3/scene.toml")).unwrap();
+    assert!(
+        scene.contains("soft_spring") && scene.contains("7.5"),
+        "{scene}"
+    );
+    let peaks: Vec<f64> = column(&csv, "peak_contact_force_n")
+        .iter()
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert!(
+        peaks.iter().all(|p| p.is_finite() && *p >= 0.0),
+        "{peaks:?}"
+    );
+
+    let shards = dir.join("shards");
+    for k in ["1/2", "2/2"] {
+        let (code, stdout, stderr) = sweep(&file, &shards, &["--shard", k, "--jobs", "1"]);
+        assert_eq!(code, Some(0), "{stdout}\n{stderr}");
+    }
+    assert!(!shards.join("sweep.png").exists(), "shards draw no plot");
+    let merged = dir.join("merged");
+    let o = forcelab(&[
+        OsStr::new("sweep"),
+        OsStr::new("merge"),
+        shards.as_os_str(),
+        OsStr::new("--out"),
+        merged.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        stdout.contains("merged 2 records: 4 of 4 variants; 4 ok"),
+        "{stdout}"
+    );
+    assert_eq!(
+        results_sha256(&merged.join("sweep.json")),
+        results_sha256(&whole.join("sweep.json"))
+    );
+    assert_eq!(
+        results_csv(&merged.join("sweep.csv")),
+        results_csv(&whole.join("sweep.csv"))
+    );
+    assert!(merged.join("sweep.png").is_file() && merged.join("sweep.parquet").is_file());
+
+    // One shard alone: the missing variants are named, exit status 1.
+    let half = dir.join("half");
+    std::fs::create_dir_all(&half).unwrap();
+    std::fs::copy(
+        shards.join("sweep.shard-1-of-2.json"),
+        half.join("sweep.shard-1-of-2.json"),
+    )
+    .unwrap();
+    let o = forcelab(&[OsStr::new("sweep"), OsStr::new("merge"), half.as_os_str()]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("missing: material-hard__seed-4 (no shard has it)"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("missing: material-soft__seed-4"),
+        "{stderr}"
+    );
+
+    // A shard of another sweep file is refused and nothing is written.
+    let (other_dir, other) = setup("sweep-merge-other", &GRID.replace("[3, 4]", "[3, 5]"));
+    let foreign = other_dir.join("out");
+    assert_eq!(sweep(&other, &foreign, &["--shard", "2/2"]).0, Some(0));
+    let mixed = dir.join("mixed");
+    let o = forcelab(&[
+        OsStr::new("sweep"),
+        OsStr::new("merge"),
+        shards.as_os_str(),
+        foreign.as_os_str(),
+        OsStr::new("--out"),
+        mixed.as_os_str(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("are of different sweeps"), "{stderr}");
+    assert!(!mixed.join("sweep.csv").exists());
 }
