@@ -145,18 +145,26 @@ fn x_label(x: &XAxis, v: f64) -> String {
     }
 }
 
-/// A number in at most 4 significant digits.
+/// A cell's number in 3 significant digits (`118`, `4.02`, `0.0367`, `1.6e-6`), short enough
+/// to fit its cell.
 fn short(v: f64) -> String {
-    if v != 0.0 && (v.abs() >= 1e5 || v.abs() < 1e-3) {
-        format!("{v:.2e}")
+    if v == 0.0 {
+        return "0".into();
+    }
+    if v.abs() >= 1e4 || v.abs() < 1e-2 {
+        return format!("{v:.1e}");
+    }
+    let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
     } else {
-        let s = format!("{v:.4}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        if s == "-0" {
-            "0".into()
-        } else {
-            s.to_string()
-        }
+        &s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
     }
 }
 
@@ -472,9 +480,14 @@ mod tests {
     #[test]
     fn numbers_are_short() {
         assert_eq!(short(4.0), "4");
-        assert_eq!(short(0.1234567), "0.1235");
-        assert_eq!(short(2.0e6), "2.00e6");
+        assert_eq!(short(0.1234567), "0.123");
+        assert_eq!(short(2.0e6), "2.0e6");
         assert_eq!(short(-0.0), "0");
+        assert_eq!(short(117.998), "118");
+        assert_eq!(short(-0.3190), "-0.319");
+        assert_eq!(short(4.0186), "4.02");
+        assert_eq!(short(1.62e-6), "1.6e-6");
+        assert_eq!(short(2.5), "2.5");
         assert_eq!(unit(5.0, 0.0, 10.0), 0.5);
         assert_eq!(colormap(0.0), RGBColor(68, 1, 84));
         assert_eq!(colormap(1.0), RGBColor(253, 231, 37));
