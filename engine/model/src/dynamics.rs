@@ -5,11 +5,18 @@
 //! τ = D(θ)·θ̈ + h(θ, θ̇) + g(θ), with D the mass matrix, h the Coriolis and centripetal torques
 //! and g the gravity torques (their eq. 9). Friction and damping are not included here.
 //!
+//! With `<mimic>` followers every service is the reduced one, in the independent coordinates
+//! q (the follower at `m·q_leader + o`): with G the map from q to the full joint coordinates
+//! (G = ∂q_full/∂q, a column per coordinate holding 1 at its joint and `m` at each follower),
+//! the Jacobian is J·G, the mass matrix Gᵀ·D·G, and the torques Gᵀ·τ, the generalized forces
+//! that do the same virtual work. The projection is done inside the recursions (a follower's
+//! terms are added, scaled by `m`, to its leader's entries), so it costs nothing extra.
+//!
 //! [`Dynamics`] is a workspace: it allocates once in [`Dynamics::new`] and every method is
 //! allocation-free afterwards; outputs go to caller buffers. Every method takes the model it was
 //! created for and joint vectors of length `model.dof`, and panics if they are shorter.
 
-use crate::kinematics::{forward_kinematics, joint_position, motion_axis};
+use crate::kinematics::{forward_kinematics, joint_rate, motion_axis};
 use crate::robot::RobotModel;
 use crate::spatial::{Force, Motion, SpatialInertia};
 use nalgebra::{DMatrix, Isometry3, Vector3, Vector6};
@@ -70,13 +77,15 @@ impl Dynamics {
         let mut l = link;
         while let Some(j) = model.links[l].parent_joint {
             let joint = &model.joints[j];
-            if let Some(d) = joint.dof {
+            if let Some((d, scale)) = joint.coordinate() {
                 let pose = &self.world[joint.child];
                 let s = motion_axis(joint);
-                let w = pose.rotation * s.w;
-                let v = pose.rotation * s.v + w.cross(&(point - pose.translation.vector));
-                jac.fixed_view_mut::<3, 1>(0, d).copy_from(&v);
-                jac.fixed_view_mut::<3, 1>(3, d).copy_from(&w);
+                let w = pose.rotation * s.w * scale;
+                let v = pose.rotation * s.v * scale + w.cross(&(point - pose.translation.vector));
+                let mut col = jac.fixed_view_mut::<3, 1>(0, d);
+                col += v;
+                let mut col = jac.fixed_view_mut::<3, 1>(3, d);
+                col += w;
             }
             l = joint.parent;
         }
@@ -117,10 +126,12 @@ impl Dynamics {
         }
         m.fill(0.0);
         for joint in &model.joints {
-            let Some(i) = joint.dof else { continue };
+            let Some((i, si)) = joint.coordinate() else {
+                continue;
+            };
             let s = motion_axis(joint);
             let mut f = self.composite[joint.child].apply(&s);
-            m[(i, i)] = s.dot(&f);
+            m[(i, i)] += si * si * s.dot(&f);
             let mut l = joint.child;
             while let Some(lj) = model.links[l].parent_joint {
                 f = f.in_parent(&self.local[l]);
@@ -128,10 +139,10 @@ impl Dynamics {
                 let Some(pj) = model.links[l].parent_joint else {
                     break;
                 };
-                if let Some(k) = model.joints[pj].dof {
-                    let mk = motion_axis(&model.joints[pj]).dot(&f);
-                    m[(k, i)] = mk;
-                    m[(i, k)] = mk;
+                if let Some((k, sk)) = model.joints[pj].coordinate() {
+                    let mk = si * sk * motion_axis(&model.joints[pj]).dot(&f);
+                    m[(k, i)] += mk;
+                    m[(i, k)] += mk;
                 }
             }
         }
@@ -201,10 +212,11 @@ impl Dynamics {
             let (b, v) = (&self.inertia[l], &self.vel[l]);
             self.force[l] = b.apply(&self.acc[l]).add(&v.cross_force(&b.apply(v)));
         }
+        tau[..model.dof].fill(0.0);
         for joint in model.joints.iter().rev() {
             let f = self.force[joint.child];
-            if let Some(d) = joint.dof {
-                tau[d] = motion_axis(joint).dot(&f);
+            if let Some((d, scale)) = joint.coordinate() {
+                tau[d] += scale * motion_axis(joint).dot(&f);
             }
             let fp = f.in_parent(&self.local[joint.child]);
             self.force[joint.parent] = self.force[joint.parent].add(&fp);
@@ -228,8 +240,8 @@ impl Dynamics {
         for joint in &model.joints {
             let x = &self.local[joint.child];
             let s = motion_axis(joint);
-            let rate = qd.map_or(0.0, |v| joint_position(joint, v));
-            let accel = qdd.map_or(0.0, |v| joint_position(joint, v));
+            let rate = qd.map_or(0.0, |v| joint_rate(joint, v));
+            let accel = qdd.map_or(0.0, |v| joint_rate(joint, v));
             let v = self.vel[joint.parent].in_child(x).add(&s.scale(rate));
             let a = self.acc[joint.parent]
                 .in_child(x)

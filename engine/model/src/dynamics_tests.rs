@@ -343,3 +343,198 @@ fn subtree(model: &RobotModel, link: usize) -> impl Iterator<Item = usize> + '_ 
         }
     })
 }
+
+/// [`TREE`] with `je` following `ja` (`q_je = −0.7·q_ja + 0.2`): the reduced dynamics on a
+/// branched tree with the leader and the follower on different branches' depths.
+fn tree_mimic() -> RobotModel {
+    let text = TREE.replace(
+        r#"<axis xyz="1 0 0"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+  <joint name="jf""#,
+        r#"<axis xyz="1 0 0"/><mimic joint="ja" multiplier="-0.7" offset="0.2"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+  <joint name="jf""#,
+    );
+    let loaded = parse_urdf(&text, Path::new("tree.urdf"), &LoadOptions::default()).unwrap();
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    loaded.model
+}
+
+#[test]
+fn the_identities_hold_for_the_reduced_dynamics_of_a_mimic_tree() {
+    // The finite-difference, energy and power identities of the tests above, on the reduced
+    // coordinates (3 of the tree's 4 moving joints).
+    let model = tree_mimic();
+    assert_eq!(model.dof, 3);
+    let mut dyns = Dynamics::new(&model);
+    let mut rng = Rng(7);
+    for _ in 0..5 {
+        let (q, qd, qdd) = (rng.vec(3, 1.5), rng.vec(3, 2.0), rng.vec(3, 3.0));
+        // Jacobian against finite differences of the tip pose.
+        let tip = model.link_index("f").unwrap();
+        let mut jac = DMatrix::zeros(6, 3);
+        dyns.jacobian(&model, &q, tip, &mut jac);
+        let h = 1e-6;
+        for d in 0..3 {
+            let mut dq = vec![0.0; 3];
+            dq[d] = 1.0;
+            let p1 = dyns.link_poses(&model, &step(&q, &dq, h))[tip];
+            let p0 = dyns.link_poses(&model, &step(&q, &dq, -h))[tip];
+            let v = (p1.translation.vector - p0.translation.vector) / (2.0 * h);
+            let w = (p1.rotation * p0.rotation.inverse()).scaled_axis() / (2.0 * h);
+            let err = (jac.fixed_view::<3, 1>(0, d) - v).norm()
+                + (jac.fixed_view::<3, 1>(3, d) - w).norm();
+            assert!(err < 1e-6, "dof {d}: err {err}");
+        }
+        // τ = M q̈ + h + g, and ½ q̇ᵀ M q̇ = kinetic energy.
+        let mut m = DMatrix::zeros(3, 3);
+        dyns.mass_matrix(&model, &q, &mut m);
+        let (mut tau, mut c, mut g) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 3]);
+        dyns.inverse_dynamics(&model, &q, &qd, &qdd, &mut tau);
+        dyns.coriolis_torques(&model, &q, &qd, &mut c);
+        dyns.gravity_torques(&model, &q, &mut g);
+        let rhs = &m * DVector::from_column_slice(&qdd)
+            + DVector::from_column_slice(&c)
+            + DVector::from_column_slice(&g);
+        let err = (DVector::from_column_slice(&tau) - &rhs).norm();
+        assert!(err < 1e-9 * (1.0 + rhs.norm()), "RNEA vs M: err {err}");
+        let qd_v = DVector::from_column_slice(&qd);
+        let ke = 0.5 * qd_v.dot(&(&m * &qd_v));
+        let ke_direct = dyns.kinetic_energy(&model, &q, &qd);
+        assert!(
+            (ke - ke_direct).abs() < 1e-10 * (1.0 + ke),
+            "{ke} vs {ke_direct}"
+        );
+        // g is the gradient of the potential energy in the reduced coordinates.
+        for d in 0..3 {
+            let mut dq = vec![0.0; 3];
+            dq[d] = 1.0;
+            let fd = (dyns.potential_energy(&model, &step(&q, &dq, h))
+                - dyns.potential_energy(&model, &step(&q, &dq, -h)))
+                / (2.0 * h);
+            assert!((fd - g[d]).abs() < 1e-6, "g[{d}] = {} vs {fd}", g[d]);
+        }
+    }
+}
+
+#[test]
+fn reduced_dynamics_are_the_projection_gt_m_g_of_the_full_ones() {
+    // The same tree without the mimic, evaluated at q_full = G·q + o: M_r = Gᵀ M G,
+    // J_r = J G, τ_r = Gᵀ τ(G q + o, G q̇, G q̈).
+    let (reduced, full) = (tree_mimic(), tree());
+    let je = full.joints[full.joint_index("je").unwrap()].dof.unwrap();
+    let ja = full.joints[full.joint_index("ja").unwrap()].dof.unwrap();
+    let mut g_map = DMatrix::<f64>::zeros(4, 3);
+    for joint in reduced.moving_joints() {
+        let (r, f) = (
+            joint.dof.unwrap(),
+            &full.joints[full.joint_index(&joint.name).unwrap()],
+        );
+        g_map[(f.dof.unwrap(), r)] = 1.0;
+    }
+    let ja_r = reduced.joints[reduced.joint_index("ja").unwrap()]
+        .dof
+        .unwrap();
+    g_map[(je, ja_r)] = -0.7;
+    let mut offset = DVector::zeros(4);
+    offset[je] = 0.2;
+    let (mut dr, mut df) = (Dynamics::new(&reduced), Dynamics::new(&full));
+    let mut rng = Rng(11);
+    let (q, qd, qdd) = (rng.vec(3, 1.5), rng.vec(3, 2.0), rng.vec(3, 3.0));
+    let lift = |v: &[f64], o: &DVector<f64>| -> Vec<f64> {
+        (&g_map * DVector::from_column_slice(v) + o)
+            .iter()
+            .copied()
+            .collect()
+    };
+    let zero = DVector::zeros(4);
+    let (qf, qdf, qddf) = (lift(&q, &offset), lift(&qd, &zero), lift(&qdd, &zero));
+    assert!((qf[je] - (-0.7 * qf[ja] + 0.2)).abs() < 1e-15);
+    let (mut mr, mut mf) = (DMatrix::zeros(3, 3), DMatrix::zeros(4, 4));
+    dr.mass_matrix(&reduced, &q, &mut mr);
+    df.mass_matrix(&full, &qf, &mut mf);
+    let err = (&mr - g_map.transpose() * &mf * &g_map).norm();
+    assert!(err < 1e-12, "M: err {err}");
+    let tip_r = reduced.link_index("f").unwrap();
+    let tip_f = full.link_index("f").unwrap();
+    let (mut jr, mut jf) = (DMatrix::zeros(6, 3), DMatrix::zeros(6, 4));
+    dr.jacobian(&reduced, &q, tip_r, &mut jr);
+    df.jacobian(&full, &qf, tip_f, &mut jf);
+    let err = (&jr - &jf * &g_map).norm();
+    assert!(err < 1e-12, "J: err {err}");
+    let (mut tr, mut tf) = (vec![0.0; 3], vec![0.0; 4]);
+    dr.inverse_dynamics(&reduced, &q, &qd, &qdd, &mut tr);
+    df.inverse_dynamics(&full, &qf, &qdf, &qddf, &mut tf);
+    let err = (DVector::from_column_slice(&tr)
+        - g_map.transpose() * DVector::from_column_slice(&tf))
+    .norm();
+    assert!(err < 1e-10, "tau: err {err}");
+}
+
+/// A two-link planar arm about y (COMs at c₁, c₂ along x, link 2 at l₁), `j2` following `j1`
+/// with multiplier `k` and offset `o`.
+fn planar_mimic(k: f64, o: f64) -> RobotModel {
+    let text = format!(
+        r#"<robot name="planar">
+  <link name="base"/>
+  <link name="l1"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.03" iyz="0" izz="0.03"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.15 0 0"/><mass value="1"/>
+    <inertia ixx="0.005" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="tip"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><mimic joint="j1" multiplier="{k}" offset="{o}"/>
+    <limit lower="-3" upper="3" effort="10" velocity="1"/></joint>
+  <joint name="jt" type="fixed"><parent link="l2"/><child link="tip"/>
+    <origin xyz="0.3 0 0"/></joint>
+</robot>"#
+    );
+    parse_urdf(&text, Path::new("planar.urdf"), &LoadOptions::default())
+        .unwrap()
+        .model
+}
+
+#[test]
+fn planar_mimic_arm_matches_the_hand_computed_reduced_dynamics() {
+    let (k, o) = (0.5, 0.3);
+    let model = planar_mimic(k, o);
+    assert_eq!(model.dof, 1);
+    let (m1, m2, c1, c2, l1, l2, i1, i2) = (2.0, 1.0, 0.2, 0.15, 0.4, 0.3, 0.03, 0.02);
+    let g0 = 9.81;
+    let q1: f64 = 0.7;
+    let q2 = k * q1 + o;
+    // Full 2×2 inertia of the planar arm (about y), then Gᵀ M G with G = (1, k).
+    let m11 = i1 + i2 + m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2.0 * l1 * c2 * q2.cos());
+    let m12 = i2 + m2 * (c2 * c2 + l1 * c2 * q2.cos());
+    let m22 = i2 + m2 * c2 * c2;
+    let m_hand = m11 + 2.0 * k * m12 + k * k * m22;
+    let mut dyns = Dynamics::new(&model);
+    let mut m = DMatrix::zeros(1, 1);
+    dyns.mass_matrix(&model, &[q1], &mut m);
+    assert!(
+        (m[(0, 0)] - m_hand).abs() < 1e-12,
+        "{} vs {m_hand}",
+        m[(0, 0)]
+    );
+    // Rotation about y takes x to (cos q, 0, −sin q): the COM heights are −c₁ sin q₁ and
+    // −l₁ sin q₁ − c₂ sin(q₁+q₂); g_r = dV/dq₁ along q₂ = k q₁ + o.
+    let s = q1 + q2;
+    let g_hand = -g0 * (m1 * c1 * q1.cos() + m2 * l1 * q1.cos() + m2 * c2 * (1.0 + k) * s.cos());
+    let mut g = [0.0];
+    dyns.gravity_torques(&model, &[q1], &mut g);
+    assert!((g[0] - g_hand).abs() < 1e-12, "{} vs {g_hand}", g[0]);
+    // Tip Jacobian: d/dq₁ of l₁(cos q₁, 0, −sin q₁) + l₂(cos s, 0, −sin s), ω = (1+k)·ŷ.
+    let tip = model.link_index("tip").unwrap();
+    let mut jac = DMatrix::zeros(6, 1);
+    dyns.jacobian(&model, &[q1], tip, &mut jac);
+    let v = Vector3::new(
+        -l1 * q1.sin() - (1.0 + k) * l2 * s.sin(),
+        0.0,
+        -l1 * q1.cos() - (1.0 + k) * l2 * s.cos(),
+    );
+    let err = (jac.fixed_view::<3, 1>(0, 0) - v).norm()
+        + (jac.fixed_view::<3, 1>(3, 0) - Vector3::new(0.0, 1.0 + k, 0.0)).norm();
+    assert!(err < 1e-12, "J err {err}: {jac}");
+}

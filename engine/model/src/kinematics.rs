@@ -4,9 +4,17 @@ use crate::robot::{Joint, JointKind, RobotModel};
 use crate::spatial::Motion;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-/// Joint position of `joint` taken from `q` (rad or m); 0 for a fixed joint.
+/// Joint position of `joint` taken from `q` (rad or m); 0 for a fixed joint, `multiplier ·
+/// q[leader] + offset` for a `<mimic>` follower.
 pub fn joint_position(joint: &Joint, q: &[f64]) -> f64 {
-    joint.dof.map_or(0.0, |d| q[d])
+    let offset = joint.mimic.map_or(0.0, |m| m.offset);
+    joint.coordinate().map_or(0.0, |(d, s)| s * q[d] + offset)
+}
+
+/// Joint rate (or acceleration) of `joint` from the coordinate rates `qd`: like
+/// [`joint_position`] without a follower's offset.
+pub fn joint_rate(joint: &Joint, qd: &[f64]) -> f64 {
+    joint.coordinate().map_or(0.0, |(d, s)| s * qd[d])
 }
 
 /// Pose of the joint's child link frame in its parent link frame at joint position `q` (rad or m).

@@ -7,7 +7,11 @@ use std::path::PathBuf;
 ///
 /// Invariants (established by the loader): `links[0]` is the root; every other link has exactly
 /// one parent joint; `joints` are in topological order (a joint's parent link is reached by an
-/// earlier joint or is the root); moving joints have consecutive `dof` indices in that order.
+/// earlier joint or is the root); moving joints that are not `<mimic>` followers have
+/// consecutive `dof` indices in that order. A follower has no coordinate of its own: its
+/// position is `multiplier · q[leader] + offset` ([`Mimic`]), so `q` is the vector of
+/// independent coordinates and every [`crate::Dynamics`] service is the reduced (constrained)
+/// one.
 #[derive(Debug, Clone)]
 pub struct RobotModel {
     /// Robot name from the URDF.
@@ -18,7 +22,8 @@ pub struct RobotModel {
     pub links: Vec<Link>,
     /// Joints in topological order.
     pub joints: Vec<Joint>,
-    /// Number of moving (revolute, continuous, prismatic) joints.
+    /// Number of independent coordinates: moving (revolute, continuous, prismatic) joints that
+    /// are not `<mimic>` followers.
     pub dof: usize,
     /// Gravity in the root frame, m/s².
     pub gravity_m_s2: Vector3<f64>,
@@ -91,8 +96,39 @@ pub struct Joint {
     pub damping: f64,
     /// Coulomb friction from `<dynamics friction>`, N·m or N.
     pub friction: f64,
-    /// Index of this joint's degree of freedom in q (`None` for fixed joints).
+    /// Index of this joint's degree of freedom in q (`None` for fixed joints and for `<mimic>`
+    /// followers, whose position follows from their leader's).
     pub dof: Option<usize>,
+    /// The coupling of a `<mimic>` follower to its leader (`None` for every other joint).
+    pub mimic: Option<Mimic>,
+}
+
+/// A URDF `<mimic>`: this joint's position is `multiplier · q_leader + offset` (rad or m),
+/// enforced as a rigid coupling in the plant. Chains of mimics are resolved to the first joint
+/// that is not a follower.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mimic {
+    /// Index (in [`RobotModel::joints`]) of the leader joint, never itself a follower.
+    pub leader: usize,
+    /// The leader's dof index in q.
+    pub leader_dof: usize,
+    /// Follower position per unit leader position (rad/rad, m/m).
+    pub multiplier: f64,
+    /// Follower position at leader position 0, rad or m.
+    pub offset: f64,
+}
+
+impl Joint {
+    /// The coordinate that drives this joint and its rate per unit rate of that coordinate:
+    /// `(dof, 1)` for an independent joint, `(leader_dof, multiplier)` for a follower, `None`
+    /// for a fixed joint.
+    pub fn coordinate(&self) -> Option<(usize, f64)> {
+        match (self.dof, self.mimic) {
+            (Some(d), _) => Some((d, 1.0)),
+            (None, Some(m)) => Some((m.leader_dof, m.multiplier)),
+            (None, None) => None,
+        }
+    }
 }
 
 /// A piece of visual or collision geometry placed in a link frame.
@@ -146,8 +182,14 @@ impl RobotModel {
         self.joints.iter().position(|j| j.name == name)
     }
 
-    /// The moving joints in dof order.
+    /// The joints that own a coordinate, in dof order: the moving joints less the `<mimic>`
+    /// followers (the controller's joints).
     pub fn moving_joints(&self) -> impl Iterator<Item = &Joint> {
         self.joints.iter().filter(|j| j.dof.is_some())
+    }
+
+    /// The `<mimic>` followers, in joint order.
+    pub fn mimic_followers(&self) -> impl Iterator<Item = &Joint> {
+        self.joints.iter().filter(|j| j.mimic.is_some())
     }
 }

@@ -57,6 +57,7 @@ fn slider() -> RobotModel {
         damping: 20.0,
         friction: 0.0,
         dof: Some(0),
+        mimic: None,
     };
     RobotModel {
         name: "slider".into(),

@@ -49,6 +49,7 @@ fn joint(
         damping: 0.0,
         friction: 0.0,
         dof,
+        mimic: None,
     }
 }
 

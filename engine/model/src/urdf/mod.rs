@@ -4,6 +4,7 @@
 //! Inertias are taken exactly as written; nothing is recomputed from geometry.
 
 mod bodies;
+mod mimic;
 mod scan;
 #[cfg(test)]
 mod tests;
@@ -371,6 +372,13 @@ impl<'a> Builder<'a> {
             links[joint.child].parent_joint = Some(new);
             joints.push(joint);
         }
+        let sources: Vec<_> = order
+            .joints
+            .iter()
+            .map(|&j| &self.robot.joints[j])
+            .collect();
+        let lines: Vec<_> = order.joints.iter().map(|&j| self.joint_line(j)).collect();
+        let dof = mimic::couple(self.path, &sources, &lines, &mut joints, &mut self.warnings)?;
         self.check_bodies(&order, &links, &joints)?;
         let model = RobotModel {
             name: self.robot.name.clone(),
@@ -812,6 +820,7 @@ impl<'a> Builder<'a> {
             damping: dynamics.damping,
             friction: dynamics.friction,
             dof: index,
+            mimic: None,
         })
     }
 
