@@ -35,6 +35,31 @@ struct Actuated {
     dof: usize,
 }
 
+/// A `<mimic>` follower: a multibody joint held at `multiplier · q_leader + offset` by a
+/// Rapier DoF coupling (a bilateral constraint on the two coordinates).
+#[derive(Debug, Clone, Copy)]
+struct Follower {
+    kind: JointKind,
+    child: RigidBodyHandle,
+    /// Index of the leader in `Plant::actuated` (= its model dof).
+    leader: usize,
+    multiplier: f64,
+    offset: f64,
+    /// The follower's own URDF `<dynamics>`: damping, friction.
+    damping: f64,
+    friction: f64,
+    link_id: usize,
+    dof: usize,
+}
+
+/// The joint coordinate of a one-dof Rapier joint: its free axis (LinX = 0, AngX = 3).
+fn coordinate_axis(kind: JointKind) -> usize {
+    match kind {
+        JointKind::Prismatic => 0,
+        _ => 3,
+    }
+}
+
 /// The surface body and its joint.
 #[derive(Debug, Clone)]
 struct Environment {
@@ -57,6 +82,7 @@ pub struct Plant {
     /// Any multibody joint of the robot, to reach its multibody (`None` for a rigid robot).
     robot_joint: Option<MultibodyJointHandle>,
     actuated: Vec<Actuated>,
+    followers: Vec<Follower>,
     efforts: Vec<f64>,
     sensor: Option<SensorJoint>,
     environment: Option<Environment>,
@@ -83,6 +109,7 @@ impl Plant {
             bodies,
             robot_joint: None,
             actuated: Vec::new(),
+            followers: Vec::new(),
             efforts: vec![0.0; model.dof],
             sensor: None,
             environment: None,
@@ -98,7 +125,7 @@ impl Plant {
         Ok(plant)
     }
 
-    /// Number of actuated joints.
+    /// Number of actuated joints (the model's coordinates; `<mimic>` followers excluded).
     pub fn dof(&self) -> usize {
         self.actuated.len()
     }
@@ -200,13 +227,34 @@ impl Plant {
         };
         for (act, q) in self.actuated.iter().zip(out.iter_mut()) {
             if let Some(link) = mb.link(act.link_id) {
-                let axis = if act.kind == JointKind::Prismatic {
-                    0
-                } else {
-                    3
-                };
-                *q = link.joint().coords()[axis];
+                *q = link.joint().coords()[coordinate_axis(act.kind)];
             }
+        }
+    }
+
+    /// Positions of the `<mimic>` followers, in the order of
+    /// [`RobotModel::mimic_followers`], rad or m (ground truth: the coupling holds them at
+    /// `multiplier · q_leader + offset` to within the constraint solver's drift).
+    pub fn mimic_positions(&self, out: &mut [f64]) {
+        let Some(mb) = self.robot_multibody() else {
+            return;
+        };
+        for (f, q) in self.followers.iter().zip(out.iter_mut()) {
+            if let Some(link) = mb.link(f.link_id) {
+                *q = link.joint().coords()[coordinate_axis(f.kind)];
+            }
+        }
+    }
+
+    /// Velocities of the `<mimic>` followers, in the order of [`Plant::mimic_positions`],
+    /// rad/s or m/s (ground truth).
+    pub fn mimic_velocities(&self, out: &mut [f64]) {
+        let Some(mb) = self.robot_multibody() else {
+            return;
+        };
+        let v = mb.generalized_velocity();
+        for (f, qd) in self.followers.iter().zip(out.iter_mut()) {
+            *qd = v.get(f.dof).copied().unwrap_or(f64::NAN);
         }
     }
 
@@ -391,6 +439,18 @@ impl Plant {
             self.robot_joint = Some(handle);
             if joint.kind == JointKind::Fixed {
                 sensor_child = Some(handle);
+            } else if let Some(mimic) = joint.mimic {
+                self.followers.push(Follower {
+                    kind: joint.kind,
+                    child: self.bodies[b],
+                    leader: mimic.leader_dof,
+                    multiplier: mimic.multiplier,
+                    offset: mimic.offset,
+                    damping: joint.damping,
+                    friction: joint.friction,
+                    link_id: 0,
+                    dof: 0,
+                });
             } else {
                 self.actuated.push(Actuated {
                     kind: joint.kind,
@@ -427,6 +487,12 @@ impl Plant {
                 act.dof = mb.link(link_id).map_or(0, |l| l.assembly_id());
             }
         }
+        for f in &mut self.followers {
+            if let Some((mb, link_id)) = mbs.get(MultibodyJointHandle(f.child.0)) {
+                f.link_id = link_id;
+                f.dof = mb.link(link_id).map_or(0, |l| l.assembly_id());
+            }
+        }
         if let (Some(cfg), Some(h)) = (sensor, sensor_child) {
             if let Some((mb, link_id)) = mbs.get(h) {
                 self.sensor = Some(SensorJoint {
@@ -436,6 +502,32 @@ impl Plant {
                     damping: cfg.damping,
                 });
             }
+        }
+        self.couple_followers(handle);
+    }
+
+    /// Adds one Rapier DoF coupling per `<mimic>` follower: the bilateral constraint
+    /// `q_f − multiplier·q_leader − offset = 0` on the two coordinates, solved with the joints
+    /// (its impulse acts on both, so the leader feels the follower like a gear or a tendon),
+    /// with the solver's joint error correction pulling the position drift back.
+    fn couple_followers(&mut self, handle: MultibodyJointHandle) {
+        let Some((mb, _)) = self.world.multibody_joints.get_mut(handle) else {
+            return;
+        };
+        for f in &self.followers {
+            let Some(leader) = self.actuated.get(f.leader) else {
+                continue;
+            };
+            mb.add_dof_coupling(MultibodyDofCoupling {
+                link1: leader.link_id,
+                dof1: 0,
+                axis1: coordinate_axis(leader.kind),
+                link2: f.link_id,
+                dof2: 0,
+                axis2: coordinate_axis(f.kind),
+                coeff: f.multiplier,
+                offset: f.offset,
+            });
         }
     }
 
@@ -545,6 +637,12 @@ impl Plant {
                 *d = config.initial_q.get(i).copied().unwrap_or(0.0);
             }
         }
+        for f in &self.followers {
+            if let Some(d) = disp.get_mut(f.dof) {
+                let leader = config.initial_q.get(f.leader).copied().unwrap_or(0.0);
+                *d = f.multiplier * leader + f.offset;
+            }
+        }
         mb.apply_displacements(&disp);
         let joints = model.moving_joints();
         for ((act, joint), qd0) in self.actuated.iter().zip(joints).zip(&config.initial_qd) {
@@ -554,6 +652,16 @@ impl Plant {
             if joint_dynamics {
                 mb.damping_mut()[act.dof] = joint.damping * config.damping_scale;
                 mb.frictions_mut()[act.dof] = joint.friction * config.friction_scale;
+            }
+        }
+        for f in &self.followers {
+            let leader = config.initial_qd.get(f.leader).copied().unwrap_or(0.0);
+            if let Some(v) = mb.generalized_velocity_mut().get_mut(f.dof) {
+                *v = f.multiplier * leader;
+            }
+            if joint_dynamics {
+                mb.damping_mut()[f.dof] = f.damping * config.damping_scale;
+                mb.frictions_mut()[f.dof] = f.friction * config.friction_scale;
             }
         }
         if let Some(s) = sensor {
