@@ -45,6 +45,9 @@ pub struct TruthColumns {
     pub kinetic_energy_j: Column,
     /// `true_tool_vel_m_s`.
     pub tool_velocity_m_s: Column,
+    /// True positions of the `<mimic>` followers (`true_q_<follower>_rad`, `_m`; none
+    /// without followers), in [`RobotModel::mimic_followers`] order.
+    pub mimic_q: Group,
 }
 
 /// Where each group of columns sits in a row, in column order.
@@ -159,6 +162,10 @@ impl Layout {
             in_contact: b.column("true_in_contact", ""),
             kinetic_energy_j: b.column("true_kinetic_energy_j", "J"),
             tool_velocity_m_s: b.column("true_tool_vel_m_s", "m/s"),
+            mimic_q: b.group(model.mimic_followers().map(|j| match j.kind {
+                JointKind::Prismatic => Channel::new(format!("true_q_{}_m", j.name), "m"),
+                _ => Channel::new(format!("true_q_{}_rad", j.name), "rad"),
+            })),
         };
         Self {
             channels: b.channels,

@@ -175,6 +175,8 @@ struct Simulation<'a> {
     /// True joint positions and velocities (scratch, filled from the plant).
     q_true: Vec<f64>,
     qd_true: Vec<f64>,
+    /// True positions of the `<mimic>` followers.
+    mimic_q_true: Vec<f64>,
 }
 
 impl<'a> Simulation<'a> {
@@ -237,6 +239,7 @@ impl<'a> Simulation<'a> {
             stopped_early: false,
             q_true: vec![0.0; n],
             qd_true: vec![0.0; n],
+            mimic_q_true: vec![0.0; prepared.model.mimic_followers().count()],
             scene,
             prepared,
             plant,
@@ -423,6 +426,8 @@ impl<'a> Simulation<'a> {
         row.set(c.truth.in_contact, in_contact);
         row.set(c.truth.kinetic_energy_j, self.plant.kinetic_energy_j());
         row.set(c.truth.tool_velocity_m_s, tool_velocity_m_s);
+        self.plant.mimic_positions(&mut self.mimic_q_true);
+        row.set_group(c.truth.mimic_q, &self.mimic_q_true);
         let view = RowView::new(&c, row, self.truth.first_contact_s, &self.q_true);
         for metric in &mut self.metrics {
             metric.tick(&view);

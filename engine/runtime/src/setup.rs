@@ -117,6 +117,9 @@ fn per_dof(
 ) -> Result<Vec<f64>, RunError> {
     let mut out = vec![0.0; model.dof];
     for (name, value) in values {
+        if let Some(message) = follower_key(model, name) {
+            return Err(mismatch(scene, &format!("{table}.{name}"), message));
+        }
         let dof = model
             .joint_index(name)
             .and_then(|j| model.joints[j].dof)
@@ -133,6 +136,45 @@ fn per_dof(
         out[dof] = *value;
     }
     Ok(out)
+}
+
+/// Why a per-joint scene key cannot name joint `name`, when it is a `<mimic>` follower.
+fn follower_key(model: &RobotModel, name: &str) -> Option<String> {
+    let joint = &model.joints[model.joint_index(name)?];
+    let mimic = joint.mimic?;
+    let leader = &model.joints[mimic.leader].name;
+    Some(format!(
+        "joint `{name}` is a <mimic> follower of `{leader}` (q = {} · q_{leader} + {}), not one of the controller's joints: set `{leader}` instead, `{name}` follows it",
+        mimic.multiplier, mimic.offset
+    ))
+}
+
+/// Checks that every `<mimic>` follower starts within its own URDF limits at
+/// `multiplier · q_leader + offset` (the error is at the leader's key; `robot.clamp_initial_q`
+/// clamps the controller's joints only, so this stays an error).
+fn check_followers(scene: &Scene, model: &RobotModel, q: &[f64]) -> Result<(), RunError> {
+    for joint in model.mimic_followers() {
+        let Some(m) = joint.mimic else { continue };
+        let value = m.multiplier * q[m.leader_dof] + m.offset;
+        if (joint.lower..=joint.upper).contains(&value) {
+            continue;
+        }
+        let leader = &model.joints[m.leader].name;
+        let unit = if joint.kind == JointKind::Prismatic {
+            "m"
+        } else {
+            "rad"
+        };
+        return Err(mismatch(
+            scene,
+            &format!("robot.initial_q.{leader}"),
+            format!(
+                "joint `{leader}` at {} {unit} puts its <mimic> follower `{}` at {value} {unit} (q = {} · q_{leader} + {}), outside that joint's URDF limits [{}, {}] {unit}",
+                q[m.leader_dof], joint.name, m.multiplier, m.offset, joint.lower, joint.upper
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// `robot.initial_q` per dof, each within its joint's URDF limits: a start beyond them makes
@@ -175,6 +217,7 @@ fn initial_q(
         let e = scene.error_at(&key, format!("{outside}; clamped to {value} {unit}"));
         warnings.push(e.to_string());
     }
+    check_followers(scene, model, &q)?;
     Ok(q)
 }
 
@@ -312,6 +355,73 @@ mod tests {
         );
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/x.toml");
         forcelab_scene::parse_scene(&text, &path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// The `<mimic>` fixture with its follower's offset set to `offset_m`, in a scene starting
+    /// the leading finger at `finger_m` with the extra `[robot.initial_q]` line `extra`.
+    fn gripper_scene(label: &str, offset_m: f64, finger_m: f64, extra: &str) -> Scene {
+        let fixture = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../tests/fixtures/mimic/arm_gripper.urdf");
+        let urdf = std::fs::read_to_string(fixture).unwrap().replace(
+            r#"multiplier="1" offset="0""#,
+            &format!(r#"multiplier="1" offset="{offset_m}""#),
+        );
+        let dir = std::env::temp_dir().join(format!(
+            "forcelab-runtime-mimic-{}-{label}",
+            std::process::id()
+        ));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("arm_gripper.urdf"), urdf).unwrap();
+        let text = format!(
+            "name = \"x\"\nduration_s = 0.1\n[timing]\ncontrol_rate_hz = 100.0\n[robot]\n\
+             urdf = \"arm_gripper.urdf\"\n[robot.initial_q]\nfinger_left_joint = {finger_m}\n\
+             {extra}\n[controller]\nplugin = \"p\"\n"
+        );
+        forcelab_scene::parse_scene(&text, &dir.join("x.toml")).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn a_mimic_follower_is_not_one_of_the_controllers_joints() {
+        let prepared = prepare(&gripper_scene("ok", 0.0, 0.01, "")).expect("loads");
+        assert_eq!(
+            prepared.robot.joint_names,
+            ["shoulder", "finger_left_joint"]
+        );
+        assert_eq!(prepared.plant.initial_q, [0.0, 0.01]);
+        let warnings = prepared.all_warnings();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].contains("\"finger_right_joint\" mimics \"finger_left_joint\""),
+            "{warnings:?}"
+        );
+
+        let e = prepare(&gripper_scene(
+            "key",
+            0.0,
+            0.01,
+            "finger_right_joint = 0.01",
+        ))
+        .expect_err("a follower's key");
+        let message = e.to_string();
+        assert!(
+            message.contains("x.toml:9:")
+                && message
+                    .contains("`finger_right_joint` is a <mimic> follower of `finger_left_joint`"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn a_follower_started_outside_its_limits_is_an_error_at_its_leaders_key() {
+        // q_r = q_l + 20 mm: the leader at 30 mm (inside [0, 0.04]) puts the follower at 50 mm.
+        let scene = gripper_scene("outside", 0.02, 0.03, "");
+        let message = prepare(&scene).expect_err("follower outside").to_string();
+        assert!(message.contains("x.toml:8:"), "{message}");
+        assert!(
+            message.contains("`finger_right_joint` at 0.05 m") && message.contains("[0, 0.04] m"),
+            "{message}"
+        );
+        prepare(&gripper_scene("inside", 0.02, 0.015, "")).expect("follower at 35 mm");
     }
 
     #[test]
