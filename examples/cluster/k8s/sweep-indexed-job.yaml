@@ -70,17 +70,26 @@ spec:
             - name: JOBS            # variants at once in one pod: = the CPU request
               value: "2"
           # tini (PID 1) passes the pod's SIGTERM to the whole process group, so the sweep and
-          # its runs stop at a tick and write their outputs, and sh waits for them (its trap).
+          # its runs stop at a tick and write their outputs; sh runs its trap once the sweep
+          # has ended.
           command: [tini, -g, --, /bin/sh, -c]
           # --resume: a retried or replacement pod keeps the variants its shard finished.
           # Exit status 1 (some variant ended not ok) is a result, not a pod failure: the
           # rows and the runs are written, and the merge lists those variants (exit 1).
+          # But a terminated sweep also exits 1 (its unfinished variants are `interrupted`):
+          # then the pod must fail (143), so that its replacement resumes the shard instead
+          # of the index counting as complete.
           args:
             - |
-              trap 'echo "shard $((JOB_COMPLETION_INDEX + 1))/$SHARDS: terminated"' TERM
+              terminated=0
+              trap 'terminated=1' TERM
               forcelab sweep "$SWEEP" --out "$OUT" \
                 --shard "$((JOB_COMPLETION_INDEX + 1))/$SHARDS" --jobs "$JOBS" --quiet --resume
               rc=$?
+              if [ "$terminated" = 1 ]; then
+                echo "shard $((JOB_COMPLETION_INDEX + 1))/$SHARDS: terminated (exit status $rc)"
+                exit 143
+              fi
               if [ "$rc" -eq 1 ]; then
                 echo "shard $((JOB_COMPLETION_INDEX + 1))/$SHARDS: some variants not ok (see its csv)"
                 exit 0
