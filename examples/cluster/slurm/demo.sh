@@ -17,7 +17,7 @@ if [ -z "${SWEEP:-}" ]; then
   SWEEP=$repo/scenes/jic/sweeps/offset_environment.toml
   [ -f "$SWEEP" ] || SWEEP=$repo/sweeps/beam_stiffness.toml
 fi
-FORCELAB=${FORCELAB:-$repo/target/release/forcelab}
+FORCELAB=${FORCELAB:-${CARGO_TARGET_DIR:-$repo/target}/release/forcelab}
 DEMO=${DEMO:-$PWD/out/slurm-demo}
 SHARDS=${SHARDS:-2}
 CPUS=${CPUS:-1}
@@ -64,6 +64,7 @@ echo "== Slurm: $SHARDS-task array + merge"
 echo "\$ SWEEP=$SWEEP OUT=$DEMO/sharded SHARDS=$SHARDS CPUS=$CPUS FORCELAB=$FORCELAB $here/submit.sh"
 read -r array merge < <(SWEEP=$SWEEP OUT=$DEMO/sharded SHARDS=$SHARDS CPUS=$CPUS FORCELAB=$FORCELAB \
   "$here/submit.sh")
+[ -n "${merge:-}" ] || { echo "error: submit.sh did not print the two job ids" >&2; exit 1; }
 run squeue -j "$array,$merge"
 start=$(date +%s)
 while [ -n "$(squeue -h -j "$array,$merge" 2>/dev/null)" ]; do

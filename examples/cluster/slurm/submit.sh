@@ -12,8 +12,8 @@
 #   OUT         output directory, shared       (default: ./out/<sweep name>-slurm)
 #   SHARDS      array tasks, one shard each    (default: 2)
 #   CPUS        --cpus-per-task, also forcelab --jobs (default: 1)
-#   FORCELAB    the forcelab binary            (default: this checkout's target/release/forcelab,
-#               or forcelab on the PATH)
+#   FORCELAB    the forcelab binary            (default: release/forcelab in $CARGO_TARGET_DIR
+#               or this checkout's target/, or forcelab on the PATH)
 #   TIME        --time of each array task      (default: none, the partition's limit)
 #   DEPENDENCY  afterany or afterok            (default: afterany; see README.md)
 #   RESUME, TIMEOUT: passed to sweep_array.sbatch (see there)
@@ -34,8 +34,8 @@ OUT=$(realpath "$OUT")
 SHARDS=${SHARDS:-2}
 CPUS=${CPUS:-1}
 if [ -z "${FORCELAB:-}" ]; then
-  if [ -x "$repo/target/release/forcelab" ]; then
-    FORCELAB=$repo/target/release/forcelab
+  if [ -x "${CARGO_TARGET_DIR:-$repo/target}/release/forcelab" ]; then
+    FORCELAB=${CARGO_TARGET_DIR:-$repo/target}/release/forcelab
   else
     FORCELAB=$(command -v forcelab) || { echo "error: no forcelab binary: set FORCELAB" >&2; exit 2; }
   fi
