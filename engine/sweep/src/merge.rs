@@ -62,7 +62,10 @@ pub fn record_files(dir: &Path) -> Result<Vec<PathBuf>, MergeError> {
             })
         })
         .collect();
-    files.sort();
+    // The shards first, so that their rows win over those of an earlier merge's sweep.json in
+    // the same directory (a shard rerun after that merge): plain name order would put
+    // sweep.json before sweep.shard-*.
+    files.sort_by_key(|p| (p.file_name().is_some_and(|n| n == "sweep.json"), p.clone()));
     if files.is_empty() {
         return Err(MergeError::NoRecords {
             dir: dir.to_path_buf(),

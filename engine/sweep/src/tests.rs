@@ -633,6 +633,23 @@ fn merged_shards_equal_the_whole_sweep_and_missing_variants_are_listed() {
     assert_eq!(merged.rows, whole.rows);
     assert!(merged.missing.is_empty() && merged.shard.is_none());
 
+    // An earlier merge's sweep.json in the same directory comes after the shards, so a shard
+    // rerun since (here: its first variant now failed) wins over the stale merged rows.
+    let shard_1 = std::fs::read(&paths[0]).unwrap();
+    let mut rerun = record_of(&s, &[0, 2], Some("1/2".parse().unwrap()));
+    rerun.rows[0].status = "failed".into();
+    std::fs::write(&paths[0], serde_json::to_string(&rerun).unwrap()).unwrap();
+    let stale = write_outputs(&dir, "sweep", &whole).unwrap();
+    let with_stale = record_files(&dir).unwrap();
+    assert_eq!(
+        with_stale,
+        [paths[0].clone(), paths[1].clone(), stale.record]
+    );
+    let remerged = merge_records(&with_stale).unwrap();
+    assert_eq!(remerged.rows[0].status, "failed");
+    assert_eq!(remerged.counts.variants, 4);
+    std::fs::write(&paths[0], shard_1).unwrap();
+
     let partial = merge_records(&paths[..1]).unwrap();
     assert_eq!(
         partial.missing,
