@@ -1,7 +1,10 @@
 //! Builds the fixture libraries of the plugin-loading tests into `OUT_DIR`: a plugin with the
-//! wrong ABI version (`tests/fixtures/wrong_abi.c`) and a library without the descriptor symbol
-//! (`tests/fixtures/no_symbol.c`). Their paths reach the tests as `FORCELAB_TEST_WRONG_ABI_SO`
-//! and `FORCELAB_TEST_NO_SYMBOL_SO`.
+//! wrong ABI version (`tests/fixtures/wrong_abi.c`), a library without the descriptor symbol
+//! (`tests/fixtures/no_symbol.c`) and one that exports it under its C++-mangled name
+//! (`tests/fixtures/cpp_mangled.c`), and a C plugin declaring forbidden log channels
+//! (`tests/fixtures/bad_channel.c`). Their paths reach the tests as
+//! `FORCELAB_TEST_WRONG_ABI_SO`, `FORCELAB_TEST_NO_SYMBOL_SO`, `FORCELAB_TEST_CPP_MANGLED_SO`
+//! and `FORCELAB_TEST_BAD_CHANNEL_SO`.
 
 use c_plugin_build::{compile_shared, env_path, library_name};
 
@@ -15,6 +18,8 @@ fn main() {
     for (stem, var) in [
         ("wrong_abi", "FORCELAB_TEST_WRONG_ABI_SO"),
         ("no_symbol", "FORCELAB_TEST_NO_SYMBOL_SO"),
+        ("cpp_mangled", "FORCELAB_TEST_CPP_MANGLED_SO"),
+        ("bad_channel", "FORCELAB_TEST_BAD_CHANNEL_SO"),
     ] {
         let source = manifest_dir.join("fixtures").join(format!("{stem}.c"));
         let output = out_dir.join(library_name(&format!("forcelab_test_{stem}")));

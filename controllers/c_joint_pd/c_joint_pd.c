@@ -184,6 +184,6 @@ static const fl_descriptor DESCRIPTOR = {
     create, step, reset, destroy, message,
 };
 
-const fl_descriptor *forcelab_controller_descriptor(void) {
+FL_EXPORT const fl_descriptor *forcelab_controller_descriptor(void) {
     return &DESCRIPTOR;
 }

@@ -6,9 +6,10 @@
  * fl_instance_info.routines (the cost-table routines a controller runs per tick, for the
  * processor model).
  *
- * A controller plugin is a shared library that exports one symbol:
+ * A controller plugin is a shared library that exports one symbol (declared at the end of
+ * this header; define it with FL_EXPORT):
  *
- *     const fl_descriptor *forcelab_controller_descriptor(void);
+ *     FL_EXPORT const fl_descriptor *forcelab_controller_descriptor(void);
  *
  * The host calls it once, checks `struct_size`, `abi_major` and `abi_minor` before it reads any
  * other field, then drives the lifecycle create -> step* (-> reset -> step*)* -> destroy.
@@ -122,9 +123,12 @@ typedef struct fl_create_args {
     const fl_model *model;                /* valid until destroy */
 } fl_create_args;
 
-/* A log channel the plugin declares at create: one CSV column. */
+/* A log channel the plugin declares at create: one CSV column, ctl_<name>_<unit suffix>.
+ * The host refuses the instance (create fails with a scene error) when a name is empty, has a
+ * character outside [A-Za-z0-9_] or is declared twice, or when a unit has a space, a comma, a
+ * quote or a character outside printable ASCII. */
 typedef struct fl_channel {
-    const char *name;  /* [A-Za-z0-9_]+ */
+    const char *name;  /* [A-Za-z0-9_]+, unique among the instance's channels */
     const char *unit;  /* "N", "N*m", "m", "m/s", "rad", "rad/s", "s", "" ... */
 } fl_channel;
 
@@ -189,6 +193,30 @@ typedef struct fl_descriptor {
 } fl_descriptor;
 
 typedef const fl_descriptor *(*fl_descriptor_fn)(void);
+
+/* FL_EXPORT: C linkage (in C++) and default visibility, for the one symbol a plugin exports.
+ * Write the definition as
+ *
+ *     FL_EXPORT const fl_descriptor *forcelab_controller_descriptor(void) { ... }
+ *
+ * A C++ definition without C linkage is exported as `_Z30forcelab_controller_descriptorv`,
+ * which the host does not load (it says so); the prototype below gives the definition C
+ * linkage in any file that includes this header. */
+#if defined(_WIN32)
+#define FL_EXPORT_VISIBILITY __declspec(dllexport)
+#elif defined(__GNUC__) || defined(__clang__)
+#define FL_EXPORT_VISIBILITY __attribute__((visibility("default")))
+#else
+#define FL_EXPORT_VISIBILITY
+#endif
+#ifdef __cplusplus
+#define FL_EXPORT extern "C" FL_EXPORT_VISIBILITY
+#else
+#define FL_EXPORT FL_EXPORT_VISIBILITY
+#endif
+
+/* The descriptor entry point (named FL_DESCRIPTOR_SYMBOL); the table it returns is static. */
+FL_EXPORT const fl_descriptor *forcelab_controller_descriptor(void);
 
 #ifdef __cplusplus
 }

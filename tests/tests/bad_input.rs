@@ -273,8 +273,59 @@ fn library_without_the_descriptor_symbol_is_refused() {
     );
     assert_contains(
         &err,
-        &[lib, "does not export `forcelab_controller_descriptor`"],
+        &[
+            lib,
+            "does not export `forcelab_controller_descriptor`",
+            "export_controller!",
+        ],
     );
+}
+
+#[test]
+fn a_cpp_plugin_without_extern_c_is_named_as_such() {
+    let dir = TempDir::new("mangled");
+    let lib = env!("FORCELAB_TEST_CPP_MANGLED_SO");
+    let err = run_fails(
+        &dir,
+        &scene(
+            "s",
+            &beam_urdf(),
+            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
+        ),
+    );
+    assert_contains(
+        &err,
+        &[
+            lib,
+            "does not export `forcelab_controller_descriptor`",
+            "C++-mangled `_Z30forcelab_controller_descriptorv`",
+            "FL_EXPORT or `extern \"C\"`",
+        ],
+    );
+}
+
+#[test]
+fn log_channels_outside_the_header_rules_are_refused_at_create() {
+    // A C plugin: the Rust SDK refuses such channels itself, before the host sees them.
+    let dir = TempDir::new("channel-name");
+    let lib = env!("FORCELAB_TEST_BAD_CHANNEL_SO");
+    let err = run_fails(
+        &dir,
+        &scene(
+            "s",
+            &beam_urdf(),
+            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
+        ),
+    );
+    assert_contains(
+        &err,
+        &[
+            "controller `bad_channel` declares log channel 1 `q_err` (unit `rad`): a name declared twice",
+            "[A-Za-z0-9_]",
+        ],
+    );
+    let log = dir.join("out/log.csv");
+    assert!(!log.exists(), "nothing ran: {}", log.display());
 }
 
 #[test]

@@ -119,7 +119,7 @@ impl ControllerInstance {
         // names that stay valid until destroy.
         let (channels, routines) = unsafe { (read_channels(&info), read_routines(&info)) };
         let n = setup.robot.joint_names.len();
-        Ok(Self {
+        let created = Self {
             instance,
             channel_values: vec![0.0; channels.len()],
             channels,
@@ -132,7 +132,10 @@ impl ControllerInstance {
             _services: services,
             _storage: storage,
             library,
-        })
+        };
+        // A refused declaration destroys the instance (Drop) before the error is returned.
+        check_channels(&created.plugin, &created.channels)?;
+        Ok(created)
     }
 
     /// The channels the plugin declared.
@@ -282,6 +285,41 @@ unsafe fn read_routines(info: &FlInstanceInfo) -> Vec<String> {
     names.iter().map(|p| unsafe { text(*p) }).collect()
 }
 
+/// The header's rules for declared channels: a name of `[A-Za-z0-9_]+`, a unit of printable
+/// ASCII without `,` or `"` (`N`, `m/s`, `N*s`; the column suffix is made from it), no name
+/// twice (each becomes the `log.csv` column `ctl_<name>_<unit>`).
+fn check_channels(plugin: &str, channels: &[PluginChannel]) -> Result<(), HostError> {
+    let word = |s: &str| s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let unit_ok = |s: &str| {
+        s.chars()
+            .all(|c| c.is_ascii_graphic() && c != ',' && c != '"')
+    };
+    let mut seen = std::collections::BTreeSet::new();
+    for (index, c) in channels.iter().enumerate() {
+        let reason = if c.name.is_empty() {
+            Some("an empty name".to_string())
+        } else if !word(&c.name) {
+            Some("a name with a character outside [A-Za-z0-9_]".into())
+        } else if !unit_ok(&c.unit) {
+            Some("a unit with a space, comma, quote or a character outside printable ASCII".into())
+        } else if !seen.insert(c.name.as_str()) {
+            Some("a name declared twice".into())
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            return Err(HostError::BadChannel {
+                plugin: plugin.to_string(),
+                index,
+                name: c.name.clone(),
+                unit: c.unit.clone(),
+                reason,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Copies the plugin's channel declarations.
 ///
 /// # Safety
@@ -301,4 +339,51 @@ unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
             unit: unsafe { text(d.unit) },
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn channels(list: &[(&str, &str)]) -> Vec<PluginChannel> {
+        list.iter()
+            .map(|(name, unit)| PluginChannel {
+                name: (*name).into(),
+                unit: (*unit).into(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn declared_channels_follow_the_header() {
+        let ok = channels(&[
+            ("MezForc", "N"),
+            ("v_hat", "m/s"),
+            ("xi", "N*s"),
+            ("regime", ""),
+        ]);
+        assert!(check_channels("p", &ok).is_ok());
+        for (list, index, words) in [
+            (
+                vec![("a", "N"), ("bad-name", "rad")],
+                1,
+                "outside [A-Za-z0-9_]",
+            ),
+            (vec![("", "N")], 0, "an empty name"),
+            (vec![("a", "N"), ("a", "m")], 1, "declared twice"),
+            (vec![("a", "N, m")], 0, "a unit with a space, comma"),
+        ] {
+            let e = check_channels("p", &channels(&list)).unwrap_err();
+            assert!(
+                matches!(&e, HostError::BadChannel { index: i, .. } if *i == index),
+                "{e}"
+            );
+            assert!(e.to_string().contains(words), "{e}");
+            assert!(
+                e.to_string()
+                    .starts_with("controller `p` declares log channel"),
+                "{e}"
+            );
+        }
+    }
 }

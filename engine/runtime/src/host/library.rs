@@ -105,6 +105,26 @@ impl std::fmt::Debug for PluginLibrary {
     }
 }
 
+/// The descriptor function's name as a C++ compiler mangles it (Itanium ABI, no
+/// parameters) when the declaration lacks `extern "C"`.
+const MANGLED_DESCRIPTOR_SYMBOL: &[u8] = b"_Z30forcelab_controller_descriptorv";
+
+/// Why a library may lack the descriptor symbol: compiled as C++ without `extern "C"` (its
+/// mangled name is there), or not exported at all.
+fn missing_symbol_hint(library: &libloading::Library) -> String {
+    // SAFETY: the symbol is only looked up, never called or read.
+    let mangled = unsafe { library.get::<*const ()>(MANGLED_DESCRIPTOR_SYMBOL) }.is_ok();
+    if mangled {
+        "it exports the C++-mangled `_Z30forcelab_controller_descriptorv`: declare the \
+         descriptor with FL_EXPORT or `extern \"C\"`"
+            .into()
+    } else {
+        "is it a forcelab controller? In Rust: export_controller!; in C or C++: an \
+         `extern \"C\"` function with default visibility"
+            .into()
+    }
+}
+
 impl PluginLibrary {
     /// Opens the library, finds the descriptor symbol and checks `struct_size` and the ABI
     /// version before reading any other field.
@@ -122,6 +142,7 @@ impl PluginLibrary {
             .map_err(|_| HostError::MissingSymbol {
                 path: path.to_path_buf(),
                 symbol: DESCRIPTOR_SYMBOL.to_string(),
+                hint: missing_symbol_hint(&library),
             })?;
         // SAFETY: the entry point takes no arguments and returns a pointer to a static
         // descriptor (or null), per the ABI.

@@ -34,12 +34,14 @@ pub enum HostError {
         message: String,
     },
     /// The library lacks the descriptor symbol.
-    #[error("plugin {} does not export `{symbol}` (is it a forcelab controller built with export_controller!?)", .path.display())]
+    #[error("plugin {} does not export `{symbol}` ({hint})", .path.display())]
     MissingSymbol {
         /// The library path.
         path: PathBuf,
         /// The symbol looked for.
         symbol: String,
+        /// What is likely wrong: a C++ name mangled (no `extern "C"`), or no export at all.
+        hint: String,
     },
     /// The plugin was built for another ABI version.
     #[error("plugin {} was built for controller ABI {found_major}.{found_minor}; this forcelab provides ABI {host_major}.{host_minor} (same major, minor ≤ {host_minor} needed)", .path.display())]
@@ -84,6 +86,21 @@ pub enum HostError {
         status: &'static str,
         /// The plugin's message.
         message: String,
+    },
+    /// A declared log channel breaks the header's rules (a name of `[A-Za-z0-9_]+`, a unit
+    /// of printable ASCII without `,` or `"`, no name twice).
+    #[error("controller `{plugin}` declares log channel {index} `{name}` (unit `{unit}`): {reason}; a channel name is made of [A-Za-z0-9_], its unit of printable ASCII without `,` or `\"` (forcelab_controller.h, fl_channel)")]
+    BadChannel {
+        /// Plugin name.
+        plugin: String,
+        /// The channel's position among the declared ones (0-based).
+        index: usize,
+        /// Its name as declared.
+        name: String,
+        /// Its unit as declared.
+        unit: String,
+        /// What is wrong with it.
+        reason: String,
     },
     /// A call returned Error or Fatal.
     #[error("controller `{plugin}` returned {status} in {call} at tick {tick} (t = {time_s:.6} s): {message}")]
