@@ -43,6 +43,12 @@ fn run_fails(dir: &TempDir, text: &str) -> String {
     stderr
 }
 
+/// Runs the beam rig under the plugin library at `lib`; asserts it fails and returns stderr.
+fn plugin_fails(dir: &TempDir, lib: &str) -> String {
+    let rest = format!("[controller]\nplugin = {}", toml_path(Path::new(lib)));
+    run_fails(dir, &scene("s", &beam_urdf(), &rest))
+}
+
 fn assert_contains(text: &str, parts: &[&str]) {
     for part in parts {
         assert!(text.contains(part), "message lacks `{part}`:\n{text}");
@@ -239,14 +245,7 @@ fn plugin_not_found_lists_every_searched_path() {
 fn plugin_built_for_another_abi_is_refused() {
     let dir = TempDir::new("abi");
     let lib = env!("FORCELAB_TEST_WRONG_ABI_SO");
-    let err = run_fails(
-        &dir,
-        &scene(
-            "s",
-            &beam_urdf(),
-            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
-        ),
-    );
+    let err = plugin_fails(&dir, lib);
     assert_contains(
         &err,
         &[
@@ -263,14 +262,7 @@ fn plugin_built_for_another_abi_is_refused() {
 fn library_without_the_descriptor_symbol_is_refused() {
     let dir = TempDir::new("symbol");
     let lib = env!("FORCELAB_TEST_NO_SYMBOL_SO");
-    let err = run_fails(
-        &dir,
-        &scene(
-            "s",
-            &beam_urdf(),
-            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
-        ),
-    );
+    let err = plugin_fails(&dir, lib);
     assert_contains(
         &err,
         &[
@@ -285,14 +277,7 @@ fn library_without_the_descriptor_symbol_is_refused() {
 fn a_cpp_plugin_without_extern_c_is_named_as_such() {
     let dir = TempDir::new("mangled");
     let lib = env!("FORCELAB_TEST_CPP_MANGLED_SO");
-    let err = run_fails(
-        &dir,
-        &scene(
-            "s",
-            &beam_urdf(),
-            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
-        ),
-    );
+    let err = plugin_fails(&dir, lib);
     assert_contains(
         &err,
         &[
@@ -309,14 +294,7 @@ fn log_channels_outside_the_header_rules_are_refused_at_create() {
     // A C plugin: the Rust SDK refuses such channels itself, before the host sees them.
     let dir = TempDir::new("channel-name");
     let lib = env!("FORCELAB_TEST_BAD_CHANNEL_SO");
-    let err = run_fails(
-        &dir,
-        &scene(
-            "s",
-            &beam_urdf(),
-            &format!("[controller]\nplugin = {}", toml_path(Path::new(lib))),
-        ),
-    );
+    let err = plugin_fails(&dir, lib);
     assert_contains(
         &err,
         &[

@@ -325,17 +325,8 @@ fn color_bar<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Line colours (the same cycle as the time figures').
-const LINE_COLORS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
+/// Line colours: the time figures' palette.
+const LINE_COLORS: [RGBColor; 8] = crate::select::PALETTE;
 
 fn lines<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,

@@ -8,7 +8,7 @@ use plotters::style::{Color, RGBAColor, RGBColor, BLACK};
 use std::borrow::Cow;
 
 /// Line colours (matplotlib's tab10), in assignment order.
-const PALETTE: [RGBColor; 8] = [
+pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
