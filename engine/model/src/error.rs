@@ -42,6 +42,18 @@ pub enum ModelError {
         /// The parser's message.
         message: String,
     },
+    /// An element or attribute is missing, repeated, unknown where a known one belongs, or not
+    /// the number(s) it must be.
+    #[error("{loc}: {element}: {problem}")]
+    Malformed {
+        /// Where (the line of the element).
+        loc: Location,
+        /// The element as written, with the attribute at fault, and whose it is:
+        /// `<limit effort="abc"> of joint "j2"`.
+        element: String,
+        /// What is wrong, in words: `effort is not a number`.
+        problem: String,
+    },
     /// A joint type forcelab cannot simulate (floating, planar, spherical, misspelt, ...).
     #[error(
         "{loc}: joint \"{joint}\" has unsupported type \"{kind}\"; \

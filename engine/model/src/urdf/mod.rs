@@ -4,16 +4,20 @@
 //! Inertias are taken exactly as written; nothing is recomputed from geometry.
 
 mod bodies;
+mod mesh_file;
 mod mimic;
+mod residual;
 mod scan;
 #[cfg(test)]
 mod tests;
+mod validate;
 
 use crate::error::{Location, ModelError};
 use crate::robot::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
 use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
 use scan::RawElement;
 use std::collections::HashMap;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// How to resolve file references in a URDF.
@@ -55,52 +59,48 @@ pub fn load_urdf(path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelEr
 }
 
 /// Loads a URDF from `text`; `path` is used in messages and to resolve relative mesh paths.
+///
+/// The raw scan finds every element with its line; [`validate`] checks each attribute urdf-rs
+/// will read (so a problem is reported in words, with its line) and picks the malformed optional
+/// elements to skip; urdf-rs then reads the text with those, and all text content and comments,
+/// blanked (lines unchanged).
 pub fn parse_urdf(text: &str, path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelError> {
-    let raw = match scan::scan(text) {
-        Err(e) if e.refused => return Err(xml_error(path, &e.message)),
-        scanned => scanned.map_err(|e| e.message),
-    };
-    if let Ok(root) = &raw {
-        check_joint_types(path, root)?;
+    let scanned = scan::scan(text).map_err(|e| xml_error(path, e.line, &e.message))?;
+    let root = &scanned.root;
+    let checked = validate::check(path, root)?;
+    let blanked = blank(text, scanned.ignorable.iter().chain(&checked.skipped));
+    let robot = urdf_rs::read_from_string(&patch_missing_velocity(&blanked, root))
+        .map_err(|e| residual::explain(path, &blanked, root, &e.to_string()))?;
+    let mut builder = Builder::new(path, opts, root, &checked.skipped, &robot)?;
+    for (line, message) in checked.warnings {
+        builder.warn(Some(line), message);
     }
-    let patched = match &raw {
-        Ok(root) => patch_missing_velocity(text, root),
-        Err(_) => text.to_owned(),
-    };
-    let robot = urdf_rs::read_from_string(&patched).map_err(|e| {
-        let message = e.to_string();
-        match &raw {
-            Err(ours) if line_in_message(&message).is_none() => {
-                xml_error(path, &format!("{message} ({ours})"))
-            }
-            _ => xml_error(path, &message),
-        }
-    })?;
-    let raw = raw.map_err(|message| xml_error(path, &message))?;
-    Builder::new(path, opts, &raw, &robot)?.build()
+    builder.build()
 }
 
-/// A malformed-XML error, with the line taken from the parser's message when it has one.
-fn xml_error(path: &Path, message: &str) -> ModelError {
+/// `text` with the bytes of `ranges` replaced by spaces (newlines kept, so lines stay put).
+fn blank<'a>(text: &str, ranges: impl Iterator<Item = &'a Range<usize>>) -> String {
+    let mut bytes = text.as_bytes().to_vec();
+    for r in ranges {
+        for b in &mut bytes[r.clone()] {
+            if *b != b'\n' {
+                *b = b' ';
+            }
+        }
+    }
+    // Each range starts at `<` or after `>` and ends after `>` or before `<`: whole characters.
+    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+/// A malformed-XML error at `line`.
+fn xml_error(path: &Path, line: Option<usize>, message: &str) -> ModelError {
     ModelError::Xml {
         loc: Location {
             file: path.to_path_buf(),
-            line: line_in_message(message),
+            line,
         },
         message: message.to_owned(),
     }
-}
-
-/// Finds "Line: 12" (RustyXML) or "line 12" (our scanner) in a message.
-fn line_in_message(message: &str) -> Option<usize> {
-    let lower = message.to_ascii_lowercase();
-    let at = lower.find("line ").or_else(|| lower.find("line:"))? + 4;
-    let digits: String = lower[at..]
-        .trim_start_matches([':', ' '])
-        .chars()
-        .take_while(char::is_ascii_digit)
-        .collect();
-    digits.parse().ok()
 }
 
 /// Top-level children of `<robot>` called `tag`.
@@ -108,27 +108,9 @@ fn top_level<'a>(root: &'a RawElement, tag: &'a str) -> Vec<&'a RawElement> {
     root.children_named(tag).collect()
 }
 
-/// Rejects joint types forcelab cannot simulate before urdf-rs turns them into a line-less error.
-fn check_joint_types(path: &Path, root: &RawElement) -> Result<(), ModelError> {
-    for joint in root.children_named("joint") {
-        let kind = joint.attr("type").unwrap_or("");
-        if !matches!(kind, "revolute" | "continuous" | "prismatic" | "fixed") {
-            return Err(ModelError::UnsupportedJoint {
-                loc: Location {
-                    file: path.to_path_buf(),
-                    line: Some(joint.line),
-                },
-                joint: joint.attr("name").unwrap_or("").to_owned(),
-                kind: kind.to_owned(),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// Adds `velocity="inf"` to every `<limit>` without one: urdf-rs (before URDF 1.2) rejects a
 /// missing velocity, the URDF convention here is "no limit". Inserted on the same line.
-fn patch_missing_velocity(text: &str, root: &RawElement) -> String {
+pub(crate) fn patch_missing_velocity(text: &str, root: &RawElement) -> String {
     let mut offsets: Vec<usize> = root
         .children_named("joint")
         .filter_map(|j| j.child("limit"))
@@ -165,8 +147,6 @@ fn pose_is_finite(p: &urdf_rs::Pose) -> bool {
 const MAX_MASS_KG: f64 = 1e6;
 /// Largest inertia tensor entry accepted, kg·m².
 const MAX_INERTIA_KG_M2: f64 = 1e6;
-/// Largest geometry size (box side, radius, length) accepted, m.
-const MAX_SIZE_M: f64 = 1e3;
 /// Largest `<dynamics>` damping (N·m·s/rad or N·s/m) and friction (N·m or N) accepted.
 const MAX_JOINT_DYNAMICS: f64 = 1e6;
 
@@ -244,34 +224,6 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
     Ok(())
 }
 
-/// What is wrong with a geometry's sizes, if anything: every box side, radius, length and
-/// mesh scale must be finite and positive (a scale may be negative: a mirrored mesh), and no
-/// size beyond [`MAX_SIZE_M`].
-fn geometry_problem(geometry: &urdf_rs::Geometry) -> Option<String> {
-    let size_ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_SIZE_M;
-    let (what, values): (&str, Vec<f64>) = match geometry {
-        urdf_rs::Geometry::Box { size } => ("<box> size", size.0.to_vec()),
-        urdf_rs::Geometry::Cylinder { radius, length } => {
-            ("<cylinder> radius and length", vec![*radius, *length])
-        }
-        urdf_rs::Geometry::Sphere { radius } => ("<sphere> radius", vec![*radius]),
-        urdf_rs::Geometry::Capsule { radius, length } => {
-            ("<capsule> radius and length", vec![*radius, *length])
-        }
-        urdf_rs::Geometry::Mesh { scale, .. } => {
-            let scale = scale.map_or([1.0; 3], |s| s.0);
-            let scale_ok = |v: f64| v.is_finite() && v != 0.0 && v.abs() <= MAX_SIZE_M;
-            return (!scale.iter().all(|v| scale_ok(*v))).then(|| {
-                format!(
-                    "<mesh> scale {scale:?} must be finite, non-zero and at most {MAX_SIZE_M:e}"
-                )
-            });
-        }
-    };
-    (!values.iter().all(|v| size_ok(*v)))
-        .then(|| format!("{what} {values:?} must be finite, positive and at most {MAX_SIZE_M:e} m"))
-}
-
 /// State of one load: the inputs and the warnings collected so far.
 struct Builder<'a> {
     path: &'a Path,
@@ -279,8 +231,24 @@ struct Builder<'a> {
     robot: &'a urdf_rs::Robot,
     raw_links: Vec<Option<&'a RawElement>>,
     raw_joints: Vec<Option<&'a RawElement>>,
+    /// The `<visual>` and `<collision>` elements of each link that urdf-rs read (the skipped
+    /// ones left out), when they match its lists.
+    raw_shapes: Vec<Option<Shapes<'a>>>,
     link_index: HashMap<&'a str, usize>,
     warnings: Vec<String>,
+}
+
+/// The raw `<visual>` and `<collision>` elements of a link, in urdf-rs's order.
+struct Shapes<'a> {
+    visuals: Vec<&'a RawElement>,
+    collisions: Vec<&'a RawElement>,
+}
+
+/// Where a geometry is: its raw element (when known), whose it is, and what it is for.
+struct Site<'a> {
+    raw: Option<&'a RawElement>,
+    link: usize,
+    visual: bool,
 }
 
 /// The tree in topological order: old link indices and old joint indices.
@@ -295,6 +263,7 @@ impl<'a> Builder<'a> {
         path: &'a Path,
         opts: &'a LoadOptions,
         raw: &'a RawElement,
+        skipped: &[Range<usize>],
         robot: &'a urdf_rs::Robot,
     ) -> Result<Self, ModelError> {
         let align = |raw: Vec<&'a RawElement>, n: usize| -> Vec<Option<&'a RawElement>> {
@@ -304,11 +273,31 @@ impl<'a> Builder<'a> {
                 vec![None; n]
             }
         };
+        let raw_links = align(top_level(raw, "link"), robot.links.len());
+        let kept = |link: &'a RawElement, tag: &'a str| -> Vec<&'a RawElement> {
+            link.children_named(tag)
+                .filter(|e| !skipped.iter().any(|r| r.start == e.start))
+                .collect()
+        };
+        let raw_shapes = raw_links
+            .iter()
+            .zip(&robot.links)
+            .map(|(raw, link)| {
+                let shapes = Shapes {
+                    visuals: kept((*raw)?, "visual"),
+                    collisions: kept((*raw)?, "collision"),
+                };
+                let same = shapes.visuals.len() == link.visual.len()
+                    && shapes.collisions.len() == link.collision.len();
+                same.then_some(shapes)
+            })
+            .collect();
         let mut b = Builder {
             path,
             opts,
             robot,
-            raw_links: align(top_level(raw, "link"), robot.links.len()),
+            raw_shapes,
+            raw_links,
             raw_joints: align(top_level(raw, "joint"), robot.joints.len()),
             link_index: HashMap::new(),
             warnings: Vec::new(),
@@ -332,6 +321,17 @@ impl<'a> Builder<'a> {
             file: self.path.to_path_buf(),
             line,
         }
+    }
+
+    /// The raw `<visual>` (or `<collision>`) `k` of link `i`, when known.
+    fn raw_shape(&self, i: usize, visual: bool, k: usize) -> Option<&'a RawElement> {
+        let shapes = self.raw_shapes[i].as_ref()?;
+        let list = if visual {
+            &shapes.visuals
+        } else {
+            &shapes.collisions
+        };
+        list.get(k).copied()
     }
 
     fn link_line(&self, i: usize) -> Option<usize> {
@@ -458,6 +458,9 @@ impl<'a> Builder<'a> {
             children[parent].push(j);
         }
         let root = self.root(&parent_joint)?;
+        let Some(root) = root else {
+            return Err(self.cycle_error(&parent_joint, 0));
+        };
         let mut order = Order {
             links: vec![root],
             joints: Vec::new(),
@@ -471,7 +474,8 @@ impl<'a> Builder<'a> {
             stack.extend(children[child].iter().rev());
         }
         if order.links.len() < n {
-            return Err(self.cycle_error(&order.links));
+            let first = (0..n).find(|l| !order.links.contains(l)).unwrap_or(0);
+            return Err(self.cycle_error(&order.parent_joint, first));
         }
         Ok(order)
     }
@@ -488,7 +492,8 @@ impl<'a> Builder<'a> {
             })
     }
 
-    fn root(&self, parent_joint: &[Option<usize>]) -> Result<usize, ModelError> {
+    /// The one root link; `None` when every link is some joint's child (a cycle).
+    fn root(&self, parent_joint: &[Option<usize>]) -> Result<Option<usize>, ModelError> {
         let roots: Vec<usize> = (0..parent_joint.len())
             .filter(|&l| parent_joint[l].is_none())
             .collect();
@@ -497,10 +502,9 @@ impl<'a> Builder<'a> {
             .map(|&l| format!("\"{}\"", self.robot.links[l].name))
             .collect();
         let detail = match roots.len() {
-            1 => return Ok(roots[0]),
+            1 => return Ok(Some(roots[0])),
             0 if parent_joint.is_empty() => "the URDF has no <link>".to_owned(),
-            0 => "no root link: every link is some joint's child, so the joints form a cycle"
-                .to_owned(),
+            0 => return Ok(None),
             _ => format!(
                 "{} links are no joint's child ({}); a URDF needs exactly one root link",
                 roots.len(),
@@ -514,14 +518,52 @@ impl<'a> Builder<'a> {
         })
     }
 
-    fn cycle_error(&self, reached: &[usize]) -> ModelError {
-        let first = (0..self.robot.links.len()).find(|l| !reached.contains(l));
-        let name = first.map_or("", |l| self.robot.links[l].name.as_str());
+    /// The parent link of joint `j` (known to exist).
+    fn parent_of(&self, j: usize) -> usize {
+        self.link_index[self.robot.joints[j].parent.link.as_str()]
+    }
+
+    /// The error for a cycle reached by walking up the parent joints from link `start`: it
+    /// names the joints of the cycle in order, parent to child, from the first in the file.
+    fn cycle_error(&self, parent_joint: &[Option<usize>], start: usize) -> ModelError {
+        let mut seen = vec![false; parent_joint.len()];
+        let mut l = start;
+        while !seen[l] {
+            seen[l] = true;
+            match parent_joint[l] {
+                Some(j) => l = self.parent_of(j),
+                None => break,
+            }
+        }
+        // `l` is on the cycle (every link walked has a parent joint): go round it once.
+        let mut cycle = Vec::new();
+        let mut k = l;
+        while let Some(j) = parent_joint[k] {
+            cycle.push(j);
+            k = self.parent_of(j);
+            if k == l || cycle.len() > parent_joint.len() {
+                break;
+            }
+        }
+        cycle.reverse();
+        if let Some(first) = (0..cycle.len()).min_by_key(|&k| cycle[k]) {
+            cycle.rotate_left(first);
+        }
+        let named: Vec<String> = cycle
+            .iter()
+            .map(|&j| {
+                let joint = &self.robot.joints[j];
+                format!(
+                    "\"{}\" ({} → {})",
+                    joint.name, joint.parent.link, joint.child.link
+                )
+            })
+            .collect();
         ModelError::Tree {
-            loc: self.loc(first.and_then(|l| self.link_line(l))),
+            loc: self.loc(cycle.first().and_then(|&j| self.joint_line(j))),
             detail: format!(
-                "link \"{name}\" is not reachable from the root link \"{}\": its joints form a cycle",
-                self.robot.links[reached[0]].name
+                "the joints form a cycle: {}; a URDF is a tree",
+                named.join(", ")
             ),
         }
     }
@@ -538,16 +580,25 @@ impl<'a> Builder<'a> {
             true => self.inertial(i, moving.is_some())?,
             false => None,
         };
-        let visuals = src
-            .visual
-            .iter()
-            .map(|v| self.geometry(i, &v.origin, &v.geometry, self.rgba(v.material.as_ref())))
-            .collect::<Result<Vec<_>, _>>()?;
-        let collisions = src
-            .collision
-            .iter()
-            .map(|c| self.geometry(i, &c.origin, &c.geometry, None))
-            .collect::<Result<Vec<_>, _>>()?;
+        let mut visuals = Vec::with_capacity(src.visual.len());
+        for (k, v) in src.visual.iter().enumerate() {
+            let site = Site {
+                raw: self.raw_shape(i, true, k),
+                link: i,
+                visual: true,
+            };
+            let rgba = self.rgba(v.material.as_ref());
+            visuals.push(self.geometry(&site, &v.origin, &v.geometry, rgba)?);
+        }
+        let mut collisions = Vec::with_capacity(src.collision.len());
+        for (k, c) in src.collision.iter().enumerate() {
+            let site = Site {
+                raw: self.raw_shape(i, false, k),
+                link: i,
+                visual: false,
+            };
+            collisions.push(self.geometry(&site, &c.origin, &c.geometry, None)?);
+        }
         Ok(Link {
             name: src.name.clone(),
             inertial,
@@ -665,20 +716,20 @@ impl<'a> Builder<'a> {
         Some(color.rgba.0)
     }
 
-    /// Converts one shape of link `i`; `None` (with a warning) for shapes forcelab lacks.
+    /// Converts one shape at `site`; `None` (with a warning) for shapes forcelab lacks and for
+    /// a visual whose mesh is not a mesh.
     fn geometry(
         &mut self,
-        i: usize,
+        site: &Site,
         origin: &urdf_rs::Pose,
         geometry: &urdf_rs::Geometry,
         rgba: Option<[f64; 4]>,
     ) -> Result<Option<Geometry>, ModelError> {
-        let (line, name) = (self.link_line(i), self.robot.links[i].name.clone());
+        let i = site.link;
+        let name = self.robot.links[i].name.clone();
+        let line = site.raw.map(|r| r.line).or(self.link_line(i));
         if !pose_is_finite(origin) {
             return Err(self.invalid("link", &name, line, "a geometry <origin> is not finite"));
-        }
-        if let Some(bad) = geometry_problem(geometry) {
-            return Err(self.invalid("link", &name, line, &bad));
         }
         let shape = match geometry {
             urdf_rs::Geometry::Box { size } => Shape::Box {
@@ -689,10 +740,15 @@ impl<'a> Builder<'a> {
                 length_m: *length,
             },
             urdf_rs::Geometry::Sphere { radius } => Shape::Sphere { radius_m: *radius },
-            urdf_rs::Geometry::Mesh { filename, scale } => Shape::Mesh {
-                path: self.resolve_mesh(i, filename)?,
-                scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::new(s[0], s[1], s[2])),
-            },
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let Some(path) = self.mesh(site, filename)? else {
+                    return Ok(None);
+                };
+                Shape::Mesh {
+                    path,
+                    scale: scale.map_or(Vector3::repeat(1.0), |s| Vector3::new(s[0], s[1], s[2])),
+                }
+            }
             urdf_rs::Geometry::Capsule { .. } => {
                 self.warn(
                     line,
@@ -706,6 +762,35 @@ impl<'a> Builder<'a> {
             shape,
             rgba,
         }))
+    }
+
+    /// The resolved path of the mesh `filename` at `site`, checked to be a mesh file (not the
+    /// URDF itself, nor another kind of file): for a visual, `None` with a warning when it is
+    /// not; for a collision shape, an error.
+    fn mesh(&mut self, site: &Site, filename: &str) -> Result<Option<PathBuf>, ModelError> {
+        let path = self.resolve_mesh(site.link, filename)?;
+        let Err(problem) = mesh_file::check(&path, self.path) else {
+            return Ok(Some(path));
+        };
+        let link = &self.robot.links[site.link].name;
+        let line = site.raw.map(|r| r.line).or(self.link_line(site.link));
+        let element = format!(
+            "<mesh filename=\"{filename}\"> in a <{}> of link \"{link}\"",
+            if site.visual { "visual" } else { "collision" }
+        );
+        let problem = format!("{} {problem}", path.display());
+        if site.visual {
+            self.warn(
+                line,
+                format!("{element}: {problem}; that <visual> is skipped"),
+            );
+            return Ok(None);
+        }
+        Err(ModelError::Malformed {
+            loc: self.loc(line),
+            element,
+            problem,
+        })
     }
 
     fn invalid(

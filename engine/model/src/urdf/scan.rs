@@ -10,8 +10,14 @@ pub(crate) struct RawElement {
     pub name: String,
     /// 1-based line of the `<`.
     pub line: usize,
+    /// Byte offset of the `<` that opens it.
+    pub start: usize,
     /// Byte offset just after the tag name (where attributes may be inserted).
     pub after_name: usize,
+    /// Byte offset just after the `>` of its start tag.
+    pub open_end: usize,
+    /// Byte offset just after the `>` that closes it (its end tag, or its own `/>`).
+    pub end: usize,
     /// Attributes in document order.
     pub attrs: Vec<(String, String)>,
     /// Child elements.
@@ -45,24 +51,38 @@ pub(crate) const MAX_DEPTH: usize = 64;
 /// Why `text` could not be scanned.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct ScanError {
-    /// What is wrong, starting with `line N:` where there is a line.
+    /// The 1-based line where it is wrong, if there is one.
+    pub line: Option<usize>,
+    /// What is wrong.
     pub message: String,
     /// The text is refused outright (nesting deeper than [`MAX_DEPTH`], a second root
     /// element): report it before the XML parser sees the text.
     pub refused: bool,
 }
 
-impl From<String> for ScanError {
-    fn from(message: String) -> Self {
+impl ScanError {
+    /// A malformed-XML error at `line`.
+    fn at(line: usize, message: impl Into<String>) -> Self {
         Self {
-            message,
+            line: Some(line),
+            message: message.into(),
             refused: false,
         }
     }
 }
 
+/// The root element of a scanned text, and where the text has what URDF gives no meaning.
+#[derive(Debug, Clone)]
+pub(crate) struct Scanned {
+    /// The root element.
+    pub root: RawElement,
+    /// Byte ranges of non-blank text between tags, comments, CDATA, processing instructions
+    /// and DOCTYPE declarations.
+    pub ignorable: Vec<std::ops::Range<usize>>,
+}
+
 /// Scans `text` and returns its root element, or the problem with its line.
-pub(crate) fn scan(text: &str) -> Result<RawElement, ScanError> {
+pub(crate) fn scan(text: &str) -> Result<Scanned, ScanError> {
     let mut s = Scanner {
         text,
         pos: 0,
@@ -71,58 +91,87 @@ pub(crate) fn scan(text: &str) -> Result<RawElement, ScanError> {
     };
     let mut stack: Vec<RawElement> = Vec::new();
     let mut root: Option<RawElement> = None;
-    while let Some(rel) = text[s.pos..].find('<') {
+    let mut ignorable = Vec::new();
+    loop {
+        let rel = text[s.pos..].find('<').unwrap_or(text.len() - s.pos);
+        if !text[s.pos..s.pos + rel].trim().is_empty() {
+            ignorable.push(s.pos..s.pos + rel);
+        }
         s.pos += rel;
+        if s.pos >= text.len() {
+            break;
+        }
         if let Some(skip) = markup_end(&text[s.pos..]) {
-            s.pos += skip.ok_or_else(|| format!("line {}: unterminated markup", s.line_now()))?;
+            let line = s.line_now();
+            let len = skip.ok_or_else(|| {
+                ScanError::at(line, "a comment, CDATA or declaration is never closed")
+            })?;
+            ignorable.push(s.pos..s.pos + len);
+            s.pos += len;
             continue;
         }
         if text[s.pos..].starts_with("</") {
+            let line = s.line_now();
             let end = text[s.pos..]
                 .find('>')
-                .ok_or_else(|| s.err("unterminated end tag"))?;
+                .ok_or_else(|| ScanError::at(line, "unterminated end tag"))?;
             let name = text[s.pos + 2..s.pos + end].trim().to_owned();
-            let done = stack
+            let mut done = stack
                 .pop()
-                .ok_or_else(|| s.err("end tag without start tag"))?;
+                .ok_or_else(|| ScanError::at(line, format!("</{name}> closes no element")))?;
             if done.name != name {
                 let opened = format!("<{}> opened on line {}", done.name, done.line);
-                return Err(s.err(&format!("</{name}> closes {opened}")).into());
+                return Err(ScanError::at(line, format!("</{name}> closes {opened}")));
             }
             s.pos += end + 1;
+            done.end = s.pos;
             attach(&mut stack, &mut root, done);
             continue;
         }
         let (element, self_closing) = s.start_tag()?;
         if stack.is_empty() && root.is_some() {
             let first = root.as_ref().map_or("", |r| r.name.as_str());
-            return Err(refused(format!(
-                "line {}: a second root element <{}> after <{first}>: a URDF has one <robot>",
-                element.line, element.name
-            )));
+            return Err(refused(
+                element.line,
+                format!(
+                    "a second root element <{}> after <{first}>: a URDF has one <robot>",
+                    element.name
+                ),
+            ));
         }
         if self_closing {
             attach(&mut stack, &mut root, element);
         } else if stack.len() >= MAX_DEPTH {
-            return Err(refused(format!(
-                "line {}: <{}> is nested {} elements deep; at most {MAX_DEPTH} are accepted",
+            return Err(refused(
                 element.line,
-                element.name,
-                stack.len() + 1
-            )));
+                format!(
+                    "<{}> is nested {} elements deep; at most {MAX_DEPTH} are accepted",
+                    element.name,
+                    stack.len() + 1
+                ),
+            ));
         } else {
             stack.push(element);
         }
     }
     if let Some(open) = stack.last() {
-        return Err(format!("line {}: <{}> is never closed", open.line, open.name).into());
+        return Err(ScanError::at(
+            open.line,
+            format!("<{}> is never closed", open.name),
+        ));
     }
-    root.ok_or_else(|| "no XML element found".to_owned().into())
+    let root = root.ok_or(ScanError {
+        line: None,
+        message: "no XML element found".to_owned(),
+        refused: false,
+    })?;
+    Ok(Scanned { root, ignorable })
 }
 
 /// A [`ScanError`] that refuses the text outright.
-fn refused(message: String) -> ScanError {
+fn refused(line: usize, message: String) -> ScanError {
     ScanError {
+        line: Some(line),
         message,
         refused: true,
     }
@@ -168,13 +217,10 @@ impl Scanner<'_> {
         self.line
     }
 
-    fn err(&mut self, what: &str) -> String {
-        format!("line {}: {what}", self.line_now())
-    }
-
     /// Parses `<name attr="v" ...>` or `.../>` at `pos`.
-    fn start_tag(&mut self) -> Result<(RawElement, bool), String> {
+    fn start_tag(&mut self) -> Result<(RawElement, bool), ScanError> {
         let line = self.line_now();
+        let start = self.pos;
         let bytes = self.text.as_bytes();
         let mut i = self.pos + 1;
         while i < bytes.len() && !is_tag_delim(bytes[i]) {
@@ -183,6 +229,7 @@ impl Scanner<'_> {
         let mut element = RawElement {
             name: self.text[self.pos + 1..i].to_owned(),
             line,
+            start,
             after_name: i,
             ..RawElement::default()
         };
@@ -191,18 +238,27 @@ impl Scanner<'_> {
                 i += 1;
             }
             match bytes.get(i) {
-                None => return Err(format!("line {line}: unterminated <{}>", element.name)),
+                None => {
+                    let what = format!("<{}> is never ended by > or />", element.name);
+                    return Err(ScanError::at(line, what));
+                }
                 Some(b'>') => {
                     self.pos = i + 1;
+                    element.open_end = self.pos;
                     return Ok((element, false));
                 }
                 Some(b'/') if bytes.get(i + 1) == Some(&b'>') => {
                     self.pos = i + 2;
+                    (element.open_end, element.end) = (self.pos, self.pos);
                     return Ok((element, true));
                 }
                 Some(_) => {
                     let (key, value, next) = attribute(self.text, i).ok_or_else(|| {
-                        format!("line {line}: bad attribute in <{}>", element.name)
+                        let what = format!(
+                            "<{}> has an attribute that is not name=\"value\"",
+                            element.name
+                        );
+                        ScanError::at(line, what)
                     })?;
                     element.attrs.push((key, value));
                     i = next;
@@ -247,7 +303,8 @@ mod tests {
     #[test]
     fn scans_lines_attributes_and_children() {
         let text = "<?xml version=\"1.0\"?>\n<robot name='r'>\n  <!-- <link name=\"no\"/> -->\n  <link name=\"a\">\n    <inertial/>\n  </link>\n</robot>\n";
-        let root = scan(text).unwrap();
+        let scanned = scan(text).unwrap();
+        let root = &scanned.root;
         assert_eq!(root.name, "robot");
         assert_eq!(root.attr("name"), Some("r"));
         assert_eq!(root.children.len(), 1);
@@ -259,7 +316,8 @@ mod tests {
     #[test]
     fn reports_unclosed_element() {
         let err = scan("<robot>\n<link name=\"a\">\n</robot>").unwrap_err();
-        assert!(err.message.contains("line") && !err.refused, "{err:?}");
+        assert!(err.line == Some(3) && !err.refused, "{err:?}");
+        assert_eq!(err.message, "</robot> closes <link> opened on line 2");
     }
 
     #[test]
@@ -272,9 +330,9 @@ mod tests {
         );
         let two = scan("<robot name=\"a\"/>\n<robot name=\"b\"/>").unwrap_err();
         assert!(two.refused, "{two:?}");
+        assert_eq!(two.line, Some(2));
         assert!(
-            two.message
-                .starts_with("line 2: a second root element <robot>"),
+            two.message.starts_with("a second root element <robot>"),
             "{two:?}"
         );
         // Exactly MAX_DEPTH levels are fine.

@@ -315,11 +315,32 @@ fn tree_errors_two_roots_cycle_two_parents_duplicates() {
         fixed("j2", "b", "b"),
         fixed("j3", "a", "base")
     );
-    assert_mentions(&err(&cycle), &["robots/x.urdf", "cycle"]);
+    // No root: the cycle through the first link, its joints in order from the first in the file.
+    assert_mentions(
+        &err(&cycle),
+        &[
+            "robots/x.urdf:5",
+            "cycle: \"j1\" (base → a), \"j3\" (a → base);",
+        ],
+    );
     let self_loop = cycle.replace(&fixed("j3", "a", "base"), "");
     assert_mentions(
         &err(&self_loop),
-        &["robots/x.urdf:4", "link \"b\"", "cycle"],
+        &["robots/x.urdf:6", "cycle: \"j2\" (b → b);"],
+    );
+    // A detached cycle of three beside a rooted tree, written out of order.
+    let three = format!(
+        "<robot name=\"r\">\n<link name=\"base\"/>\n<link name=\"a\"/>\n<link name=\"b\"/>\n<link name=\"c\"/>\n{}\n{}\n{}\n</robot>",
+        fixed("jc", "b", "c"),
+        fixed("ja", "c", "a"),
+        fixed("jb", "a", "b")
+    );
+    assert_mentions(
+        &err(&three),
+        &[
+            "robots/x.urdf:6",
+            "cycle: \"jc\" (b → c), \"ja\" (c → a), \"jb\" (a → b);",
+        ],
     );
     let two_parents = two_links(
         &link_b(),
@@ -410,14 +431,14 @@ fn two_roots_and_deep_nesting_are_refused_with_their_line() {
     let two = "<robot name=\"a\"><link name=\"l\"/></robot>\n<robot name=\"b\"/>";
     assert_mentions(
         &err(two),
-        &["robots/x.urdf", "line 2", "second root element <robot>"],
+        &["robots/x.urdf:2:", "second root element <robot>"],
     );
     let deep = format!(
         "<robot name=\"r\">\n{}{}</robot>",
         "<link>".repeat(100_000),
         "</link>".repeat(100_000)
     );
-    assert_mentions(&err(&deep), &["line 2", "at most 64"]);
+    assert_mentions(&err(&deep), &["robots/x.urdf:2:", "at most 64"]);
 }
 
 #[test]
