@@ -883,7 +883,8 @@ impl<'a> Builder<'a> {
         if !dynamics_ok(dynamics.damping) || !dynamics_ok(dynamics.friction) {
             let what = format!(
                 "its <dynamics> damping {} and friction {} must be finite, ≥ 0 and at most {MAX_JOINT_DYNAMICS:e}",
-                dynamics.damping, dynamics.friction
+                validate::num(dynamics.damping),
+                validate::num(dynamics.friction)
             );
             return Err(self.invalid("joint", &src.name, line, &what));
         }

@@ -160,11 +160,10 @@ pub(crate) fn scan(text: &str) -> Result<Scanned, ScanError> {
             format!("<{}> is never closed", open.name),
         ));
     }
-    let root = root.ok_or(ScanError {
-        line: None,
-        message: "no XML element found".to_owned(),
-        refused: false,
-    })?;
+    let root = root.ok_or(ScanError::at(
+        s.line_now(),
+        "no XML element: the file is empty or has only comments",
+    ))?;
     Ok(Scanned { root, ignorable })
 }
 

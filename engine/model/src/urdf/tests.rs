@@ -257,7 +257,15 @@ fn missing_inertial_on_moving_child_is_an_error_but_massless_fixed_frames_are_fi
 fn non_positive_mass_is_an_error() {
     let child = link_b().replace("value=\"1\"", "value=\"-0.5\"");
     let message = err(&two_links(&child, &revolute("<axis xyz=\"0 0 1\"/>")));
-    assert_mentions(&message, &["robots/x.urdf:3", "link \"b\"", "mass -0.5"]);
+    assert_mentions(
+        &message,
+        &[
+            "robots/x.urdf:3",
+            "<mass value=\"-0.5\">",
+            "link \"b\"",
+            "negative",
+        ],
+    );
 }
 
 #[test]
@@ -395,7 +403,12 @@ fn joint_dynamics_must_be_finite_and_non_negative() {
         r#"<dynamics friction="inf"/>"#,
     ] {
         let message = err(&two_links(&link_b(), &revolute(dynamics)));
-        assert_mentions(&message, &["robots/x.urdf:4", "joint \"j\"", "<dynamics>"]);
+        // The element with the attribute at fault, as written.
+        let written = &dynamics[..dynamics.len() - 2];
+        assert_mentions(
+            &message,
+            &["robots/x.urdf:4", written, "joint \"j\"", "must be finite"],
+        );
     }
 }
 
@@ -404,12 +417,21 @@ fn masses_and_inertias_beyond_physics_are_errors() {
     let heavy = r#"<link name="b"><inertial><mass value="1e308"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>"#;
     assert_mentions(
         &err(&two_links(heavy, &revolute(""))),
-        &["robots/x.urdf:3", "link \"b\"", "exceeds 1e6 kg"],
+        &[
+            "robots/x.urdf:3",
+            "<mass value=\"1e308\">",
+            "link \"b\"",
+            "exceeds 1e6 kg",
+        ],
     );
     let big = r#"<link name="b"><inertial><mass value="1"/><inertia ixx="1e308" ixy="0" ixz="0" iyy="1e308" iyz="0" izz="1e308"/></inertial></link>"#;
     assert_mentions(
         &err(&two_links(big, &revolute(""))),
-        &["robots/x.urdf:3", "exceeds 1e6 kg·m²"],
+        &[
+            "robots/x.urdf:3",
+            "<inertia ixx=\"1e308\">",
+            "exceeds 1e6 kg·m²",
+        ],
     );
 }
 

@@ -9,6 +9,7 @@
 //! urdf-rs reads. A value out of range (a NaN or non-positive size) is an error even there.
 
 use super::scan::RawElement;
+use super::{MAX_INERTIA_KG_M2, MAX_JOINT_DYNAMICS, MAX_MASS_KG};
 use crate::error::{Location, ModelError};
 use std::ops::Range;
 use std::path::Path;
@@ -96,6 +97,21 @@ pub(crate) fn check(path: &Path, root: &RawElement) -> Result<Checked, ModelErro
         let problem = "the root element of a URDF is <robot>";
         return Err(at.issue(None, problem).into_error(path));
     }
+    if root.child("link").is_none() {
+        let xacro = root.attrs.iter().any(|(k, _)| k.starts_with("xmlns:xacro"))
+            || root.children.iter().any(|c| c.name.starts_with("xacro:"));
+        let hint = match xacro {
+            true => "; it is a xacro file: run xacro on it first to make the URDF",
+            false => "",
+        };
+        return Err(ModelError::Tree {
+            loc: Location {
+                file: path.to_path_buf(),
+                line: Some(root.line),
+            },
+            detail: format!("the URDF has no <link>{hint}"),
+        });
+    }
     let version = Version::of(root);
     for el in &root.children {
         let result = match el.name.as_str() {
@@ -123,7 +139,10 @@ struct At<'a> {
 
 impl<'a> At<'a> {
     fn issue(&self, attr: Option<&str>, problem: impl Into<String>) -> Issue {
-        let shown = attr.and_then(|a| self.el.attr(a).map(|v| (a, v)));
+        // The attribute at fault, or else the element's name.
+        let shown = attr
+            .or(Some("name"))
+            .and_then(|a| self.el.attr(a).map(|v| (a, v)));
         let tag = match shown {
             Some((a, v)) => format!("<{} {a}=\"{}\">", self.el.name, clip(v)),
             None => format!("<{}>", self.el.name),
@@ -219,6 +238,16 @@ impl<'a> At<'a> {
     }
 }
 
+/// `v` for a message: shortest form, with an exponent when very large or small (`1e308`).
+pub(crate) fn num(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
+
 /// At most 40 characters of a value, for a message.
 fn clip(v: &str) -> String {
     match v.char_indices().nth(40) {
@@ -233,7 +262,6 @@ fn link(el: &RawElement, c: &mut Checked) -> Check {
     at.unique_attrs()?;
     let name = at.required("name")?;
     let of = format!(" of link \"{name}\"");
-    let at = At { el, of: &of };
     if let Some(inertial) = at.one("inertial")? {
         check_inertial(inertial, &of)?;
     }
@@ -259,15 +287,41 @@ fn check_inertial(el: &RawElement, of: &str) -> Check {
     if let Some(o) = at.one("origin")? {
         origin(o, of, Version(1, 0))?;
     }
-    let mass = at.exactly_one("mass")?;
-    At { el: mass, of }.required_number("value")?;
+    let mass = At {
+        el: at.exactly_one("mass")?,
+        of,
+    };
+    let m = mass.required_number("value")?;
+    let problem = if !m.is_finite() {
+        Some("is not finite".to_owned())
+    } else if m < 0.0 {
+        Some("is negative".to_owned())
+    } else if m > MAX_MASS_KG {
+        Some(format!(
+            "exceeds {MAX_MASS_KG:e} kg, the largest mass accepted"
+        ))
+    } else {
+        None
+    };
+    if let Some(problem) = problem {
+        return Err(mass.issue(Some("value"), format!("value {} kg {problem}", num(m))));
+    }
     let inertia = At {
         el: at.exactly_one("inertia")?,
         of,
     };
     inertia.unique_attrs()?;
     for attr in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-        inertia.required_number(attr)?;
+        let v = inertia.required_number(attr)?;
+        let problem = if !v.is_finite() {
+            "is not finite".to_owned()
+        } else if v.abs() > MAX_INERTIA_KG_M2 {
+            format!("exceeds {MAX_INERTIA_KG_M2:e} kg·m² in magnitude, the largest accepted")
+        } else {
+            continue;
+        };
+        let what = format!("{attr} {} kg·m² {problem}", num(v));
+        return Err(inertia.issue(Some(attr), what));
     }
     Ok(())
 }
@@ -327,7 +381,10 @@ fn geometry(el: &RawElement, of: &str) -> Check {
         if v.is_finite() && v > 0.0 && v <= MAX_SIZE_M {
             return Ok(());
         }
-        let what = format!("{attr} {v} must be finite, positive and at most {MAX_SIZE_M:e} m");
+        let what = format!(
+            "{attr} {} must be finite, positive and at most {MAX_SIZE_M:e} m",
+            num(v)
+        );
         Err(at.fatal(attr, what))
     };
     match shape.name.as_str() {
@@ -349,7 +406,8 @@ fn geometry(el: &RawElement, of: &str) -> Check {
             for v in at.numbers("scale", 3)?.unwrap_or_default() {
                 if !(v.is_finite() && v != 0.0 && v.abs() <= MAX_SIZE_M) {
                     let what = format!(
-                        "scale {v} must be finite, non-zero and at most {MAX_SIZE_M:e} in magnitude"
+                        "scale {} must be finite, non-zero and at most {MAX_SIZE_M:e} in magnitude",
+                        num(v)
                     );
                     return Err(at.fatal("scale", what));
                 }
@@ -415,7 +473,6 @@ fn joint(el: &RawElement, version: Version, c: &mut Checked) -> Check {
         return Err(at.issue(Some("name"), "the name is empty"));
     }
     let of = format!(" of joint \"{name}\"");
-    let at = At { el, of: &of };
     for role in ["parent", "child"] {
         let link = At {
             el: at.exactly_one(role)?,
@@ -439,6 +496,19 @@ fn joint(el: &RawElement, version: Version, c: &mut Checked) -> Check {
     }
     if let Some(d) = at.one("dynamics")? {
         numbers_only(d, &of, &["damping", "friction"])?;
+        let d = At { el: d, of: &of };
+        for attr in ["damping", "friction"] {
+            match d.number(attr)? {
+                Some(v) if !(v.is_finite() && (0.0..=MAX_JOINT_DYNAMICS).contains(&v)) => {
+                    let what = format!(
+                        "{attr} {} must be finite, ≥ 0 and at most {MAX_JOINT_DYNAMICS:e}",
+                        num(v)
+                    );
+                    return Err(d.issue(Some(attr), what));
+                }
+                _ => {}
+            }
+        }
     }
     if let Some(m) = at.one("mimic")? {
         numbers_only(m, &of, &["multiplier", "offset"])?;
