@@ -60,7 +60,7 @@ pub fn load_urdf(path: &Path, opts: &LoadOptions) -> Result<LoadedModel, ModelEr
 
 /// Loads a URDF from `text`; `path` is used in messages and to resolve relative mesh paths.
 ///
-/// The raw scan finds every element with its line; [`validate`] checks each attribute urdf-rs
+/// The raw scan finds every element with its line; `validate` checks each attribute urdf-rs
 /// will read (so a problem is reported in words, with its line) and picks the malformed optional
 /// elements to skip; urdf-rs then reads the text with those, and all text content and comments,
 /// blanked (lines unchanged).
