@@ -11,7 +11,7 @@
 //! ~1e-15 of order-one values. 1e-9 is six orders above that rounding and far below any modelling
 //! difference (a mis-rotated inertia or a wrong lever arm shows at 1e-3 and more).
 
-use forcelab_model::{load_urdf, Dynamics, LoadOptions, RobotModel};
+use forcelab_model::{load_urdf, parse_urdf, Dynamics, LoadOptions, RobotModel};
 use nalgebra::DMatrix;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -38,6 +38,33 @@ fn load(robot: &str, file: &str) -> RobotModel {
         ..LoadOptions::default()
     };
     load_urdf(&dir.join(file), &opts)
+        .unwrap_or_else(|e| panic!("{robot}: {e}"))
+        .model
+}
+
+/// The model as Pinocchio's reference sees it: Pinocchio builds the URDF without `<mimic>`
+/// couplings (the Panda's `panda_finger_joint2` is a joint of its own there), so the `<mimic>`
+/// elements are taken out of the text here and every joint has a coordinate. forcelab's coupled
+/// (reduced) services are tested in `engine/model/src/dynamics_tests.rs`.
+fn load_without_mimic(robot: &str, file: &str) -> RobotModel {
+    let dir = published_dir(robot);
+    let path = dir.join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+    let unmimicked: Vec<&str> = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("<mimic") {
+                ""
+            } else {
+                l
+            }
+        })
+        .collect();
+    let opts = LoadOptions {
+        package_paths: vec![dir.clone()],
+        ..LoadOptions::default()
+    };
+    parse_urdf(&unmimicked.join("\n"), &path, &opts)
         .unwrap_or_else(|e| panic!("{robot}: {e}"))
         .model
 }
@@ -117,7 +144,7 @@ fn to_forcelab(map: &[usize], v: &[f64]) -> Vec<f64> {
 /// Compares every quantity of one robot at every reference state; returns the worst errors of
 /// g, M, τ, poses and Jacobians.
 fn compare(robot: &str, file: &str) -> [Worst; 5] {
-    let model = load(robot, file);
+    let model = load_without_mimic(robot, file);
     let doc = reference(robot);
     assert_eq!(vector(&doc["gravity_m_s2"]), model.gravity_m_s2.as_slice());
     let map = dof_map(&model, doc["joint_names"].as_array().expect("joint_names"));
