@@ -28,7 +28,7 @@ use std::time::Instant;
 /// `forcelab bench sweep`.
 #[derive(Debug, Clone, Args)]
 pub struct SweepBenchArgs {
-    /// The base scene (it needs an [environment]); relative to the current directory.
+    /// The base scene (it needs an `[environment]` table); relative to the current directory.
     #[arg(long, default_value = "scenes/demo/beam_tap.toml")]
     pub base: PathBuf,
     /// Variants in the sweep.
