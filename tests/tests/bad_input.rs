@@ -10,8 +10,8 @@
 
 use forcelab_runtime::RunError;
 use forcelab_tests::{
-    fixture, forcelab_check, forcelab_run, read_summary, repo_path, run_scene_file, toml_path, Csv,
-    TempDir,
+    fixture, forcelab, forcelab_check, forcelab_run, read_summary, repo_path, run_scene_file,
+    toml_path, Csv, TempDir,
 };
 use std::path::{Path, PathBuf};
 
@@ -465,6 +465,27 @@ fn warning_and_discard_do_not_stop_the_run() {
         "discarded commands reached the plant: {:?}",
         tau.iter().find(|t| **t != 0.0)
     );
+
+    // The console says so at the end of the run, with the first message of each kind.
+    let out = dir.join("out_console");
+    let o = forcelab(&[
+        "run".as_ref(),
+        path.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(0), "{stdout}");
+    assert!(
+        stdout.contains("controller: 190 ticks answered Discard (the previous command held); first at tick 10: "),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("answered Warning"), "{stdout}");
+    let summary = read_summary(&out);
+    assert!(summary["controller_first_discard"]
+        .as_str()
+        .is_some_and(|m| m.starts_with("tick 10: ")));
+    assert!(summary["controller_first_warning"].is_null());
 }
 
 // ---- forcelab check ----------------------------------------------------------------------

@@ -129,7 +129,35 @@ fn print_report(name: &str, report: &RunReport) {
             .map(|e| format!(", final force error {e:.4} N"))
             .unwrap_or_default()
     );
+    for line in controller_lines(s) {
+        say!("{line}");
+    }
     say!("outputs in {}", report.out_dir.display());
+}
+
+/// What the plugin answered besides OK, for the console: each count with its first message.
+fn controller_lines(s: &forcelab_runtime::Summary) -> Vec<String> {
+    let mut lines = Vec::new();
+    let first = |m: &Option<String>| {
+        m.as_deref()
+            .map(|m| format!("; first at {m}"))
+            .unwrap_or_default()
+    };
+    if s.controller_warnings > 0 {
+        lines.push(format!(
+            "controller: {} ticks answered Warning{}",
+            s.controller_warnings,
+            first(&s.controller_first_warning)
+        ));
+    }
+    if s.controller_discards > 0 {
+        lines.push(format!(
+            "controller: {} ticks answered Discard (the previous command held){}",
+            s.controller_discards,
+            first(&s.controller_first_discard)
+        ));
+    }
+    lines
 }
 
 /// `forcelab check` of the loaded `scene` (read from `scene_path`).

@@ -13,31 +13,39 @@ pub struct ControllerNotes {
     warnings: u64,
     discards: u64,
     messages: Vec<String>,
+    first_warning: Option<String>,
+    first_discard: Option<String>,
 }
 
 impl ControllerNotes {
     /// Notes how the step of `tick` went.
     pub fn note(&mut self, tick: u64, outcome: StepOutcome) {
-        let message = match outcome {
+        let (count, first, message) = match outcome {
             StepOutcome::Ok => return,
-            StepOutcome::Warning(m) => {
-                self.warnings += 1;
-                m
-            }
-            StepOutcome::Discard(m) => {
-                self.discards += 1;
-                m
-            }
+            StepOutcome::Warning(m) => (&mut self.warnings, &mut self.first_warning, m),
+            StepOutcome::Discard(m) => (&mut self.discards, &mut self.first_discard, m),
         };
+        *count += 1;
+        let line = format!("tick {tick}: {message}");
+        if first.is_none() {
+            *first = Some(line.clone());
+        }
         if self.messages.len() < MAX_MESSAGES {
-            self.messages.push(format!("tick {tick}: {message}"));
+            self.messages.push(line);
         }
     }
 
-    /// Writes `controller_warnings`, `controller_discards` and `controller_messages`.
+    /// Writes `controller_warnings`, `controller_discards`, the first message of each and
+    /// `controller_messages`.
     pub fn finish(&self, summary: &mut Summary) {
         summary.controller_warnings = self.warnings;
         summary.controller_discards = self.discards;
+        summary
+            .controller_first_warning
+            .clone_from(&self.first_warning);
+        summary
+            .controller_first_discard
+            .clone_from(&self.first_discard);
         summary.controller_messages.clone_from(&self.messages);
     }
 }
@@ -59,5 +67,7 @@ mod tests {
         assert_eq!((s.controller_warnings, s.controller_discards), (30, 1));
         assert_eq!(s.controller_messages.len(), MAX_MESSAGES);
         assert_eq!(s.controller_messages[0], "tick 1: w1");
+        assert_eq!(s.controller_first_warning.as_deref(), Some("tick 1: w1"));
+        assert_eq!(s.controller_first_discard.as_deref(), Some("tick 31: held"));
     }
 }

@@ -106,6 +106,10 @@ pub struct Summary {
     pub controller_warnings: u64,
     /// Steps the plugin answered with Discard.
     pub controller_discards: u64,
+    /// The first Warning's message, `"tick K: ..."` (null if none).
+    pub controller_first_warning: Option<String>,
+    /// The first Discard's message, `"tick K: ..."` (null if none).
+    pub controller_first_discard: Option<String>,
     /// The first plugin messages (at most 20), with their tick, then the first non-finite value
     /// of each plugin log channel that had one.
     pub controller_messages: Vec<String>,
@@ -303,7 +307,8 @@ mod tests {
         let expected = "status error sim_time_s physics_steps control_ticks wall_time_s \
             real_time_factor torque_saturations force_sensor_saturations peak_contact_force_n \
             contact_losses first_contact_time_s final_force_error_n controller_warnings \
-            controller_discards controller_messages model_warnings warnings stopped_early processor \
+            controller_discards controller_first_warning controller_first_discard \
+            controller_messages model_warnings warnings stopped_early processor \
             velocity_lag_s oscillation_hz velocity_phase_deg velocity_window_n \
             velocity_lag_expected_s velocity_loop_delay_expected_s velocity_lag_paper_s \
             rise_time_s overshoot_rel steady_state_error_rel rms_force_error_n settle_time_s \
