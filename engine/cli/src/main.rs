@@ -54,12 +54,13 @@ enum Command {
     #[command(after_long_help = jobs::EXIT_STATUS_HELP)]
     Check(jobs::CheckArgs),
     /// Run every variant of a sweep file (a base scene and axes over its keys) and write
-    /// sweep.csv with one row per variant.
+    /// sweep.csv and sweep.parquet (one row per variant), sweep.json and sweep.png.
     ///
     /// Each variant's resolved scene is written to DIR/runs/<id>/scene.toml, where its
     /// outputs go; it re-runs alone with `forcelab run`. Variants run in parallel (--jobs),
     /// each as its own supervised `forcelab run` process: one that crashes, hangs or
-    /// errors gets its status and error in its row, and the others go on.
+    /// errors gets its status and error in its row, and the others go on. `forcelab sweep
+    /// merge DIR...` joins the outputs of its shards (--shard K/N).
     #[command(after_long_help = sweep_cmd::SWEEP_EXIT_HELP)]
     Sweep(sweep_cmd::SweepArgs),
     /// Plot columns of a finished run's log.csv (PNG or SVG by the extension of --out).
