@@ -196,38 +196,26 @@ fn typed_column(name: &str, values: &[Option<serde_json::Value>]) -> Column {
     use serde_json::Value;
     let present = || values.iter().flatten().filter(|v| !v.is_null());
     let cells = if present().all(|v| v.is_i64()) {
-        Cells::Integer(
-            values
-                .iter()
-                .map(|v| v.as_ref().and_then(Value::as_i64))
-                .collect(),
-        )
+        Cells::Integer(cells_of(values, Value::as_i64))
     } else if present().all(Value::is_number) {
-        Cells::Number(
-            values
-                .iter()
-                .map(|v| v.as_ref().and_then(Value::as_f64))
-                .collect(),
-        )
+        Cells::Number(cells_of(values, Value::as_f64))
     } else if present().all(Value::is_boolean) {
-        Cells::Bool(
-            values
-                .iter()
-                .map(|v| v.as_ref().and_then(Value::as_bool))
-                .collect(),
-        )
+        Cells::Bool(cells_of(values, Value::as_bool))
     } else {
-        Cells::Text(
-            values
-                .iter()
-                .map(|v| v.as_ref().and_then(json_text))
-                .collect(),
-        )
+        Cells::Text(cells_of(values, json_text))
     };
     Column {
         name: name.into(),
         cells,
     }
+}
+
+/// Each value through `get` (`None` stays `None`).
+fn cells_of<T>(
+    values: &[Option<serde_json::Value>],
+    get: impl Fn(&serde_json::Value) -> Option<T>,
+) -> Vec<Option<T>> {
+    values.iter().map(|v| v.as_ref().and_then(&get)).collect()
 }
 
 /// A JSON value as a text cell (`None` for null).
