@@ -2,9 +2,11 @@
 //! wrong ABI version (`tests/fixtures/wrong_abi.c`), a library without the descriptor symbol
 //! (`tests/fixtures/no_symbol.c`) and one that exports it under its C++-mangled name
 //! (`tests/fixtures/cpp_mangled.c`), and a C plugin declaring forbidden log channels
-//! (`tests/fixtures/bad_channel.c`). Their paths reach the tests as
-//! `FORCELAB_TEST_WRONG_ABI_SO`, `FORCELAB_TEST_NO_SYMBOL_SO`, `FORCELAB_TEST_CPP_MANGLED_SO`
-//! and `FORCELAB_TEST_BAD_CHANNEL_SO`.
+//! (`tests/fixtures/bad_channel.c`), and the C joint PD as built against ABI 1.0 and 1.1 with
+//! those versions' frozen headers (`tests/fixtures/abi_1_0/`, `abi_1_1/`). Their paths reach
+//! the tests as `FORCELAB_TEST_WRONG_ABI_SO`, `FORCELAB_TEST_NO_SYMBOL_SO`,
+//! `FORCELAB_TEST_CPP_MANGLED_SO`, `FORCELAB_TEST_BAD_CHANNEL_SO`, `FORCELAB_TEST_ABI_1_0_SO` and
+//! `FORCELAB_TEST_ABI_1_1_SO`.
 
 use c_plugin_build::{compile_shared, env_path, library_name};
 
@@ -20,9 +22,12 @@ fn main() {
         ("no_symbol", "FORCELAB_TEST_NO_SYMBOL_SO"),
         ("cpp_mangled", "FORCELAB_TEST_CPP_MANGLED_SO"),
         ("bad_channel", "FORCELAB_TEST_BAD_CHANNEL_SO"),
+        ("abi_1_0/c_joint_pd", "FORCELAB_TEST_ABI_1_0_SO"),
+        ("abi_1_1/c_joint_pd", "FORCELAB_TEST_ABI_1_1_SO"),
     ] {
         let source = manifest_dir.join("fixtures").join(format!("{stem}.c"));
-        let output = out_dir.join(library_name(&format!("forcelab_test_{stem}")));
+        let lib = stem.replace('/', "_");
+        let output = out_dir.join(library_name(&format!("forcelab_test_{lib}")));
         compile_shared(WHO, &source, &output);
         println!("cargo:rustc-env={var}={}", output.display());
     }

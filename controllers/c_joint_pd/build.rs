@@ -1,6 +1,5 @@
 //! Builds the C plugin `libc_joint_pd.so` into the cargo profile directory (next to the Rust
-//! plugins and the `forcelab` binary) and `libforcelab_abi_layout.so` into `OUT_DIR` for the
-//! layout test.
+//! plugins and the `forcelab` binary).
 
 use c_plugin_build::{compile_shared, env_path, fail, library_name};
 
@@ -17,12 +16,6 @@ fn main() {
     let header = manifest_dir.join("../include/forcelab_controller.h");
     println!("cargo:rerun-if-changed={}", header.display());
     let plugin = profile_dir.join(library_name("c_joint_pd"));
-    let layout = out_dir.join(library_name("forcelab_abi_layout"));
     compile_shared(WHO, &manifest_dir.join("c_joint_pd.c"), &plugin);
-    compile_shared(WHO, &manifest_dir.join("abi_layout.c"), &layout);
     println!("cargo:rustc-env=C_JOINT_PD_SO={}", plugin.display());
-    println!(
-        "cargo:rustc-env=FORCELAB_ABI_LAYOUT_SO={}",
-        layout.display()
-    );
 }

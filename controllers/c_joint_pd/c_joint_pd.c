@@ -4,12 +4,15 @@
  * Joint PD with gravity compensation from the host's model services:
  *     tau = kp * (q_hold - q) - kd * qd + g(q)
  * q_hold is the position measured at the first step (tick 0), qd is one-step differencing.
- * Parameters: kp (N*m/rad, default 200), kd (N*m*s/rad, default 20), both scalars.
+ * Parameters: kp (N*m/rad, default 200), kd (N*m*s/rad, default 20), both scalars >= 0,
+ * declared in the static table PARAMS (ABI 1.2): the host checks the scene against it and
+ * passes the defaults of those the scene leaves out.
  * Log channel: q_err_0 (rad), the error of the first joint. No globals: all state is in the
  * instance, malloc'd in create and freed in destroy.
  */
 #include "../include/forcelab_controller.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -28,6 +31,14 @@ typedef struct instance {
     char message[256];
 } instance;
 
+/* The declared parameters: name, kind, flags, unit, doc, min, max, default (number, text,
+ * array, array length). */
+static const fl_param_decl PARAMS[] = {
+    {"kp", FL_PARAM_NUMBER, 0u, "N*m/rad", "joint stiffness", 0.0, INFINITY, 200.0, NULL, NULL, 0},
+    {"kd", FL_PARAM_NUMBER, 0u, "N*m*s/rad", "joint damping", 0.0, INFINITY, 20.0, NULL, NULL,
+     0},
+};
+
 static fl_status fail(char *message, size_t capacity, const char *text, const char *detail) {
     if (message != NULL && capacity > 0) {
         snprintf(message, capacity, "%s%s", text, detail);
@@ -35,7 +46,7 @@ static fl_status fail(char *message, size_t capacity, const char *text, const ch
     return FL_ERROR;
 }
 
-/* Reads kp and kd; any other parameter is an error. */
+/* Reads kp and kd (the host has checked them against PARAMS; an older host may not have). */
 static fl_status read_params(const fl_create_args *args, double *kp, double *kd, char *message,
                              size_t capacity) {
     size_t i;
@@ -182,6 +193,7 @@ static const char *message(void *handle) {
 static const fl_descriptor DESCRIPTOR = {
     sizeof(fl_descriptor), FL_ABI_MAJOR, FL_ABI_MINOR, "c_joint_pd", "0.1.0",
     create, step, reset, destroy, message,
+    PARAMS, sizeof(PARAMS) / sizeof(PARAMS[0]),
 };
 
 FL_EXPORT const fl_descriptor *forcelab_controller_descriptor(void) {

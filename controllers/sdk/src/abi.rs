@@ -1,4 +1,4 @@
-//! The C ABI, version 1.1: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
+//! The C ABI, version 1.2: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
 //!
 //! These types are the single Rust source of truth for the boundary; the host and the SDK both
 //! use them. A test in the C example plugin checks sizes and field offsets against the header.
@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_void};
 /// ABI major version: a host and a plugin must agree on it exactly.
 pub const ABI_MAJOR: u16 = 1;
 /// ABI minor version: a host accepts plugins built against this minor or an older one.
-pub const ABI_MINOR: u16 = 1;
+pub const ABI_MINOR: u16 = 2;
 /// Name of the one symbol a plugin exports.
 pub const DESCRIPTOR_SYMBOL: &str = "forcelab_controller_descriptor";
 
@@ -33,6 +33,28 @@ pub const FL_PARAM_BOOL: u32 = 1;
 pub const FL_PARAM_STRING: u32 = 2;
 /// Parameter kind: an array of numbers, in `array` / `array_len`.
 pub const FL_PARAM_NUMBER_ARRAY: u32 = 3;
+/// ABI 1.2, declarations only: a number or one per joint (arrives as a number or an array).
+pub const FL_PARAM_PER_JOINT: u32 = 4;
+
+/// ABI 1.2 declaration flag: the scene must set the parameter.
+pub const FL_PARAM_REQUIRED: u32 = 1;
+/// ABI 1.2 declaration flag: the value must be > `min` (else ≥).
+pub const FL_PARAM_MIN_EXCLUSIVE: u32 = 2;
+/// ABI 1.2 declaration flag: the value must be < `max` (else ≤).
+pub const FL_PARAM_MAX_EXCLUSIVE: u32 = 4;
+
+/// ABI 1.2 channel role: just logged.
+pub const FL_ROLE_NONE: u32 = 0;
+/// ABI 1.2 channel role: regime flag, 1 in contact / force control, 0 free / position.
+pub const FL_ROLE_REGIME: u32 = 1;
+/// ABI 1.2 channel role: measured force along the force axis, N.
+pub const FL_ROLE_AXIS_FORCE: u32 = 2;
+/// ABI 1.2 channel role: the force the law acts on after filtering, N.
+pub const FL_ROLE_FILTERED_FORCE: u32 = 3;
+/// ABI 1.2 channel role: measured velocity along the force axis, m/s.
+pub const FL_ROLE_AXIS_VELOCITY: u32 = 4;
+/// Number of channel roles this ABI knows (`0..FL_ROLE_COUNT`).
+pub const FL_ROLE_COUNT: u32 = 5;
 
 /// Commands are joint torques, N·m (revolute) or N (prismatic).
 pub const FL_COMMAND_JOINT_TORQUE: u32 = 0;
@@ -214,6 +236,34 @@ pub struct FlChannel {
     pub unit: *const c_char,
 }
 
+/// ABI 1.2: one declared parameter of the plugin's static table.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FlParamDecl {
+    /// Name, `[A-Za-z0-9_]+`.
+    pub name: *const c_char,
+    /// One of `FL_PARAM_NUMBER`, `_BOOL`, `_STRING`, `_NUMBER_ARRAY`, `_PER_JOINT`.
+    pub kind: u32,
+    /// `FL_PARAM_REQUIRED` | `FL_PARAM_MIN_EXCLUSIVE` | `FL_PARAM_MAX_EXCLUSIVE`.
+    pub flags: u32,
+    /// Unit of a number or array, e.g. `"N/m"`.
+    pub unit: *const c_char,
+    /// One-line description.
+    pub doc: *const c_char,
+    /// Lower bound of a number (each element of an array), −∞ for none.
+    pub min: f64,
+    /// Upper bound, +∞ for none.
+    pub max: f64,
+    /// Default of a number, per-joint value or boolean (NaN: none).
+    pub default_number: f64,
+    /// Default of a string, else null.
+    pub default_text: *const c_char,
+    /// Default of an array, else null.
+    pub default_array: *const f64,
+    /// Length of `default_array`.
+    pub default_array_len: usize,
+}
+
 /// What `create` tells the host about the new instance.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
@@ -228,6 +278,11 @@ pub struct FlInstanceInfo {
     pub routines: *const *const c_char,
     /// ABI 1.1: number of routines.
     pub n_routines: usize,
+    /// ABI 1.2: `n_channels` roles (`FL_ROLE_*`) parallel to `channels`, or null.
+    pub channel_roles: *const u32,
+    /// ABI 1.2: samples in the differencing window behind the axis-velocity channel, 0 if
+    /// unknown.
+    pub velocity_window: f64,
 }
 
 /// Inputs of one control tick.
@@ -319,6 +374,10 @@ pub struct FlDescriptor {
     pub destroy: FlDestroyFn,
     /// The last message of the instance.
     pub message: FlMessageFn,
+    /// ABI 1.2: the declared parameters (static), or null when undeclared.
+    pub params: *const FlParamDecl,
+    /// ABI 1.2: number of declared parameters.
+    pub n_params: usize,
 }
 
 /// Signature of the exported `forcelab_controller_descriptor` symbol.

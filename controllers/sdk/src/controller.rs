@@ -14,6 +14,12 @@ pub trait Controller: Sized {
     /// Builds the controller for one run from the scene's parameters.
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError>;
 
+    /// The parameters this controller accepts (ABI 1.2), in one static table: the host checks
+    /// the scene against it before create, `forcelab plugin info` prints it, and
+    /// [`Params::get_number`](crate::Params::get_number) and its siblings read from it.
+    /// `None` (the default) leaves the parameters undeclared, as in ABI 1.1.
+    const PARAMS: Option<&'static [crate::ParamSpec]> = None;
+
     /// Log channels this instance declares (called once, right after create).
     fn channels(&self) -> Vec<Channel> {
         Vec::new()
@@ -101,12 +107,49 @@ impl fmt::Display for ControllerError {
 impl std::error::Error for ControllerError {}
 
 /// A log channel: one CSV column, written every tick through [`StepOutput::channels`].
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Channel {
     /// Column name, `[A-Za-z0-9_]+` (checked by the glue at create).
     pub name: String,
     /// SI unit, e.g. `"N"`, `"rad"`, `"m/s"`, or `""` for a plain number.
     pub unit: String,
+    /// What the channel means to the host's metrics (ABI 1.2).
+    pub role: ChannelRole,
+}
+
+/// What a log channel means to the host's metrics (ABI 1.2 `FL_ROLE_*`): the metrics find
+/// their inputs by role, never by name.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum ChannelRole {
+    /// Just logged.
+    #[default]
+    None,
+    /// Regime flag: 1 in contact / force control, 0 free / position.
+    Regime,
+    /// Measured force along the force axis, N.
+    AxisForce,
+    /// The force the law acts on after filtering, N.
+    FilteredForce,
+    /// Measured velocity along the force axis, m/s, by differencing over `window` samples
+    /// (eq. 27 of Volpe & Khosla; 1 = plain backward difference).
+    AxisVelocity {
+        /// Samples in the differencing window.
+        window: f64,
+    },
+}
+
+impl ChannelRole {
+    /// The ABI code (`FL_ROLE_*`).
+    pub fn code(self) -> u32 {
+        use crate::abi::*;
+        match self {
+            Self::None => FL_ROLE_NONE,
+            Self::Regime => FL_ROLE_REGIME,
+            Self::AxisForce => FL_ROLE_AXIS_FORCE,
+            Self::FilteredForce => FL_ROLE_FILTERED_FORCE,
+            Self::AxisVelocity { .. } => FL_ROLE_AXIS_VELOCITY,
+        }
+    }
 }
 
 impl Channel {
@@ -115,7 +158,14 @@ impl Channel {
         Self {
             name: name.into(),
             unit: unit.into(),
+            role: ChannelRole::None,
         }
+    }
+
+    /// The same channel with a role.
+    pub fn with_role(mut self, role: ChannelRole) -> Self {
+        self.role = role;
+        self
     }
 
     /// `text` with every character outside `[A-Za-z0-9_]` replaced by `_`, so that a joint or

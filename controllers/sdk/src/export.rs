@@ -18,7 +18,7 @@ use crate::abi::{
 };
 use crate::host;
 use crate::{
-    Channel, Controller, ControllerError, CreateContext, StepInput, StepOutput, StepStatus,
+    Channel, Controller, ControllerError, CreateContext, Params, StepInput, StepOutput, StepStatus,
 };
 
 /// What the export macro knows about a plugin: its controller type, name and version.
@@ -73,6 +73,14 @@ pub const fn descriptor<P: Plugin>() -> Descriptor {
         reset: reset::<P::Controller>,
         destroy: destroy::<P::Controller>,
         message: message::<P::Controller>,
+        params: match P::Controller::PARAMS {
+            Some(specs) => crate::ParamSpec::table(specs),
+            None => std::ptr::null(),
+        },
+        n_params: match P::Controller::PARAMS {
+            Some(specs) => specs.len(),
+            None => 0,
+        },
     })
 }
 
@@ -115,6 +123,10 @@ struct Instance<C> {
     /// Owns the strings `routine_table` points into.
     _routine_text: Vec<CString>,
     routine_table: Vec<*const c_char>,
+    /// ABI 1.2: the channels' roles, parallel to `channel_table`.
+    role_table: Vec<u32>,
+    /// ABI 1.2: the window of the axis-velocity channel, 0 if none.
+    velocity_window: f64,
     /// The last message, always NUL-terminated; reused so that OK steps do not allocate.
     message: Vec<u8>,
     /// Why the instance refuses further calls (a panic or a fatal error), if it does.
@@ -142,7 +154,16 @@ fn channel_strings(channels: &[Channel]) -> Result<Vec<(CString, CString)>, Cont
 
 impl<C: Controller> Instance<C> {
     fn new(controller: C, n_joints: usize, n_references: usize) -> Result<Self, ControllerError> {
-        let text = channel_strings(&controller.channels())?;
+        let channels = controller.channels();
+        let text = channel_strings(&channels)?;
+        let role_table = channels.iter().map(|c| c.role.code()).collect();
+        let velocity_window = channels
+            .iter()
+            .find_map(|c| match c.role {
+                crate::ChannelRole::AxisVelocity { window } => Some(window),
+                _ => None,
+            })
+            .unwrap_or(0.0);
         let channel_table = text
             .iter()
             .map(|(name, unit)| FlChannel {
@@ -172,6 +193,8 @@ impl<C: Controller> Instance<C> {
             channel_table,
             _routine_text: routine_text,
             routine_table,
+            role_table,
+            velocity_window,
             message,
             broken: None,
         })
@@ -353,6 +376,10 @@ unsafe fn create_body<P: Plugin>(
     let name = P::NAME.to_str().unwrap_or("controller");
     // SAFETY: the args' pointers are valid under the ABI contract.
     let mut host_args = unsafe { host::create_args(args, name)? };
+    if let Some(specs) = P::Controller::PARAMS {
+        host_args.params =
+            std::mem::replace(&mut host_args.params, Params::new(name, [])).with_specs(specs);
+    }
     let controller = {
         let mut ctx = CreateContext::new(
             args.control_period_s,
@@ -376,6 +403,8 @@ unsafe fn create_body<P: Plugin>(
     info.n_channels = boxed.channel_table.len();
     info.routines = boxed.routine_table.as_ptr();
     info.n_routines = boxed.routine_table.len();
+    info.channel_roles = boxed.role_table.as_ptr();
+    info.velocity_window = boxed.velocity_window;
     // SAFETY: instance is a non-null out-pointer of the host, valid for the call.
     unsafe { instance.write(Box::into_raw(boxed).cast()) };
     Ok(())

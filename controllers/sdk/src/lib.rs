@@ -9,6 +9,8 @@
 //! - [`controller`]: the [`Controller`] trait, [`StepStatus`], [`ControllerError`], [`Channel`],
 //!   [`CreateContext`], [`StepInput`], [`StepOutput`].
 //! - [`params`]: [`Params`], the scene's parameters with strict name and type checks.
+//! - [`param_spec`]: [`ParamSpec`], a declared parameter (ABI 1.2), and [`DeclView`], its
+//!   checker shared with the host.
 //! - [`robot`]: [`RobotInfo`] and [`CommandKind`].
 //! - [`model`]: [`Model`], safe wrapper of the host's model services.
 //! - [`velocity`]: [`DifferencingVelocity`], Volpe & Khosla eq. 27.
@@ -70,14 +72,17 @@ pub mod controller;
 pub mod export;
 mod host;
 pub mod model;
+pub mod param_spec;
 pub mod params;
 pub mod robot;
 pub mod velocity;
 
 pub use controller::{
-    Channel, Controller, ControllerError, CreateContext, StepInput, StepOutput, StepStatus,
+    Channel, ChannelRole, Controller, ControllerError, CreateContext, StepInput, StepOutput,
+    StepStatus,
 };
 pub use model::Model;
+pub use param_spec::{DeclView, ParamKind, ParamSpec};
 pub use params::{ParamValue, Params};
 pub use robot::{CommandKind, RobotInfo};
 pub use velocity::DifferencingVelocity;

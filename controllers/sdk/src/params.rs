@@ -1,6 +1,7 @@
 //! The scene's typed controller parameters, with strict checking of names and types.
 
-use crate::ControllerError;
+use crate::param_spec::DeclView;
+use crate::{ControllerError, ParamSpec};
 
 /// The value of one scene parameter.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,6 +44,7 @@ pub struct Params {
     controller: String,
     entries: Vec<Entry>,
     known: Vec<String>,
+    specs: Vec<DeclView>,
 }
 
 impl Params {
@@ -63,6 +65,109 @@ impl Params {
             controller: controller.into(),
             entries,
             known: Vec::new(),
+            specs: Vec::new(),
+        }
+    }
+
+    /// The same parameters checked against, and defaulted from, the controller's declarations
+    /// ([`Controller::PARAMS`](crate::Controller::PARAMS)): the `get_*` getters read them.
+    pub fn with_specs(mut self, specs: &[ParamSpec]) -> Self {
+        // SAFETY: a ParamSpec only holds pointers to 'static C strings and slices.
+        self.specs = specs
+            .iter()
+            .map(|s| unsafe { DeclView::of(s.raw()) })
+            .collect();
+        self.known.extend(self.specs.iter().map(|s| s.name.clone()));
+        self
+    }
+
+    /// A declared parameter's value: the scene's (checked against the declaration), else the
+    /// declared default; `None` when it has neither.
+    pub fn get(&mut self, name: &str) -> Result<Option<ParamValue>, ControllerError> {
+        let Some(i) = self.specs.iter().position(|s| s.name == name) else {
+            return Err(ControllerError::new(format!(
+                "parameter `{name}` is read but not declared in Controller::PARAMS"
+            )));
+        };
+        match self.lookup(name).cloned() {
+            None => Ok(self.specs[i].default_value()),
+            Some(value) => match self.specs[i].check(&value) {
+                Ok(()) => Ok(Some(value)),
+                Err(e) => Err(ControllerError::new(format!("parameter `{name}`: {e}"))),
+            },
+        }
+    }
+
+    /// A declared parameter that must have a value (a default or the scene's).
+    fn get_some(&mut self, name: &str) -> Result<ParamValue, ControllerError> {
+        self.get(name)?.ok_or_else(|| {
+            ControllerError::new(format!(
+                "parameter `{name}` is required; the scene does not set it"
+            ))
+        })
+    }
+
+    /// A declared number.
+    pub fn get_number(&mut self, name: &str) -> Result<f64, ControllerError> {
+        match self.get_some(name)? {
+            ParamValue::Number(x) => Ok(x),
+            other => Err(Self::type_error(name, "a number", &other)),
+        }
+    }
+
+    /// A declared number without a default: `None` when the scene does not set it.
+    pub fn get_optional_number(&mut self, name: &str) -> Result<Option<f64>, ControllerError> {
+        match self.get(name)? {
+            None => Ok(None),
+            Some(ParamValue::Number(x)) => Ok(Some(x)),
+            Some(other) => Err(Self::type_error(name, "a number", &other)),
+        }
+    }
+
+    /// A declared boolean.
+    pub fn get_bool(&mut self, name: &str) -> Result<bool, ControllerError> {
+        match self.get_some(name)? {
+            ParamValue::Bool(b) => Ok(b),
+            other => Err(Self::type_error(name, "a boolean", &other)),
+        }
+    }
+
+    /// A declared string.
+    pub fn get_text(&mut self, name: &str) -> Result<String, ControllerError> {
+        self.get_optional_text(name)?.ok_or_else(|| {
+            ControllerError::new(format!(
+                "parameter `{name}` is required; the scene does not set it"
+            ))
+        })
+    }
+
+    /// A declared string without a default: `None` when the scene does not set it.
+    pub fn get_optional_text(&mut self, name: &str) -> Result<Option<String>, ControllerError> {
+        match self.get(name)? {
+            None => Ok(None),
+            Some(ParamValue::Text(s)) => Ok(Some(s)),
+            Some(other) => Err(Self::type_error(name, "a string", &other)),
+        }
+    }
+
+    /// A declared array of numbers.
+    pub fn get_numbers(&mut self, name: &str) -> Result<Vec<f64>, ControllerError> {
+        match self.get_some(name)? {
+            ParamValue::Numbers(v) => Ok(v),
+            other => Err(Self::type_error(name, "an array of numbers", &other)),
+        }
+    }
+
+    /// A declared per-joint parameter for `n` joints: a number broadcasts, an array must have
+    /// `n` values.
+    pub fn get_joints(&mut self, name: &str, n: usize) -> Result<Vec<f64>, ControllerError> {
+        match self.get_some(name)? {
+            ParamValue::Number(x) => Ok(vec![x; n]),
+            ParamValue::Numbers(v) if v.len() == n => Ok(v),
+            other => {
+                let expected = format!("a number or an array of {n} numbers");
+                Err(Self::type_error(name, &expected, &other))
+            }
         }
     }
 
@@ -203,10 +308,11 @@ impl Params {
     /// Rejects every parameter the scene sets but the controller never asked for:
     /// "unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, kd_nm_s_rad)".
     pub fn finish(&mut self) -> Result<(), ControllerError> {
+        let declared = |name: &str| self.specs.iter().any(|s| s.name == name);
         let unknown: Vec<String> = self
             .entries
             .iter()
-            .filter(|e| !e.used)
+            .filter(|e| !e.used && !declared(&e.name))
             .map(|e| format!("`{}`", e.name))
             .collect();
         if unknown.is_empty() {

@@ -342,6 +342,7 @@ mod tests {
         let plugin = [PluginChannel {
             name: "MezXVel".into(),
             unit: "m/s".into(),
+            role: 0,
         }];
         let l = two_joint_layout(&["force_n".into()], &plugin, CommandKind::JointTorque);
         let names: Vec<&str> = l.channels.iter().map(|c| c.name.as_str()).collect();

@@ -19,6 +19,7 @@
 
 mod actuation;
 mod budget;
+mod declared_params;
 mod error;
 mod events;
 mod host;

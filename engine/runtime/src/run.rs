@@ -225,6 +225,7 @@ impl<'a> Simulation<'a> {
             model: &prepared.model,
             layout: &log.layout,
             plugin_channels: controller.channels(),
+            velocity_window: controller.velocity_window(),
             tool: tool.as_ref(),
             ticks: usize::try_from(tick_count(scene)).unwrap_or(0),
         });
@@ -563,12 +564,18 @@ fn open_controller(
     let path = search.resolve(&scene.controller.plugin)?;
     let library = PluginLibrary::open(&path)?;
     let (name, version) = library.name_and_version();
+    let params = crate::declared_params::checked_params(
+        scene,
+        library.declared_params(),
+        &name,
+        prepared.robot.joint_names.len(),
+    )?;
     let instance = ControllerInstance::create(
         library,
         InstanceSetup {
             robot: &prepared.robot,
             nominal_model: prepared.nominal.clone(),
-            params: &scene.controller.params,
+            params: &params,
             references: &prepared.references,
             control_period_s: scene.timing.control_period_s,
             seed: scene.seed,

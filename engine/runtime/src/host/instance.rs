@@ -34,6 +34,8 @@ pub struct PluginChannel {
     pub name: String,
     /// Unit.
     pub unit: String,
+    /// Role (`FL_ROLE_*`, ABI 1.2; `FL_ROLE_NONE` for older plugins).
+    pub role: u32,
 }
 
 /// How a successful step went.
@@ -52,6 +54,7 @@ pub struct ControllerInstance {
     instance: *mut c_void,
     channels: Vec<PluginChannel>,
     routines: Vec<String>,
+    velocity_window: f64,
     commands: Vec<f64>,
     held: Vec<f64>,
     channel_values: Vec<f64>,
@@ -93,6 +96,8 @@ impl ControllerInstance {
             n_channels: 0,
             routines: std::ptr::null(),
             n_routines: 0,
+            channel_roles: std::ptr::null(),
+            velocity_window: 0.0,
         };
         let mut instance = std::ptr::null_mut();
         let mut message = [0 as c_char; 1024];
@@ -124,6 +129,11 @@ impl ControllerInstance {
             channel_values: vec![0.0; channels.len()],
             channels,
             routines,
+            velocity_window: if info.velocity_window.is_finite() {
+                info.velocity_window.max(0.0)
+            } else {
+                0.0
+            },
             commands: vec![0.0; n],
             held: vec![0.0; n],
             fatal: false,
@@ -141,6 +151,17 @@ impl ControllerInstance {
     /// The channels the plugin declared.
     pub fn channels(&self) -> &[PluginChannel] {
         &self.channels
+    }
+
+    /// The index of the channel with `role` (`FL_ROLE_*`), if the plugin declared one.
+    pub fn channel_with_role(&self, role: u32) -> Option<usize> {
+        self.channels.iter().position(|c| c.role == role)
+    }
+
+    /// Samples in the differencing window behind the axis-velocity channel (ABI 1.2), 0 if
+    /// the plugin did not say.
+    pub fn velocity_window(&self) -> f64 {
+        self.velocity_window
     }
 
     /// The cost-table routines the plugin declared it runs every tick (ABI 1.1).
@@ -304,6 +325,10 @@ fn check_channels(plugin: &str, channels: &[PluginChannel]) -> Result<(), HostEr
             Some("a unit with a space, comma, quote or a character outside printable ASCII".into())
         } else if !seen.insert(c.name.as_str()) {
             Some("a name declared twice".into())
+        } else if c.role >= FL_ROLE_COUNT {
+            Some(format!("an unknown role code {}", c.role))
+        } else if c.role != FL_ROLE_NONE && channels[..index].iter().any(|o| o.role == c.role) {
+            Some(format!("role {} given to a second channel", c.role))
         } else {
             None
         };
@@ -330,13 +355,21 @@ unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
     }
     // SAFETY: caller contract.
     let decls = unsafe { std::slice::from_raw_parts(info.channels, info.n_channels) };
+    let roles = if info.channel_roles.is_null() {
+        &[][..]
+    } else {
+        // SAFETY: caller contract: a non-null role table has n_channels entries (ABI 1.2).
+        unsafe { std::slice::from_raw_parts(info.channel_roles, info.n_channels) }
+    };
     decls
         .iter()
-        .map(|d| PluginChannel {
+        .enumerate()
+        .map(|(i, d)| PluginChannel {
             // SAFETY: caller contract: NUL-terminated strings owned by the instance.
             name: unsafe { text(d.name) },
             // SAFETY: as above.
             unit: unsafe { text(d.unit) },
+            role: roles.get(i).copied().unwrap_or(FL_ROLE_NONE),
         })
         .collect()
 }
@@ -350,6 +383,7 @@ mod tests {
             .map(|(name, unit)| PluginChannel {
                 name: (*name).into(),
                 unit: (*unit).into(),
+                role: FL_ROLE_NONE,
             })
             .collect()
     }

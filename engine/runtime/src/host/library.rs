@@ -1,7 +1,10 @@
 //! Finding and opening a plugin library, and checking its descriptor before anything else.
 
 use super::HostError;
-use forcelab_sdk::abi::{FlDescriptor, FlDescriptorFn, ABI_MAJOR, ABI_MINOR, DESCRIPTOR_SYMBOL};
+use forcelab_sdk::abi::{
+    FlDescriptor, FlDescriptorFn, FlParamDecl, ABI_MAJOR, ABI_MINOR, DESCRIPTOR_SYMBOL,
+};
+use forcelab_sdk::DeclView;
 use std::path::{Path, PathBuf};
 
 /// Where plugin names are looked up, in order.
@@ -92,6 +95,7 @@ fn looks_like_path(plugin: &str) -> bool {
 pub struct PluginLibrary {
     path: PathBuf,
     descriptor: FlDescriptor,
+    declared: Option<Vec<DeclView>>,
     // Keeps the code behind `descriptor`'s function pointers mapped. Declared last so it is
     // dropped after everything that could call into it.
     _library: libloading::Library,
@@ -148,9 +152,11 @@ impl PluginLibrary {
         // descriptor (or null), per the ABI.
         let raw = unsafe { entry() };
         let descriptor = read_descriptor(path, raw)?;
+        let declared = read_declarations(path, &descriptor)?;
         Ok(Self {
             path: path.to_path_buf(),
             descriptor,
+            declared,
             _library: library,
         })
     }
@@ -158,6 +164,17 @@ impl PluginLibrary {
     /// The checked descriptor.
     pub fn descriptor(&self) -> &FlDescriptor {
         &self.descriptor
+    }
+
+    /// The library's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The declared parameters (ABI 1.2), `None` when the plugin declares none (ABI 1.0/1.1,
+    /// or a null table).
+    pub fn declared_params(&self) -> Option<&[DeclView]> {
+        self.declared.as_deref()
     }
 
     /// The plugin's own name and version from its descriptor.
@@ -177,8 +194,9 @@ impl PluginLibrary {
     }
 }
 
-/// The descriptor as raw, nullable pointers: the same layout as [`FlDescriptor`], so a plugin
-/// that leaves an entry point null is reported instead of being undefined behaviour.
+/// The ABI 1.0 part of the descriptor as raw, nullable pointers: the layout of
+/// [`FlDescriptor`]'s first fields, so a plugin that leaves an entry point null is reported
+/// instead of being undefined behaviour.
 #[repr(C)]
 #[derive(Clone, Copy)]
 struct RawDescriptor {
@@ -190,11 +208,72 @@ struct RawDescriptor {
     entries: [*const std::ffi::c_void; 5],
 }
 
+/// The fields ABI 1.2 appended to the descriptor.
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct RawDescriptor12 {
+    params: *const FlParamDecl,
+    n_params: usize,
+}
+
+/// Size of an ABI 1.0 descriptor (1.1 did not change it).
+const DESCRIPTOR_1_0_SIZE: usize = std::mem::offset_of!(FlDescriptor, params);
+
+/// Reads and checks the declared parameter table (ABI 1.2), a copy owned by the host.
+fn read_declarations(path: &Path, d: &FlDescriptor) -> Result<Option<Vec<DeclView>>, HostError> {
+    if d.params.is_null() {
+        return Ok(None);
+    }
+    if d.n_params > 10_000 {
+        return Err(bad_declaration(
+            path,
+            d.n_params,
+            "n_params",
+            "more than 10000",
+        ));
+    }
+    // SAFETY: a non-null table holds n_params declarations, static in the plugin (ABI 1.2);
+    // with n_params = 0 nothing is read.
+    let table = unsafe { std::slice::from_raw_parts(d.params, d.n_params) };
+    // SAFETY: the ABI promises NUL-terminated strings and default arrays of the stated length.
+    let views: Vec<DeclView> = table.iter().map(|p| unsafe { DeclView::of(p) }).collect();
+    for (i, v) in views.iter().enumerate() {
+        let word = !v.name.is_empty()
+            && v.name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_');
+        let problem = if !word {
+            Some("its name is not [A-Za-z0-9_]+".to_string())
+        } else if views[..i].iter().any(|o| o.name == v.name) {
+            Some("it is declared twice".to_string())
+        } else if v.kind.is_none() {
+            Some(format!("its kind {} is unknown", v.kind_code))
+        } else {
+            v.default_value()
+                .and_then(|value| v.check(&value).err())
+                .map(|e| format!("its default does not satisfy its own declaration: {e}"))
+        };
+        if let Some(problem) = problem {
+            return Err(bad_declaration(path, i, &v.name, &problem));
+        }
+    }
+    Ok(Some(views))
+}
+
+fn bad_declaration(path: &Path, index: usize, name: &str, problem: &str) -> HostError {
+    HostError::BadDeclaration {
+        path: path.to_path_buf(),
+        index,
+        name: name.to_string(),
+        problem: problem.to_string(),
+    }
+}
+
 const ENTRY_NAMES: [&str; 5] = ["create", "step", "reset", "destroy", "message"];
 
 /// Validates the descriptor header, then the entry points, then converts it.
 fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor, HostError> {
-    let min = std::mem::size_of::<FlDescriptor>() as u32;
+    let min = DESCRIPTOR_1_0_SIZE as u32;
     let bad = |found| HostError::BadDescriptor {
         path: path.to_path_buf(),
         found,
@@ -227,9 +306,24 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
     if size < min {
         return Err(bad(size));
     }
-    // SAFETY: the checks above guarantee an ABI 1.x descriptor at least as large as ours;
-    // RawDescriptor has FlDescriptor's layout with nullable fields only.
+    // SAFETY: the checks above guarantee an ABI 1.x descriptor at least as large as 1.0's;
+    // RawDescriptor has the layout of its 1.0 fields, all nullable.
     let d = unsafe { raw.cast::<RawDescriptor>().read_unaligned() };
+    let covers_1_2 = minor >= 2 && size as usize >= std::mem::size_of::<FlDescriptor>();
+    let ext = if covers_1_2 {
+        // SAFETY: struct_size covers the 1.2 fields, which follow the 1.0 ones.
+        unsafe {
+            raw.cast::<u8>()
+                .add(DESCRIPTOR_1_0_SIZE)
+                .cast::<RawDescriptor12>()
+                .read_unaligned()
+        }
+    } else {
+        RawDescriptor12 {
+            params: std::ptr::null(),
+            n_params: 0,
+        }
+    };
     if let Some(i) = d.entries.iter().position(|p| p.is_null()) {
         return Err(HostError::BadDescriptor {
             path: path.to_path_buf(),
@@ -262,6 +356,8 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
             message: std::mem::transmute::<*const std::ffi::c_void, forcelab_sdk::abi::FlMessageFn>(
                 d.entries[4],
             ),
+            params: ext.params,
+            n_params: ext.n_params,
         }
     })
 }
@@ -273,7 +369,11 @@ mod tests {
 
     #[test]
     fn raw_descriptor_has_the_abi_layout() {
-        assert_eq!(size_of::<RawDescriptor>(), size_of::<FlDescriptor>());
+        assert_eq!(size_of::<RawDescriptor>(), DESCRIPTOR_1_0_SIZE);
+        assert_eq!(
+            DESCRIPTOR_1_0_SIZE + size_of::<RawDescriptor12>(),
+            size_of::<FlDescriptor>()
+        );
         assert_eq!(
             offset_of!(RawDescriptor, name),
             offset_of!(FlDescriptor, name)

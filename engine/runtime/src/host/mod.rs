@@ -69,6 +69,18 @@ pub enum HostError {
         /// The first null entry point, if that is the problem.
         missing: Option<&'static str>,
     },
+    /// The plugin's declared parameter table (ABI 1.2) is malformed.
+    #[error("plugin {}: declared parameter {index} `{name}`: {problem} (forcelab_controller.h, fl_param_decl)", .path.display())]
+    BadDeclaration {
+        /// The library path.
+        path: PathBuf,
+        /// Position in the table.
+        index: usize,
+        /// Its name as declared.
+        name: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A string handed to the plugin contains a NUL byte.
     #[error("{what} `{value}` contains a NUL byte")]
     NulInString {

@@ -84,6 +84,7 @@ mod tests {
         let channel = |name: &str| PluginChannel {
             name: name.into(),
             unit: "N".into(),
+            role: 0,
         };
         let layout = two_joint_layout(&[], &[channel("a"), channel("b")], CommandKind::JointTorque);
         let mut metric = ChannelValues::new(&layout, 0.01);

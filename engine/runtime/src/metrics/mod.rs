@@ -41,8 +41,11 @@ pub struct MetricSetup<'a> {
     pub model: &'a RobotModel,
     /// The columns of `log.csv`.
     pub layout: &'a Layout,
-    /// The channels the plugin declared, in column order.
+    /// The channels the plugin declared, in column order, with their roles.
     pub plugin_channels: &'a [PluginChannel],
+    /// Samples in the differencing window behind the plugin's axis-velocity channel
+    /// (`fl_instance_info.velocity_window`), 0 when the plugin did not say.
+    pub velocity_window: f64,
     /// The tool link and the surface's inward normal, with a tool link and an environment.
     pub tool: Option<&'a ToolAxis>,
     /// Number of control ticks of the run.
@@ -55,9 +58,10 @@ impl MetricSetup<'_> {
         self.layout.reference(name)
     }
 
-    /// The column of the plugin channel with full column name `name` (`ctl_<name>_<unit>`).
-    pub fn plugin_column(&self, name: &str) -> Option<Column> {
-        self.layout.plugin_column(name)
+    /// The column of the plugin channel declared with `role` (`FL_ROLE_*`), if any.
+    pub fn plugin_column_with_role(&self, role: u32) -> Option<Column> {
+        let index = self.plugin_channels.iter().position(|c| c.role == role)?;
+        self.layout.columns.plugin.column(index)
     }
 
     /// Control period, s.

@@ -3,9 +3,9 @@
 //! impact and the observer/controller switching to its contact regime).
 //!
 //! # What is computed
-//! - The regime channel: the plugin channel named `regime` (the `jic` plugin: 0 free,
-//!   1 contact), else the one named `SHybrid` (`explicit_force`: 1 force, 0 position); without
-//!   either, both figures are null.
+//! - The regime channel: the plugin channel declared with role `FL_ROLE_REGIME` (ABI 1.2; the
+//!   `jic` plugin's `regime`: 0 free, 1 contact; `explicit_force`'s `SHybrid`: 1 force,
+//!   0 position); without one, both figures are null.
 //! - `regime_switch_time_s`: the time of the first control tick at or after
 //!   `first_contact_time_s` (the first tick whose row follows the first contact) at which the
 //!   channel is ≥ [`CONTACT_THRESHOLD`]. When the channel already reads ≥ 0.5 at that first
@@ -18,12 +18,8 @@
 //! [`RegimeMetric`] is the [`Metric`], run when the plugin has a regime channel.
 
 use super::{Metric, MetricSetup, RowView, RunEnd};
-use crate::host::instance::PluginChannel;
 use crate::layout::Column;
 use crate::outputs::Summary;
-
-/// Plugin channel names of the regime flag, in order of preference.
-pub const REGIME_CHANNELS: [&str; 2] = ["regime", "SHybrid"];
 
 /// A regime value at or above this is the contact regime.
 pub const CONTACT_THRESHOLD: f64 = 0.5;
@@ -31,13 +27,6 @@ pub const CONTACT_THRESHOLD: f64 = 0.5;
 /// Slack of the tick-time ≥ contact-time comparison, s (tick and step times are computed as
 /// different products of integers and periods).
 const TIME_SLACK_S: f64 = 1e-12;
-
-/// Index (among the plugin's channels) of the regime flag: `regime`, else `SHybrid`.
-pub fn regime_channel(channels: &[PluginChannel]) -> Option<usize> {
-    REGIME_CHANNELS
-        .iter()
-        .find_map(|name| channels.iter().position(|c| c.name == *name))
-}
 
 /// The two figures (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
@@ -88,11 +77,10 @@ pub struct RegimeMetric {
 }
 
 impl RegimeMetric {
-    /// The metric, for a plugin with a `regime` or `SHybrid` channel.
+    /// The metric, for a plugin with a channel of role `FL_ROLE_REGIME`.
     pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
-        let index = regime_channel(setup.plugin_channels)?;
         Some(Box::new(Self {
-            channel: setup.layout.columns.plugin.column(index)?,
+            channel: setup.plugin_column_with_role(forcelab_sdk::abi::FL_ROLE_REGIME)?,
             switch: RegimeSwitch::default(),
         }))
     }
@@ -113,13 +101,6 @@ impl Metric for RegimeMetric {
 mod tests {
     use super::*;
 
-    fn channel(name: &str) -> PluginChannel {
-        PluginChannel {
-            name: name.into(),
-            unit: String::new(),
-        }
-    }
-
     /// Runs ticks of period `period_s` with first contact at `contact_s` (seen from the first
     /// tick at or after it) and the regime values `values`.
     fn run(period_s: f64, contact_s: Option<f64>, values: &[f64]) -> RegimeFigures {
@@ -130,18 +111,6 @@ mod tests {
             r.tick(t, seen, *v);
         }
         r.figures(contact_s)
-    }
-
-    #[test]
-    fn prefers_regime_then_shybrid() {
-        let both = [channel("SHybrid"), channel("x"), channel("regime")];
-        assert_eq!(regime_channel(&both), Some(2));
-        assert_eq!(regime_channel(&[channel("a"), channel("SHybrid")]), Some(1));
-        assert_eq!(
-            regime_channel(&[channel("regimes"), channel("shybrid")]),
-            None
-        );
-        assert_eq!(regime_channel(&[]), None);
     }
 
     #[test]

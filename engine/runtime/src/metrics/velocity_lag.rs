@@ -8,8 +8,9 @@
 //!
 //! # What is estimated
 //! - `velocity_lag_s`: the lag L ≥ 0 (0…[`MAX_LAG_S`]) that maximises the cross-correlation
-//!   r(L) = mean over k of m̃[k]·ṽ[k − L] of the measured velocity m (plugin channel
-//!   `ctl_MezXVel_m_s`) and the true one v (`true_tool_vel_m_s`), both linearly detrended,
+//!   r(L) = mean over k of m̃[k]·ṽ[k − L] of the measured velocity m (the plugin channel of
+//!   role `FL_ROLE_AXIS_VELOCITY`, e.g. `explicit_force`'s `ctl_MezXVel_m_s`) and the true one
+//!   v (`true_tool_vel_m_s`), both linearly detrended,
 //!   refined by a parabola through the peak and its neighbours.
 //! - `oscillation_hz`: the peak of the periodogram of the linearly detrended true contact
 //!   force, over 1.5 cycles per window … Nyquist (Goertzel evaluation on a 4× oversampled grid,
@@ -28,19 +29,15 @@
 //!
 //! The window: the ticks from the first true contact on, at most [`MAX_WINDOW_TICKS`].
 //!
-//! [`VelocityLagMetric`] is the [`Metric`]: it runs when the plugin logs
-//! [`MEASURED_AXIS_VELOCITY`] and the run has a tool link and an environment.
+//! [`VelocityLagMetric`] is the [`Metric`]: it runs when the plugin declares a channel of role
+//! `FL_ROLE_AXIS_VELOCITY` and the run has a tool link and an environment.
 
 use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::layout::Column;
 use crate::outputs::Summary;
 use forcelab_model::{Dynamics, RobotModel};
-use forcelab_scene::{ParamValue, Scene};
+use forcelab_scene::Scene;
 use nalgebra::{DMatrix, Vector3};
-
-/// Name of the plugin channel holding the controller's measured Cartesian velocity along its
-/// force axis, compared with `true_tool_vel_m_s`.
-pub const MEASURED_AXIS_VELOCITY: &str = "ctl_MezXVel_m_s";
 
 /// Largest lag searched, s.
 pub const MAX_LAG_S: f64 = 0.05;
@@ -295,19 +292,19 @@ pub fn phase_lag_at(measured: &[f64], truth: &[f64], period_s: f64, f_hz: f64) -
     Some(phase / (2.0 * std::f64::consts::PI * f_hz))
 }
 
-/// The eq. 27 window of each of `n` joints for the velocity the controller measures: its
-/// `velocity_window` parameter (a number, or one per joint, the last repeated), else the
-/// host's `[sensors.velocity] window`, else 1.
-pub fn scene_windows(scene: &Scene, n: usize) -> Vec<f64> {
-    let given: Vec<f64> = match scene.controller.params.get("velocity_window") {
-        Some(ParamValue::Number(w)) => vec![*w],
-        Some(ParamValue::Numbers(w)) => w.clone(),
-        _ => scene
+/// The eq. 27 window of each of `n` joints for the velocity the controller measures: the
+/// window the plugin declared (`fl_instance_info.velocity_window`, when > 0), else the host's
+/// `[sensors.velocity] window` (one per joint, the last repeated), else 1.
+pub fn velocity_windows(declared: f64, scene: &Scene, n: usize) -> Vec<f64> {
+    let given: Vec<f64> = if declared > 0.0 {
+        vec![declared]
+    } else {
+        scene
             .sensors
             .velocity
             .as_ref()
             .map(|v| v.windows.iter().map(|w| *w as f64).collect())
-            .unwrap_or_default(),
+            .unwrap_or_default()
     };
     (0..n)
         .map(|i| given.get(i).or(given.last()).copied().unwrap_or(1.0))
@@ -335,16 +332,16 @@ pub struct VelocityLagMetric {
 }
 
 impl VelocityLagMetric {
-    /// The metric, for a run with a tool link, an environment and a plugin that logs
-    /// [`MEASURED_AXIS_VELOCITY`].
+    /// The metric, for a run with a tool link, an environment and a plugin channel of role
+    /// `FL_ROLE_AXIS_VELOCITY`.
     pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
         let tool = setup.tool?;
-        let measured = setup.plugin_column(MEASURED_AXIS_VELOCITY)?;
+        let measured = setup.plugin_column_with_role(forcelab_sdk::abi::FL_ROLE_AXIS_VELOCITY)?;
         Some(Box::new(Self {
             measured,
             inward: tool.inward,
             probe: VelocityProbe::new(setup.model, tool.link),
-            windows: scene_windows(setup.scene, setup.model.dof),
+            windows: velocity_windows(setup.velocity_window, setup.scene, setup.model.dof),
             period_s: setup.period_s(),
             latency_s: scene_latency_s(setup.scene),
         }))
