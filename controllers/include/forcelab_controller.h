@@ -9,7 +9,7 @@
  *   service and the raw strain gauges, Volpe & Khosla sections 5-6), and fl_instance_info.routines
  *   (the cost-table routines a controller runs per tick, for the processor model).
  * - 1.2 appended fl_descriptor.params / n_params (declared parameters, checked by the host
- *   against the scene before create), fl_instance_info.channel_roles and velocity_window (what a
+ *   against the scene before create), fl_instance_info.channel_roles and velocity_windows (what a
  *   channel means, so the host's metrics never depend on channel names), and the kind
  *   FL_PARAM_PER_JOINT for declarations.
  *
@@ -107,7 +107,7 @@ typedef int32_t fl_status;
 #define FL_ROLE_AXIS_FORCE 2u     /* measured force along the force axis, N */
 #define FL_ROLE_FILTERED_FORCE 3u /* the force the law acts on after filtering, N */
 #define FL_ROLE_AXIS_VELOCITY 4u  /* measured velocity along the force axis, m/s (see
-                                     fl_instance_info.velocity_window) */
+                                     fl_instance_info.velocity_windows) */
 #define FL_ROLE_COUNT 5u          /* roles known to this header: 0 .. FL_ROLE_COUNT-1 */
 
 /* What the plugin's commands mean (fl_robot.command_kind): set by the scene's actuator model. */
@@ -228,9 +228,11 @@ typedef struct fl_instance_info {
        FL_ROLE_* values parallel to `channels` (NULL: all FL_ROLE_NONE), owned by the instance,
        valid until destroy. At most one channel per role other than FL_ROLE_NONE. */
     const uint32_t *channel_roles;
-    /* Samples in the differencing window behind the FL_ROLE_AXIS_VELOCITY channel (eq. 27 of
-       Volpe & Khosla: 1 = plain backward difference), 0 when unknown. */
-    double velocity_window;
+    /* The eq. 27 differencing windows (Volpe & Khosla; samples, 1 = plain backward difference)
+       of the joint velocities behind the FL_ROLE_AXIS_VELOCITY channel: n_joints values owned
+       by the instance, valid until destroy; NULL when unknown (the host then assumes its own
+       [sensors.velocity] window, else 1). The velocity-lag metric predicts the lag from them. */
+    const double *velocity_windows;
 } fl_instance_info;
 
 /* Inputs of one control tick: what the controller's sensors give, never ground truth. */

@@ -85,13 +85,7 @@ mod plugin_tests {
             n_references: 0,
             model: model.map_or(ptr::null(), |m| m as *const FlModel),
         };
-        let mut info = FlInstanceInfo {
-            struct_size: size_of::<FlInstanceInfo>() as u32,
-            channels: ptr::null(),
-            n_channels: 0,
-            routines: ptr::null(),
-            n_routines: 0,
-        };
+        let mut info = FlInstanceInfo::EMPTY;
         let mut instance = ptr::null_mut();
         let mut message = [0 as c_char; 128];
         // SAFETY: every pointer is valid for the call.

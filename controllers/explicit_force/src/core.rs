@@ -92,6 +92,11 @@ pub struct Core {
 }
 
 impl Core {
+    /// The eq. 27 windows of its own joint-velocity differencing (one per joint, samples).
+    pub fn velocity_windows(&self) -> Vec<f64> {
+        self.cfg.velocity_window.iter().map(|w| *w as f64).collect()
+    }
+
     /// A controller for `n` joints at `control_rate_hz`.
     pub fn new(cfg: Config, n: usize, period_s: f64, links: Links, refs: References) -> Self {
         let every = HybridSwitch::ratio(1.0 / period_s, cfg.switch.rate_hz);

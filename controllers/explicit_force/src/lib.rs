@@ -43,8 +43,8 @@ pub mod law;
 pub mod switch;
 
 use forcelab_sdk::{
-    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, ChannelRole, Controller, ControllerError, CreateContext, Model,
+    StepInput, StepOutput, StepStatus,
 };
 use task_space::setup::{model_services, requirement, tool_link};
 const PLUGIN: &str = "explicit_force";
@@ -87,8 +87,21 @@ impl Controller for ExplicitForce {
     fn channels(&self) -> Vec<Channel> {
         CHANNELS
             .iter()
-            .map(|(name, unit)| Channel::new(*name, *unit))
+            .map(|(name, unit)| {
+                let role = match *name {
+                    "MezForc" => ChannelRole::AxisForce,
+                    "Filter_Forc" => ChannelRole::FilteredForce,
+                    "MezXVel" => ChannelRole::AxisVelocity,
+                    "SHybrid" => ChannelRole::Regime,
+                    _ => ChannelRole::None,
+                };
+                Channel::new(*name, *unit).with_role(role)
+            })
             .collect()
+    }
+
+    fn velocity_windows(&self) -> Vec<f64> {
+        self.core.velocity_windows()
     }
 
     fn routines(&self) -> Vec<String> {

@@ -21,8 +21,8 @@ pub mod law;
 pub mod observer;
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, ChannelRole, CommandKind, Controller, ControllerError,
+    CreateContext, StepInput, StepOutput, StepStatus,
 };
 use jic_core::rig::{idx, BeamRig};
 
@@ -98,7 +98,14 @@ impl Controller for Jic {
             ("v_hat", "m/s"),
         ]
         .into_iter()
-        .map(|(n, u)| Channel::new(n, u))
+        .map(|(n, u)| {
+            let role = match n {
+                "regime" => ChannelRole::Regime,
+                "force_filtered" => ChannelRole::FilteredForce,
+                _ => ChannelRole::None,
+            };
+            Channel::new(n, u).with_role(role)
+        })
         .collect()
     }
 

@@ -280,9 +280,22 @@ pub struct FlInstanceInfo {
     pub n_routines: usize,
     /// ABI 1.2: `n_channels` roles (`FL_ROLE_*`) parallel to `channels`, or null.
     pub channel_roles: *const u32,
-    /// ABI 1.2: samples in the differencing window behind the axis-velocity channel, 0 if
-    /// unknown.
-    pub velocity_window: f64,
+    /// ABI 1.2: the eq. 27 windows (n_joints values, samples) of the joint velocities behind
+    /// the axis-velocity channel, or null.
+    pub velocity_windows: *const f64,
+}
+
+impl FlInstanceInfo {
+    /// What a host hands `create`: `struct_size` set, nothing declared yet.
+    pub const EMPTY: FlInstanceInfo = FlInstanceInfo {
+        struct_size: size_of::<FlInstanceInfo>() as u32,
+        channels: std::ptr::null(),
+        n_channels: 0,
+        routines: std::ptr::null(),
+        n_routines: 0,
+        channel_roles: std::ptr::null(),
+        velocity_windows: std::ptr::null(),
+    };
 }
 
 /// Inputs of one control tick.

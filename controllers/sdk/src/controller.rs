@@ -31,6 +31,13 @@ pub trait Controller: Sized {
         Vec::new()
     }
 
+    /// The eq. 27 differencing windows (samples, one per joint) of the joint velocities behind
+    /// the [`ChannelRole::AxisVelocity`] channel (called once, right after create); empty when
+    /// the controller does not difference positions itself.
+    fn velocity_windows(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
     /// One control tick.
     fn step(
         &mut self,
@@ -130,12 +137,9 @@ pub enum ChannelRole {
     AxisForce,
     /// The force the law acts on after filtering, N.
     FilteredForce,
-    /// Measured velocity along the force axis, m/s, by differencing over `window` samples
-    /// (eq. 27 of Volpe & Khosla; 1 = plain backward difference).
-    AxisVelocity {
-        /// Samples in the differencing window.
-        window: f64,
-    },
+    /// Measured velocity along the force axis, m/s (its joint windows:
+    /// [`Controller::velocity_windows`]).
+    AxisVelocity,
 }
 
 impl ChannelRole {
@@ -147,7 +151,7 @@ impl ChannelRole {
             Self::Regime => FL_ROLE_REGIME,
             Self::AxisForce => FL_ROLE_AXIS_FORCE,
             Self::FilteredForce => FL_ROLE_FILTERED_FORCE,
-            Self::AxisVelocity { .. } => FL_ROLE_AXIS_VELOCITY,
+            Self::AxisVelocity => FL_ROLE_AXIS_VELOCITY,
         }
     }
 }

@@ -125,8 +125,8 @@ struct Instance<C> {
     routine_table: Vec<*const c_char>,
     /// ABI 1.2: the channels' roles, parallel to `channel_table`.
     role_table: Vec<u32>,
-    /// ABI 1.2: the window of the axis-velocity channel, 0 if none.
-    velocity_window: f64,
+    /// ABI 1.2: the joint windows behind the axis-velocity channel (n_joints or empty).
+    velocity_windows: Vec<f64>,
     /// The last message, always NUL-terminated; reused so that OK steps do not allocate.
     message: Vec<u8>,
     /// Why the instance refuses further calls (a panic or a fatal error), if it does.
@@ -157,13 +157,13 @@ impl<C: Controller> Instance<C> {
         let channels = controller.channels();
         let text = channel_strings(&channels)?;
         let role_table = channels.iter().map(|c| c.role.code()).collect();
-        let velocity_window = channels
-            .iter()
-            .find_map(|c| match c.role {
-                crate::ChannelRole::AxisVelocity { window } => Some(window),
-                _ => None,
-            })
-            .unwrap_or(0.0);
+        let velocity_windows = controller.velocity_windows();
+        if !velocity_windows.is_empty() && velocity_windows.len() != n_joints {
+            return Err(ControllerError::new(format!(
+                "velocity_windows: {} values for {n_joints} joints",
+                velocity_windows.len()
+            )));
+        }
         let channel_table = text
             .iter()
             .map(|(name, unit)| FlChannel {
@@ -194,7 +194,7 @@ impl<C: Controller> Instance<C> {
             _routine_text: routine_text,
             routine_table,
             role_table,
-            velocity_window,
+            velocity_windows,
             message,
             broken: None,
         })
@@ -404,7 +404,11 @@ unsafe fn create_body<P: Plugin>(
     info.routines = boxed.routine_table.as_ptr();
     info.n_routines = boxed.routine_table.len();
     info.channel_roles = boxed.role_table.as_ptr();
-    info.velocity_window = boxed.velocity_window;
+    info.velocity_windows = if boxed.velocity_windows.is_empty() {
+        std::ptr::null()
+    } else {
+        boxed.velocity_windows.as_ptr()
+    };
     // SAFETY: instance is a non-null out-pointer of the host, valid for the call.
     unsafe { instance.write(Box::into_raw(boxed).cast()) };
     Ok(())

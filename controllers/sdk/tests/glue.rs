@@ -201,13 +201,7 @@ impl Host {
     /// Calls create: the status, the instance, the info and the message.
     fn create(&self, capacity: usize) -> (FlStatus, *mut c_void, FlInstanceInfo, String) {
         let mut instance = ptr::null_mut();
-        let mut info = FlInstanceInfo {
-            struct_size: size_of::<FlInstanceInfo>() as u32,
-            channels: ptr::null(),
-            n_channels: 0,
-            routines: ptr::null(),
-            n_routines: 0,
-        };
+        let mut info = FlInstanceInfo::EMPTY;
         let mut message = vec![b'#' as c_char; capacity.max(1)];
         // SAFETY: all pointers are valid for the call.
         let status = unsafe {

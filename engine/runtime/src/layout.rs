@@ -195,6 +195,7 @@ impl Layout {
         self.channels.get(group.range()).unwrap_or(&[])
     }
 
+    #[cfg(test)]
     /// Column of the plugin channel called `name` (full column name), if the plugin has it.
     pub fn plugin_column(&self, name: &str) -> Option<Column> {
         let g = self.columns.plugin;

@@ -225,7 +225,7 @@ impl<'a> Simulation<'a> {
             model: &prepared.model,
             layout: &log.layout,
             plugin_channels: controller.channels(),
-            velocity_window: controller.velocity_window(),
+            velocity_windows: controller.velocity_windows(),
             tool: tool.as_ref(),
             ticks: usize::try_from(tick_count(scene)).unwrap_or(0),
         });

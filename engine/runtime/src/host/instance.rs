@@ -54,7 +54,7 @@ pub struct ControllerInstance {
     instance: *mut c_void,
     channels: Vec<PluginChannel>,
     routines: Vec<String>,
-    velocity_window: f64,
+    velocity_windows: Vec<f64>,
     commands: Vec<f64>,
     held: Vec<f64>,
     channel_values: Vec<f64>,
@@ -90,15 +90,7 @@ impl ControllerInstance {
             n_references,
             model: &*model_table,
         };
-        let mut info = FlInstanceInfo {
-            struct_size: std::mem::size_of::<FlInstanceInfo>() as u32,
-            channels: std::ptr::null(),
-            n_channels: 0,
-            routines: std::ptr::null(),
-            n_routines: 0,
-            channel_roles: std::ptr::null(),
-            velocity_window: 0.0,
-        };
+        let mut info = FlInstanceInfo::EMPTY;
         let mut instance = std::ptr::null_mut();
         let mut message = [0 as c_char; 1024];
         let create = library.descriptor().create;
@@ -124,16 +116,18 @@ impl ControllerInstance {
         // names that stay valid until destroy.
         let (channels, routines) = unsafe { (read_channels(&info), read_routines(&info)) };
         let n = setup.robot.joint_names.len();
+        let velocity_windows = if info.velocity_windows.is_null() {
+            Vec::new()
+        } else {
+            // SAFETY: a non-null table holds n_joints values owned by the instance (ABI 1.2).
+            unsafe { std::slice::from_raw_parts(info.velocity_windows, n) }.to_vec()
+        };
         let created = Self {
             instance,
             channel_values: vec![0.0; channels.len()],
             channels,
             routines,
-            velocity_window: if info.velocity_window.is_finite() {
-                info.velocity_window.max(0.0)
-            } else {
-                0.0
-            },
+            velocity_windows,
             commands: vec![0.0; n],
             held: vec![0.0; n],
             fatal: false,
@@ -153,15 +147,10 @@ impl ControllerInstance {
         &self.channels
     }
 
-    /// The index of the channel with `role` (`FL_ROLE_*`), if the plugin declared one.
-    pub fn channel_with_role(&self, role: u32) -> Option<usize> {
-        self.channels.iter().position(|c| c.role == role)
-    }
-
-    /// Samples in the differencing window behind the axis-velocity channel (ABI 1.2), 0 if
-    /// the plugin did not say.
-    pub fn velocity_window(&self) -> f64 {
-        self.velocity_window
+    /// The eq. 27 windows (one per joint) behind the axis-velocity channel (ABI 1.2), empty
+    /// if the plugin did not say.
+    pub fn velocity_windows(&self) -> &[f64] {
+        &self.velocity_windows
     }
 
     /// The cost-table routines the plugin declared it runs every tick (ABI 1.1).

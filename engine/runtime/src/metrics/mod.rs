@@ -43,9 +43,9 @@ pub struct MetricSetup<'a> {
     pub layout: &'a Layout,
     /// The channels the plugin declared, in column order, with their roles.
     pub plugin_channels: &'a [PluginChannel],
-    /// Samples in the differencing window behind the plugin's axis-velocity channel
-    /// (`fl_instance_info.velocity_window`), 0 when the plugin did not say.
-    pub velocity_window: f64,
+    /// The eq. 27 windows (one per joint) behind the plugin's axis-velocity channel
+    /// (`fl_instance_info.velocity_windows`), empty when the plugin did not say.
+    pub velocity_windows: &'a [f64],
     /// The tool link and the surface's inward normal, with a tool link and an environment.
     pub tool: Option<&'a ToolAxis>,
     /// Number of control ticks of the run.

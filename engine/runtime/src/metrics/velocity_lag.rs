@@ -292,19 +292,14 @@ pub fn phase_lag_at(measured: &[f64], truth: &[f64], period_s: f64, f_hz: f64) -
     Some(phase / (2.0 * std::f64::consts::PI * f_hz))
 }
 
-/// The eq. 27 window of each of `n` joints for the velocity the controller measures: the
-/// window the plugin declared (`fl_instance_info.velocity_window`, when > 0), else the host's
-/// `[sensors.velocity] window` (one per joint, the last repeated), else 1.
-pub fn velocity_windows(declared: f64, scene: &Scene, n: usize) -> Vec<f64> {
-    let given: Vec<f64> = if declared > 0.0 {
-        vec![declared]
-    } else {
-        scene
-            .sensors
-            .velocity
-            .as_ref()
-            .map(|v| v.windows.iter().map(|w| *w as f64).collect())
-            .unwrap_or_default()
+/// The eq. 27 window of each of `n` joints for the velocity the controller measures: the host's
+/// `[sensors.velocity] window` when the scene enables that service (the plugin then receives
+/// `qd_est` and, as the header asks, uses it), else the windows the plugin declared
+/// (`fl_instance_info.velocity_windows`), else 1; a short list has its last value repeated.
+pub fn velocity_windows(declared: &[f64], scene: &Scene, n: usize) -> Vec<f64> {
+    let given: Vec<f64> = match scene.sensors.velocity.as_ref() {
+        Some(v) => v.windows.iter().map(|w| *w as f64).collect(),
+        None => declared.to_vec(),
     };
     (0..n)
         .map(|i| given.get(i).or(given.last()).copied().unwrap_or(1.0))
@@ -341,7 +336,7 @@ impl VelocityLagMetric {
             measured,
             inward: tool.inward,
             probe: VelocityProbe::new(setup.model, tool.link),
-            windows: velocity_windows(setup.velocity_window, setup.scene, setup.model.dof),
+            windows: velocity_windows(setup.velocity_windows, setup.scene, setup.model.dof),
             period_s: setup.period_s(),
             latency_s: scene_latency_s(setup.scene),
         }))
