@@ -24,9 +24,9 @@
  *
  *     create -> step (tick 0, 1, 2, ...) -> destroy
  *
- * `reset` returns an instance to its just-created state; the host calls it only between runs
- * that reuse an instance (today: never during a `forcelab run`; `forcelab plugin check` calls
- * it once to test it). Implement it anyway.
+ * `reset` returns an instance to its just-created state, as if create had just returned. The
+ * host may call it between two runs that reuse an instance; no forcelab command does so today
+ * (each run creates its own instance), but implement it: hosts to come will.
  *
  * Threading. All calls on one instance come from one thread and never overlap. Several
  * instances (of one plugin or several) may live in one process and be called from different

@@ -2,7 +2,7 @@
 # Runs every bundled scene with two forcelab binaries and checks that their `log.csv` hold the
 # same header and bit-identical values (a change of number formatting alone is no difference;
 # `--bytes` asks for byte-identical files) and their `summary.json` the same values, apart from
-# the wall-time keys (`wall_time_s`, `real_time_factor`). Used to show that a change altered no
+# the wall-time keys (`wall_time_s`, `real_time_factor`, `controller_step_wall_s`). Used to show that a change altered no
 # behaviour (summary keys the second binary adds are listed, not counted as differences):
 #
 #   cp target/release/forcelab /tmp/forcelab-before        # on the old commit
@@ -26,7 +26,7 @@ same_summary() { # a.json b.json: the same values, apart from the wall-time keys
   python3 -c 'import json,sys
 a,b=(json.load(open(p)) for p in sys.argv[1:3])
 for d in (a,b):
-    for k in ("wall_time_s","real_time_factor"): d.pop(k,None)
+    for k in ("wall_time_s","real_time_factor","controller_step_wall_s"): d.pop(k,None)
 added=sorted(set(b)-set(a))
 for k in added: b.pop(k)
 if added: print("  (keys added: "+", ".join(added)+")")

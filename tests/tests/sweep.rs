@@ -114,7 +114,7 @@ fn log(out: &Path, id: &str) -> Vec<u8> {
 /// `summary.json` without its wall-time fields.
 fn summary(dir: &Path) -> serde_json::Value {
     let mut s = forcelab_tests::read_summary(dir);
-    for key in ["wall_time_s", "real_time_factor"] {
+    for key in ["wall_time_s", "real_time_factor", "controller_step_wall_s"] {
         s.as_object_mut().expect("an object").remove(key);
     }
     s
@@ -324,9 +324,7 @@ fn results_sha256(path: &Path) -> String {
 fn results_csv(path: &Path) -> Vec<Vec<String>> {
     let t = Table::read(path);
     let keep: Vec<usize> = (0..t.header.len())
-        .filter(|&i| {
-            !["run_wall_s", "wall_time_s", "real_time_factor"].contains(&t.header[i].as_str())
-        })
+        .filter(|&i| !forcelab_sweep::WALL_COLUMNS.contains(&t.header[i].as_str()))
         .collect();
     std::iter::once(&t.header)
         .chain(&t.rows)

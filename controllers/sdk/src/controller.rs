@@ -143,6 +143,19 @@ pub enum ChannelRole {
 }
 
 impl ChannelRole {
+    /// The role of an ABI code, `None` for an unknown one.
+    pub fn from_code(code: u32) -> Option<Self> {
+        use crate::abi::*;
+        match code {
+            FL_ROLE_NONE => Some(Self::None),
+            FL_ROLE_REGIME => Some(Self::Regime),
+            FL_ROLE_AXIS_FORCE => Some(Self::AxisForce),
+            FL_ROLE_FILTERED_FORCE => Some(Self::FilteredForce),
+            FL_ROLE_AXIS_VELOCITY => Some(Self::AxisVelocity),
+            _ => None,
+        }
+    }
+
     /// The ABI code (`FL_ROLE_*`).
     pub fn code(self) -> u32 {
         use crate::abi::*;

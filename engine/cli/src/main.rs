@@ -10,6 +10,7 @@ mod bench_sweep;
 mod commands;
 mod jobs;
 mod plot_cmd;
+mod plugin_cmd;
 mod progress;
 mod still;
 mod supervise;
@@ -74,6 +75,11 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Inspect a controller plugin (`info`) or try it for a few hundred ticks (`check`).
+    Plugin {
+        #[command(subcommand)]
+        what: plugin_cmd::PluginCommand,
+    },
     /// Benchmarks (timings of this machine; nothing is asserted).
     Bench {
         #[command(subcommand)]
@@ -131,6 +137,7 @@ fn main() -> ExitCode {
         Command::Check(args) => supervise::main(Job::Check(args)),
         Command::Sweep(args) => sweep_cmd::sweep(&args),
         Command::Child { job } => supervise::child_main(job.into()),
+        Command::Plugin { what } => plugin_cmd::plugin(&what),
         Command::Plot { log, channels, out } => exit_status(plot_cmd::plot(&log, channels, out)),
         Command::Bench {
             what: BenchTarget::Routines { json },

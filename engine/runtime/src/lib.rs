@@ -15,6 +15,9 @@
 //! - `metrics`: the figures of `summary.json`, one `Metric` per file (contact,
 //!   force tracking, regime switch, velocity lag).
 //! - `notes`: the plugin's Warning/Discard answers and messages.
+//! - `step_times`: the wall time of each plugin step, as percentiles.
+//! - `plugin_report`: what the plugin declared, in words (`manifest.json`'s `plugin`,
+//!   `forcelab plugin info`).
 //! - `outputs`: `summary.json` and `manifest.json`.
 
 mod actuation;
@@ -28,12 +31,14 @@ mod metrics;
 mod nominal;
 mod notes;
 mod outputs;
+mod plugin_report;
 mod preflight;
 mod recorder;
 mod references;
 mod run;
 mod sensing;
 mod setup;
+mod step_times;
 mod truth;
 
 pub use budget::{ProcessorReport, ProcessorUse};
@@ -42,6 +47,9 @@ pub use host::{HostError, PluginSearch};
 pub use metrics::force::ForceMetrics;
 pub use metrics::regime::RegimeFigures;
 pub use outputs::{write_json, Manifest, RunStatus, Summary};
+pub use plugin_report::{
+    inspect_plugin, ChannelReport, DeclaredParam, PluginDescriptorReport, PluginReport,
+};
 pub use preflight::MIN_STEPS_PER_PERIOD;
 pub use recorder::Channel;
 pub use run::{
@@ -49,3 +57,4 @@ pub use run::{
     SceneCheck, StepView,
 };
 pub use setup::{prepare, Prepared};
+pub use step_times::StepTimeFigures;

@@ -87,6 +87,9 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Simulated time per wall-clock time.
     pub real_time_factor: f64,
+    /// Wall time of the plugin's step calls: count, mean and percentiles, s (null before the
+    /// first tick). Machine-dependent, like `wall_time_s`.
+    pub controller_step_wall_s: Option<crate::StepTimeFigures>,
     /// Joint-ticks at which the commanded effort exceeded the URDF effort limit.
     pub torque_saturations: u64,
     /// Force readings clipped at the sensor's range: ADC conversions (one per tick) of
@@ -184,6 +187,11 @@ pub struct Manifest {
     pub steps_per_tick: u32,
     /// The columns of `log.csv` with their units.
     pub channels: Vec<Channel>,
+    /// What the plugin declared: ABI, parameters (and those used), channels with roles,
+    /// routines.
+    pub plugin: crate::PluginReport,
+    /// The scene's `[output] plot_channels` (null: the default plugin panels of plot.png).
+    pub plot_channels: Option<Vec<String>>,
     /// Every warning found before the run (URDF loader, scene), each once.
     pub warnings: Vec<String>,
 }
@@ -305,7 +313,7 @@ mod tests {
             .map(|w| w[0])
             .collect();
         let expected = "status error sim_time_s physics_steps control_ticks wall_time_s \
-            real_time_factor torque_saturations force_sensor_saturations peak_contact_force_n \
+            real_time_factor controller_step_wall_s torque_saturations force_sensor_saturations peak_contact_force_n \
             contact_losses first_contact_time_s final_force_error_n controller_warnings \
             controller_discards controller_first_warning controller_first_discard \
             controller_messages model_warnings warnings stopped_early processor \

@@ -169,6 +169,7 @@ struct Simulation<'a> {
     tool: Option<ToolAxis>,
     metrics: Vec<Box<dyn Metric>>,
     notes: ControllerNotes,
+    step_times: crate::step_times::StepTimes,
     ticks: u64,
     wall_time_s: f64,
     stopped_early: bool,
@@ -199,6 +200,7 @@ impl<'a> Simulation<'a> {
             controller.channels(),
             prepared.robot.command_kind,
         );
+        check_plot_channels(scene, &layout)?;
         let manifest = Manifest {
             forcelab_version: env!("CARGO_PKG_VERSION").into(),
             controller_abi: format!("{ABI_MAJOR}.{ABI_MINOR}"),
@@ -215,6 +217,8 @@ impl<'a> Simulation<'a> {
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
             channels: layout.channels.clone(),
+            plugin: plugin.report,
+            plot_channels: scene.output.plot_channels.clone(),
             warnings: prepared.all_warnings(),
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
@@ -235,6 +239,9 @@ impl<'a> Simulation<'a> {
             events: EventCursor::default(),
             truth: TruthTracker::default(),
             notes: ControllerNotes::default(),
+            step_times: crate::step_times::StepTimes::with_capacity(
+                usize::try_from(tick_count(scene)).unwrap_or(0),
+            ),
             ticks: 0,
             wall_time_s: 0.0,
             stopped_early: false,
@@ -293,6 +300,7 @@ impl<'a> Simulation<'a> {
         let started = Instant::now();
         let outcome = self.controller.step(&m);
         let wall_s = started.elapsed().as_secs_f64();
+        self.step_times.record(wall_s);
         record_measurement(&mut self.log, &m);
         let wrench = m.wrench;
         self.check_step_time(tick, time_s, wall_s)?;
@@ -485,6 +493,7 @@ impl<'a> Simulation<'a> {
             } else {
                 0.0
             },
+            controller_step_wall_s: self.step_times.figures(),
             torque_saturations: self.actuation.saturations(),
             force_sensor_saturations: self.sensing.force_saturations(),
             processor: self.processor.as_ref().map(ProcessorAccount::report),
@@ -553,6 +562,41 @@ struct PluginIdentity {
     path: PathBuf,
     name: String,
     version: String,
+    report: crate::PluginReport,
+}
+
+/// Every `[output] plot_channels` entry must be a column of `log.csv`.
+fn check_plot_channels(scene: &Scene, layout: &Layout) -> Result<(), RunError> {
+    let Some(names) = &scene.output.plot_channels else {
+        return Ok(());
+    };
+    match names
+        .iter()
+        .position(|n| !layout.channels.iter().any(|c| c.name == *n))
+    {
+        None => Ok(()),
+        Some(i) => {
+            let plugin: Vec<&str> = layout
+                .group_channels(layout.columns.plugin)
+                .iter()
+                .map(|c| c.name.as_str())
+                .collect();
+            Err(scene
+                .error_at(
+                    &format!("output.plot_channels[{i}]"),
+                    format!(
+                        "`{}` is not a column of log.csv (the plugin's columns: {})",
+                        names[i],
+                        if plugin.is_empty() {
+                            "none".to_string()
+                        } else {
+                            plugin.join(", ")
+                        }
+                    ),
+                )
+                .into())
+        }
+    }
 }
 
 /// Finds, opens and checks the scene's plugin and creates its instance.
@@ -564,6 +608,7 @@ fn open_controller(
     let path = search.resolve(&scene.controller.plugin)?;
     let library = PluginLibrary::open(&path)?;
     let (name, version) = library.name_and_version();
+    let descriptor = crate::PluginDescriptorReport::of(&library);
     let params = crate::declared_params::checked_params(
         scene,
         library.declared_params(),
@@ -581,12 +626,14 @@ fn open_controller(
             seed: scene.seed,
         },
     )?;
+    let report = crate::PluginReport::of(descriptor, &params, &instance);
     Ok((
         instance,
         PluginIdentity {
             path,
             name,
             version,
+            report,
         },
     ))
 }

@@ -129,7 +129,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         .unwrap_or_default();
     let output = t
         .opt_with("output", |f| read_output(f.table()?))?
-        .unwrap_or(OutputSpec { dir: None });
+        .unwrap_or_default();
     let safety = t
         .opt_with("safety", |f| read_safety(f.table()?))?
         .unwrap_or_default();

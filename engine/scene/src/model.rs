@@ -314,10 +314,13 @@ pub enum EventAction {
 }
 
 /// Where results go.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct OutputSpec {
     /// Output directory as written (the runtime resolves it against its working directory).
     pub dir: Option<PathBuf>,
+    /// `log.csv` columns for the plugin panels of `plot.png` (`output.plot_channels`; one panel
+    /// per unit; `[]` for none); `None` for the default (the plugin's channels).
+    pub plot_channels: Option<Vec<String>>,
 }
 
 /// Limits that abort a run.

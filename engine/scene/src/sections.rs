@@ -263,8 +263,9 @@ fn param(ctx: &Ctx<'_>, key: &str, field: &Field<'_>) -> Result<ParamValue> {
 /// Reads `[output]` (absent → no directory).
 pub(crate) fn read_output(mut t: Table<'_>) -> Result<OutputSpec> {
     let dir = t.opt_with("dir", |f| Ok(PathBuf::from(f.nonempty_text()?)))?;
+    let plot_channels = t.opt_with("plot_channels", |f| f.texts())?;
     t.finish()?;
-    Ok(OutputSpec { dir })
+    Ok(OutputSpec { dir, plot_channels })
 }
 
 /// Reads `[safety]`.

@@ -37,6 +37,7 @@ pub use plot::{PlotKind, PlotSpec, MAX_PANELS};
 pub use record::{
     write_outputs, Counts, Outputs, RecordAxis, RecordRow, SweepRecord, RECORD_FORMAT,
 };
+pub use resolve::scene_with;
 pub use resume::{is_complete, sha256_hex};
 pub use shard::Shard;
 pub use table::{Cells, Column, Table, WALL_COLUMNS};

@@ -115,6 +115,21 @@ impl Sweep {
     }
 }
 
+/// The scene at `path` with each dotted key of `settings` set and its relative paths made
+/// absolute, so that the text runs from any directory (what `forcelab plugin check` runs);
+/// not validated.
+pub fn scene_with(path: &Path, settings: &[(&str, Value)]) -> Result<String, SweepError> {
+    let resolver = Resolver::load(path)?;
+    let mut doc = resolver.base().clone();
+    for (key, value) in settings {
+        set_key(&mut doc, key, value.clone()).map_err(|message| SweepError::Io {
+            path: path.to_path_buf(),
+            message: format!("cannot set `{key}`: {message}"),
+        })?;
+    }
+    Ok(resolver.text(&doc))
+}
+
 /// The value at dotted `key` in `doc`, if any.
 pub(crate) fn get_key<'a>(doc: &'a Table, key: &str) -> Option<&'a Value> {
     let mut parts = key.split('.');

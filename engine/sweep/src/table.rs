@@ -7,7 +7,16 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// The columns that hold wall-clock times, which differ from run to run: left out of
 /// [`Table::results_sha256`].
-pub const WALL_COLUMNS: [&str; 3] = ["run_wall_s", "wall_time_s", "real_time_factor"];
+pub const WALL_COLUMNS: [&str; 8] = [
+    "run_wall_s",
+    "wall_time_s",
+    "real_time_factor",
+    "controller_step_wall_s.mean_s",
+    "controller_step_wall_s.p50_s",
+    "controller_step_wall_s.p90_s",
+    "controller_step_wall_s.p99_s",
+    "controller_step_wall_s.max_s",
+];
 
 /// One column's cells, typed; `None` is an empty cell (a missing or null value).
 #[derive(Debug, Clone, PartialEq)]

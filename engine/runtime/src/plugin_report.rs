@@ -1,0 +1,184 @@
+//! What a plugin told the host about itself, in words: its descriptor (name, version, ABI, the
+//! declared parameters) and, once created, its channels with their roles, its routines and
+//! velocity windows. Written into `manifest.json` (`plugin`) and printed by
+//! `forcelab plugin info`.
+
+use crate::host::{ControllerInstance, HostError, PluginLibrary};
+use forcelab_scene::ParamValue;
+use forcelab_sdk::{ChannelRole, DeclView, ParamKind};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One declared parameter (ABI 1.2 `fl_param_decl`), in words.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct DeclaredParam {
+    /// Name.
+    pub name: String,
+    /// `number`, `bool`, `string`, `number_array`, `per_joint`.
+    pub kind: String,
+    /// SI unit ("" when none).
+    pub unit: String,
+    /// Whether the scene must set it.
+    pub required: bool,
+    /// The default (null: required, or optional without a default).
+    pub default: Option<serde_json::Value>,
+    /// The range in words ("> 0", "in [0, 1]", "" for none).
+    pub range: String,
+    /// One-line doc.
+    pub doc: String,
+}
+
+impl DeclaredParam {
+    fn of(d: &DeclView) -> Self {
+        Self {
+            name: d.name.clone(),
+            kind: d.kind.map_or("unknown", kind_name).to_string(),
+            unit: d.unit.clone(),
+            required: d.required,
+            default: d.default_value().map(|v| json_of_sdk(&v)),
+            range: d.range_text(),
+            doc: d.doc.clone(),
+        }
+    }
+}
+
+/// The `kind` word of a declared parameter.
+pub fn kind_name(kind: ParamKind) -> &'static str {
+    match kind {
+        ParamKind::Number => "number",
+        ParamKind::Bool => "bool",
+        ParamKind::Text => "string",
+        ParamKind::Numbers => "number_array",
+        ParamKind::PerJoint => "per_joint",
+    }
+}
+
+fn json_of_sdk(v: &forcelab_sdk::ParamValue) -> serde_json::Value {
+    use forcelab_sdk::ParamValue as V;
+    match v {
+        V::Number(x) => serde_json::json!(x),
+        V::Bool(b) => serde_json::json!(b),
+        V::Text(s) => serde_json::json!(s),
+        V::Numbers(v) => serde_json::json!(v),
+    }
+}
+
+/// A scene parameter value as JSON.
+pub fn json_of(v: &ParamValue) -> serde_json::Value {
+    match v {
+        ParamValue::Number(x) => serde_json::json!(x),
+        ParamValue::Bool(b) => serde_json::json!(b),
+        ParamValue::Text(s) => serde_json::json!(s),
+        ParamValue::Numbers(v) => serde_json::json!(v),
+    }
+}
+
+/// What the descriptor says, before any instance exists.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct PluginDescriptorReport {
+    /// The library.
+    pub path: PathBuf,
+    /// The plugin's name.
+    pub name: String,
+    /// The plugin's version.
+    pub version: String,
+    /// The controller ABI it was built against, `major.minor`.
+    pub abi: String,
+    /// The descriptor's `struct_size`, bytes.
+    pub descriptor_size: u32,
+    /// The declared parameters; null when the plugin declares none (ABI 1.0/1.1 or a null
+    /// table: the scene's parameters are then passed on unchecked).
+    pub params: Option<Vec<DeclaredParam>>,
+}
+
+impl PluginDescriptorReport {
+    /// The report of an opened library.
+    pub fn of(library: &PluginLibrary) -> Self {
+        let d = library.descriptor();
+        let (name, version) = library.name_and_version();
+        Self {
+            path: library.path().to_path_buf(),
+            name,
+            version,
+            abi: format!("{}.{}", d.abi_major, d.abi_minor),
+            descriptor_size: d.struct_size,
+            params: library
+                .declared_params()
+                .map(|list| list.iter().map(DeclaredParam::of).collect()),
+        }
+    }
+}
+
+/// Opens a plugin library (its initialisers run; no instance is created) and reports its
+/// descriptor.
+pub fn inspect_plugin(path: &Path) -> Result<PluginDescriptorReport, HostError> {
+    PluginLibrary::open(path).map(|lib| PluginDescriptorReport::of(&lib))
+}
+
+/// A declared log channel with its role.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ChannelReport {
+    /// The plugin's name for it.
+    pub name: String,
+    /// Unit.
+    pub unit: String,
+    /// `none`, `regime`, `axis_force`, `filtered_force`, `axis_velocity`.
+    pub role: String,
+}
+
+/// The role word of an `FL_ROLE_*` code.
+pub fn role_name(code: u32) -> &'static str {
+    match ChannelRole::from_code(code) {
+        Some(ChannelRole::None) => "none",
+        Some(ChannelRole::Regime) => "regime",
+        Some(ChannelRole::AxisForce) => "axis_force",
+        Some(ChannelRole::FilteredForce) => "filtered_force",
+        Some(ChannelRole::AxisVelocity) => "axis_velocity",
+        None => "unknown",
+    }
+}
+
+/// `manifest.json`'s `plugin`: the descriptor and what the created instance declared.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct PluginReport {
+    /// The descriptor.
+    #[serde(flatten)]
+    pub descriptor: PluginDescriptorReport,
+    /// The parameters handed to create: the scene's, plus the declared defaults.
+    pub params_used: BTreeMap<String, serde_json::Value>,
+    /// The declared log channels, in column order.
+    pub channels: Vec<ChannelReport>,
+    /// The processor model's routines it runs every tick (ABI 1.1).
+    pub routines: Vec<String>,
+    /// The eq. 27 windows behind its axis-velocity channel (ABI 1.2; empty if not given).
+    pub velocity_windows: Vec<f64>,
+}
+
+impl PluginReport {
+    /// The report of a created instance.
+    pub fn of(
+        descriptor: PluginDescriptorReport,
+        params: &BTreeMap<String, ParamValue>,
+        instance: &ControllerInstance,
+    ) -> Self {
+        Self {
+            descriptor,
+            params_used: params
+                .iter()
+                .map(|(k, v)| (k.clone(), json_of(v)))
+                .collect(),
+            channels: instance
+                .channels()
+                .iter()
+                .map(|c| ChannelReport {
+                    name: c.name.clone(),
+                    unit: c.unit.clone(),
+                    role: role_name(c.role).to_string(),
+                })
+                .collect(),
+            routines: instance.routines().to_vec(),
+            velocity_windows: instance.velocity_windows().to_vec(),
+        }
+    }
+}
