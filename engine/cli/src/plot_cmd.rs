@@ -1,7 +1,7 @@
 //! `forcelab plot LOG.csv [--channels a,b,c] [--out plot.png|.svg]`, and the plot written after every run.
 
 use anyhow::{bail, Result};
-use forcelab_plot::{channels_figure, paper_figure, Log, NotDrawn, PlotOptions};
+use forcelab_plot::{channels_figure, paper_figure, Log, NotDrawn, PlotOptions, PluginPanels};
 use std::path::{Path, PathBuf};
 
 /// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it
@@ -21,6 +21,23 @@ pub fn plot_run(out_dir: &Path) -> Result<()> {
     render(&out_dir.join("log.csv"), None, None).map(drop)
 }
 
+/// The plugin panels a run asked for: `manifest.json`'s `plot_channels` (the scene's
+/// `[output] plot_channels`), else the default.
+fn plugin_panels(manifest: Option<&serde_json::Value>) -> PluginPanels {
+    let list = manifest
+        .and_then(|m| m.get("plot_channels"))
+        .and_then(serde_json::Value::as_array);
+    match list {
+        Some(items) => PluginPanels::Columns(
+            items
+                .iter()
+                .filter_map(|v| v.as_str().map(str::to_string))
+                .collect(),
+        ),
+        None => PluginPanels::Default,
+    }
+}
+
 /// Draws the figure; returns where it went and the columns with cells left out. Every
 /// [`forcelab_plot::PlotError`] names its file, so no context is added.
 fn render(
@@ -36,8 +53,11 @@ fn render(
         "plot.png"
     };
     let out = out.unwrap_or_else(|| dir.join(default_name));
+    let manifest = read_manifest(dir);
     let opts = PlotOptions {
-        title: Some(run_title(log_path)),
+        title: Some(run_title(log_path, manifest.as_ref())),
+        plugin_panels: plugin_panels(manifest.as_ref()),
+        min_panel_height_px: Some(220),
         ..PlotOptions::default()
     };
     let not_drawn = match channels {
@@ -60,19 +80,18 @@ fn render(
     Ok((out, not_drawn))
 }
 
-/// `scene — plugin` from the run's manifest.json beside the log, else the run directory's name.
-fn run_title(log_path: &Path) -> String {
+/// The run's manifest.json beside the log; a missing or unreadable one gives `None` (only the
+/// title and the plugin panels depend on it).
+fn read_manifest(dir: &Path) -> Option<serde_json::Value> {
+    forcelab_files::read_text(&dir.join("manifest.json"), forcelab_files::Cap::MANIFEST)
+        .ok()
+        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+}
+
+/// `scene — plugin` from the run's manifest, else the run directory's name.
+fn run_title(log_path: &Path, manifest: Option<&serde_json::Value>) -> String {
     let dir = log_path.parent().unwrap_or(Path::new("."));
-    // Only the title depends on it: a missing or unreadable manifest gives the fallback.
-    let manifest =
-        forcelab_files::read_text(&dir.join("manifest.json"), forcelab_files::Cap::MANIFEST)
-            .ok()
-            .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok());
-    let field = |key: &str| {
-        manifest
-            .as_ref()
-            .and_then(|m| m.get(key)?.as_str().map(str::to_string))
-    };
+    let field = |key: &str| manifest.and_then(|m| m.get(key)?.as_str().map(str::to_string));
     let scene = field("scene_path").map(|p| {
         Path::new(&p)
             .file_stem()

@@ -1,7 +1,8 @@
 //! Figures of a forcelab run from its `log.csv` alone (this crate knows nothing of the simulator).
 //!
 //! * [`paper_figure`]: stacked force / position / velocity panels on one time axis, in the style of
-//!   Volpe & Khosla's force-control figures; contact shaded from `true_in_contact`, controller
+//!   Volpe & Khosla's force-control figures, then the plugin's channels (one panel per unit,
+//!   [`PluginPanels`]); contact shaded from `true_in_contact`, controller
 //!   regimes from a `ctl_*regime*` column as coloured strips along the top of each panel.
 //! * [`channels_figure`]: any columns, **one panel per unit** (columns sharing a unit share a panel,
 //!   panels in order of first appearance).
@@ -31,6 +32,7 @@ pub use error::PlotError;
 pub use figure::NotDrawn;
 pub use grid_figure::{grid_figure, GridFigure, GridPanel, PanelBody, XAxis};
 pub use log::{Log, TIME};
+pub use select::{PluginPanels, MAX_PLUGIN_PANELS};
 pub use units::{suffix_unit, unit_of};
 
 use std::path::Path;
@@ -44,6 +46,11 @@ pub struct PlotOptions {
     pub height_px: u32,
     /// Title above the panels; `None` or empty for none.
     pub title: Option<String>,
+    /// The plugin panels under [`paper_figure`]'s own.
+    pub plugin_panels: PluginPanels,
+    /// When set, [`paper_figure`] makes the image taller (up to 4000 px) so that each panel
+    /// gets at least this many pixels.
+    pub min_panel_height_px: Option<u32>,
 }
 
 impl Default for PlotOptions {
@@ -52,6 +59,8 @@ impl Default for PlotOptions {
             width_px: 1200,
             height_px: 800,
             title: None,
+            plugin_panels: PluginPanels::Default,
+            min_panel_height_px: None,
         }
     }
 }
@@ -59,7 +68,13 @@ impl Default for PlotOptions {
 /// Draws the paper-style figure of a run to `out` (`.png` or `.svg`); returns the drawn columns
 /// that had NaN, empty or infinite cells (left out of the lines), for a warning.
 pub fn paper_figure(log: &Log, out: &Path, opts: &PlotOptions) -> Result<Vec<NotDrawn>, PlotError> {
-    draw(&select::paper(log)?, out, opts)
+    let fig = select::paper(log, &opts.plugin_panels)?;
+    let mut opts = opts.clone();
+    if let Some(each) = opts.min_panel_height_px {
+        let n = u32::try_from(fig.panels.len()).unwrap_or(u32::MAX);
+        opts.height_px = opts.height_px.max(n.saturating_mul(each).min(4000));
+    }
+    draw(&fig, out, &opts)
 }
 
 /// Draws the named columns, one panel per unit, to `out` (`.png` or `.svg`); returns the

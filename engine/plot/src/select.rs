@@ -44,8 +44,12 @@ const MAX_JOINTS: usize = 6;
 /// A joint whose range is below this share of the widest joint's range is left out of the paper figure.
 const STILL_SHARE: f64 = 0.05;
 
-/// The paper-style figure: force, position and velocity panels, with contact and regime shading.
-pub(crate) fn paper(log: &Log) -> Result<Figure<'_>, PlotError> {
+/// Most plugin panels the paper figure adds by default.
+pub const MAX_PLUGIN_PANELS: usize = 3;
+
+/// The paper-style figure: force, position and velocity panels, then the plugin's channels
+/// (`plugin`), with contact and regime shading.
+pub(crate) fn paper<'a>(log: &'a Log, plugin: &PluginPanels) -> Result<Figure<'a>, PlotError> {
     let time = timeline(log)?;
     let joints = moving_joints(log);
     let groups = [
@@ -53,10 +57,19 @@ pub(crate) fn paper(log: &Log) -> Result<Figure<'_>, PlotError> {
         position_group(log, &joints),
         velocity_group(log, &joints),
     ];
-    let panels: Vec<Panel> = groups
+    let mut panels: Vec<Panel> = groups
         .into_iter()
         .filter_map(|g| g.map(|g| g.panel(log)))
         .collect();
+    let plugin_groups = match plugin {
+        PluginPanels::Default => {
+            let mut g = unit_groups(log, &varying_plugin_columns(log))?;
+            g.truncate(MAX_PLUGIN_PANELS);
+            g
+        }
+        PluginPanels::Columns(names) => unit_groups(log, names)?,
+    };
+    panels.extend(plugin_groups.into_iter().map(|g| g.panel(log)));
     if panels.is_empty() {
         return Err(no_data(log, "no force, position or velocity column"));
     }
@@ -73,8 +86,40 @@ pub(crate) fn channels<'a>(log: &'a Log, channels: &[String]) -> Result<Figure<'
     if channels.is_empty() {
         return Err(no_data(log, "no channels given"));
     }
+    let panels = unit_groups(log, channels)?
+        .into_iter()
+        .map(|g| g.panel(log))
+        .collect();
+    Ok(Figure {
+        time,
+        panels,
+        shadings: shadings(log, time),
+    })
+}
+
+/// Which of the plugin's columns get panels under the paper figure.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub enum PluginPanels {
+    /// Its `ctl_*` columns that vary, one panel per unit, at most [`MAX_PLUGIN_PANELS`].
+    #[default]
+    Default,
+    /// These columns (any of the log's), one panel per unit; empty for none.
+    Columns(Vec<String>),
+}
+
+/// The plugin's `ctl_*` columns whose finite values are not all equal.
+fn varying_plugin_columns(log: &Log) -> Vec<String> {
+    log.names()
+        .filter(|n| n.starts_with("ctl_"))
+        .filter(|n| span(log.column(n).unwrap_or(&[])) > 0.0)
+        .map(str::to_string)
+        .collect()
+}
+
+/// The named columns grouped by unit, groups in order of first appearance.
+fn unit_groups<'a>(log: &'a Log, names: &[String]) -> Result<Vec<Group<'a>>, PlotError> {
     let mut groups: Vec<Group> = Vec::new();
-    for name in channels {
+    for name in names {
         let name = log.name(name)?;
         let unit = unit_of(log, name);
         match groups.iter_mut().find(|g| g.unit == unit) {
@@ -87,12 +132,7 @@ pub(crate) fn channels<'a>(log: &'a Log, channels: &[String]) -> Result<Figure<'
             }),
         }
     }
-    let panels = groups.into_iter().map(|g| g.panel(log)).collect();
-    Ok(Figure {
-        time,
-        panels,
-        shadings: shadings(log, time),
-    })
+    Ok(groups)
 }
 
 /// Columns sharing a panel.

@@ -104,6 +104,7 @@ fn custom_size_and_title() {
         width_px: 640,
         height_px: 400,
         title: Some("beam tap".into()),
+        ..PlotOptions::default()
     };
     paper_figure(&synthetic_log(), &out, &opts).unwrap();
     assert_eq!(load_png(&out).dimensions(), (640, 400));

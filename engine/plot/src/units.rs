@@ -3,8 +3,9 @@
 use crate::Log;
 
 /// Unit suffixes (as `_`-separated tokens at the end of a name) and their display form, longest first.
-const SUFFIXES: [(&[&str], &str); 12] = [
+const SUFFIXES: [(&[&str], &str); 13] = [
     (&["n", "s", "m"], "N·s/m"),
+    (&["n", "s"], "N/s"),
     (&["rad", "s"], "rad/s"),
     (&["m", "s"], "m/s"),
     (&["n", "m"], "N/m"),
@@ -63,6 +64,7 @@ pub fn quantity(unit: &str) -> &'static str {
         "Hz" => "frequency",
         "N/m" => "stiffness",
         "N·s/m" => "damping",
+        "N/s" => "force rate",
         _ => "value",
     }
 }

@@ -273,5 +273,6 @@ fn plot_options(fig: &forcelab_plot::GridFigure) -> forcelab_plot::PlotOptions {
         width_px: (columns * 560).clamp(600, 8000),
         height_px: (rows * 420 + 60).clamp(480, 8000),
         title: None,
+        ..forcelab_plot::PlotOptions::default()
     }
 }
