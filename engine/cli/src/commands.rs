@@ -157,6 +157,13 @@ fn controller_lines(s: &forcelab_runtime::Summary) -> Vec<String> {
             first(&s.controller_first_discard)
         ));
     }
+    // The first non-finite value of each log channel (the run went on; the column holds it).
+    lines.extend(
+        s.controller_messages
+            .iter()
+            .filter(|m| m.contains("(its first non-finite value)"))
+            .map(|m| format!("controller: warning: {m}")),
+    );
     lines
 }
 
@@ -169,4 +176,30 @@ pub fn check(scene: &Scene, scene_path: &Path) -> Result<()> {
     }
     say!("{}: ok ({summary})", scene_path.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn console_lines_name_answers_and_non_finite_channels() {
+        let s = forcelab_runtime::Summary {
+            controller_warnings: 3,
+            controller_first_warning: Some("tick 4: slow".into()),
+            controller_messages: vec![
+                "tick 4: slow".into(),
+                "tick 9: log channel `fe` is NaN (its first non-finite value)".into(),
+            ],
+            ..Default::default()
+        };
+        let lines = controller_lines(&s);
+        assert_eq!(
+            lines,
+            [
+                "controller: 3 ticks answered Warning; first at tick 4: slow",
+                "controller: warning: tick 9: log channel `fe` is NaN (its first non-finite value)"
+            ]
+        );
+    }
 }

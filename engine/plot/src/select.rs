@@ -63,7 +63,15 @@ pub(crate) fn paper<'a>(log: &'a Log, plugin: &PluginPanels) -> Result<Figure<'a
         .collect();
     let plugin_groups = match plugin {
         PluginPanels::Default => {
-            let mut g = unit_groups(log, &varying_plugin_columns(log))?;
+            let drawn: Vec<&str> = panels
+                .iter()
+                .flat_map(|p| p.series.iter().map(|s| s.column))
+                .collect();
+            let fresh: Vec<String> = varying_plugin_columns(log)
+                .into_iter()
+                .filter(|c| !drawn.contains(&c.as_str()))
+                .collect();
+            let mut g = unit_groups(log, &fresh)?;
             g.truncate(MAX_PLUGIN_PANELS);
             g
         }
@@ -107,10 +115,11 @@ pub enum PluginPanels {
     Columns(Vec<String>),
 }
 
-/// The plugin's `ctl_*` columns whose finite values are not all equal.
+/// The plugin's `ctl_*` columns whose finite values are not all equal, but for a regime flag
+/// (drawn as strips).
 fn varying_plugin_columns(log: &Log) -> Vec<String> {
     log.names()
-        .filter(|n| n.starts_with("ctl_"))
+        .filter(|n| n.starts_with("ctl_") && !n.contains("regime"))
         .filter(|n| span(log.column(n).unwrap_or(&[])) > 0.0)
         .map(str::to_string)
         .collect()
@@ -435,8 +444,12 @@ ctl_force_filtered_n,ctl_regime,true_qd_j1_rad_s,true_qd_j2_rad_s,true_qd_j3_rad
     #[test]
     fn paper_figure_picks_force_position_velocity() {
         let log = log();
-        let fig = paper(&log).unwrap();
-        assert_eq!(fig.panels.len(), 3);
+        let fig = paper(&log, &PluginPanels::Default).unwrap();
+        assert_eq!(
+            fig.panels.len(),
+            3,
+            "the plugin's filtered force is in the force panel"
+        );
         let [force, position, velocity] = &fig.panels[..] else {
             unreachable!()
         };
@@ -458,6 +471,30 @@ ctl_force_filtered_n,ctl_regime,true_qd_j1_rad_s,true_qd_j2_rad_s,true_qd_j3_rad
         assert_eq!(force.series[3].color, BLACK);
         assert_eq!(fig.shadings.len(), 3);
         assert_eq!(fig.shadings[0].spans, [(1.0, 2.0)]);
+    }
+
+    #[test]
+    fn plugin_panels_add_the_plugin_s_columns_by_unit() {
+        let header = format!("{HEADER},ctl_MezXVel_m_s,ctl_Fdot_n_s,ctl_gain");
+        let rows = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,2
+1,0,1,1,5,1,5,5,1,0,1,1,5,1,0.1,3,2
+";
+        let log = Log::parse(&format!("{header}\n{rows}"), "x.csv").unwrap();
+        let fig = paper(&log, &PluginPanels::Default).unwrap();
+        let extra: Vec<&str> = fig.panels[3..].iter().map(|p| p.y_label.as_str()).collect();
+        assert_eq!(
+            extra,
+            ["velocity [m/s]", "force rate [N/s]"],
+            "ctl_gain is constant"
+        );
+        let none = paper(&log, &PluginPanels::Columns(Vec::new())).unwrap();
+        assert_eq!(none.panels.len(), 3);
+        let chosen = ["ctl_gain", "ctl_MezXVel_m_s"].map(String::from).to_vec();
+        let fig = paper(&log, &PluginPanels::Columns(chosen)).unwrap();
+        assert_eq!(fig.panels.len(), 5);
+        assert_eq!(labels(&fig.panels[3]), ["ctl_gain"]);
+        let bad = PluginPanels::Columns(vec!["ctl_nope".into()]);
+        assert!(paper(&log, &bad).is_err());
     }
 
     #[test]

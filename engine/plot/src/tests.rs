@@ -115,7 +115,12 @@ fn custom_size_and_title() {
 fn contact_bands_and_regime_strips_are_drawn_where_flagged() {
     let log = synthetic_log();
     let out = out_path("bands.png");
-    let geometry = render(&select::paper(&log).unwrap(), &out, &PlotOptions::default()).unwrap();
+    let geometry = render(
+        &select::paper(&log, &select::PluginPanels::Default).unwrap(),
+        &out,
+        &PlotOptions::default(),
+    )
+    .unwrap();
     let img = load_png(&out);
     assert_eq!(geometry.len(), 3);
     for g in &geometry {
@@ -147,7 +152,12 @@ fn contact_bands_and_regime_strips_are_drawn_where_flagged() {
 fn panels_share_the_time_axis() {
     let log = synthetic_log();
     let out = out_path("axes.png");
-    let geometry = render(&select::paper(&log).unwrap(), &out, &PlotOptions::default()).unwrap();
+    let geometry = render(
+        &select::paper(&log, &select::PluginPanels::Default).unwrap(),
+        &out,
+        &PlotOptions::default(),
+    )
+    .unwrap();
     assert!(geometry
         .windows(2)
         .all(|w| w[0].x == w[1].x && w[0].t == w[1].t && w[0].y.end <= w[1].y.start));
