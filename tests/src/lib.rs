@@ -4,10 +4,13 @@
 //!   binary and the plugin libraries ([`repo_root`], [`profile_dir`], [`require_plugins`]);
 //! - unique temporary directories that hold generated scenes and run outputs ([`TempDir`]);
 //! - running a scene through the library ([`run_scene_file`]) or the binary ([`forcelab`]);
-//! - reading `log.csv` columns by name ([`Csv`]).
+//! - reading `log.csv` columns by name ([`Csv`]);
+//! - building the PI force law FMU of `tests/fixtures/fmu/` ([`fmu::build_pi_force_fmu`]).
 //!
 //! The tests need the release build of the whole workspace (the plugins are `cdylib`s that no
 //! test depends on): `cargo build --release --workspace && cargo test --release --workspace`.
+
+pub mod fmu;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -133,7 +133,10 @@ mod tests {
         let dir = run_dir("run");
         plot_run(&dir).unwrap();
         assert!(dir.join("plot.png").exists());
-        assert_eq!(run_title(&dir.join("log.csv"), read_manifest(&dir).as_ref()), "beam_tap — joint_pd");
+        assert_eq!(
+            run_title(&dir.join("log.csv"), read_manifest(&dir).as_ref()),
+            "beam_tap — joint_pd"
+        );
         std::fs::remove_dir_all(dir).unwrap();
     }
 

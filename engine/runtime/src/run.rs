@@ -13,7 +13,10 @@ use crate::actuation::Actuation;
 use crate::budget::ProcessorAccount;
 use crate::error::RunError;
 use crate::events::EventCursor;
-use crate::host::{ControllerInstance, InstanceSetup, PluginLibrary, PluginSearch};
+use crate::host::{
+    ControllerInstance, FmuInstance, FmuSetup, InstanceSetup, PluginInstance, PluginLibrary,
+    PluginSearch,
+};
 use crate::layout::Layout;
 use crate::metrics::{standard_metrics, Metric, MetricSetup, RowView, RunEnd};
 use crate::notes::ControllerNotes;
@@ -599,34 +602,61 @@ fn check_plot_channels(scene: &Scene, layout: &Layout) -> Result<(), RunError> {
     }
 }
 
-/// Finds, opens and checks the scene's plugin and creates its instance.
+/// Finds, opens and checks the scene's plugin (a library, or an FMU for a path ending in
+/// `.fmu`) and creates its instance.
 fn open_controller(
     scene: &Scene,
     prepared: &Prepared,
     search: &PluginSearch,
 ) -> Result<(ControllerInstance, PluginIdentity), RunError> {
     let path = search.resolve(&scene.controller.plugin)?;
-    let library = PluginLibrary::open(&path)?;
-    let (name, version) = library.name_and_version();
-    let descriptor = crate::PluginDescriptorReport::of(&library);
-    let params = crate::declared_params::checked_params(
-        scene,
-        library.declared_params(),
-        &name,
-        prepared.robot.joint_names.len(),
-    )?;
-    let instance = ControllerInstance::create(
-        library,
-        InstanceSetup {
-            robot: &prepared.robot,
-            nominal_model: prepared.nominal.clone(),
-            params: &params,
+    let (descriptor, params, instance) = if is_fmu(&path) {
+        let fmu = FmuInstance::open(FmuSetup {
+            fmu: &path,
+            scene,
+            joints: &prepared.robot.joint_names,
             references: &prepared.references,
             control_period_s: scene.timing.control_period_s,
-            seed: scene.seed,
-        },
-    )?;
+            stop_time_s: scene.duration_s,
+        })?;
+        let (name, version) = fmu.name_and_version();
+        let descriptor = crate::PluginDescriptorReport {
+            path: path.clone(),
+            name,
+            version,
+            abi: "FMI 3.0".into(),
+            descriptor_size: 0,
+            params: None,
+        };
+        let params = scene.controller.params.clone();
+        (descriptor, params, ControllerInstance::from(fmu))
+    } else {
+        let library = PluginLibrary::open(&path)?;
+        let descriptor = crate::PluginDescriptorReport::of(&library);
+        let params = crate::declared_params::checked_params(
+            scene,
+            library.declared_params(),
+            &descriptor.name,
+            prepared.robot.joint_names.len(),
+        )?;
+        let plugin = PluginInstance::create(
+            library,
+            InstanceSetup {
+                robot: &prepared.robot,
+                nominal_model: prepared.nominal.clone(),
+                params: &params,
+                references: &prepared.references,
+                control_period_s: scene.timing.control_period_s,
+                seed: scene.seed,
+            },
+        )?;
+        (descriptor, params, ControllerInstance::from(plugin))
+    };
     let report = crate::PluginReport::of(descriptor, &params, &instance);
+    let (name, version) = (
+        report.descriptor.name.clone(),
+        report.descriptor.version.clone(),
+    );
     Ok((
         instance,
         PluginIdentity {
@@ -636,6 +666,12 @@ fn open_controller(
             report,
         },
     ))
+}
+
+/// Whether the plugin file is an FMU (its extension is `.fmu`, in any case).
+fn is_fmu(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"))
 }
 
 /// What `forcelab check` found: a one-line description of the run (its `Display`) and the

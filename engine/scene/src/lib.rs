@@ -31,12 +31,14 @@ use toml::de::DeTable;
 pub use error::{line_column, SceneError};
 pub use locations::Locations;
 pub use model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, Hardening, Material,
-    OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec, Timing,
+    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, FmuMapping, Hardening,
+    Material, OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec,
+    Timing,
 };
 pub use profile::Profile;
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};
 pub use realism::{ActuatorSpec, ModelErrorSpec, SensorsSpec, VelocitySpec};
+pub use sections::plugin_is_path;
 pub use timing::tick_count;
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 

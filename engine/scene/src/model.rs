@@ -242,6 +242,35 @@ pub struct ControllerSpec {
     /// Longest wall-clock time one `step` call may take, ms (`controller.max_step_ms`): a
     /// slower step ends the run with status `timeout`; none without the key.
     pub max_step_ms: Option<f64>,
+    /// `[controller.fmu]`: how an FMU's variables map to forcelab's signals (only with a
+    /// `plugin` ending in `.fmu`; all defaults when the table is absent).
+    pub fmu: FmuMapping,
+}
+
+/// `[controller.fmu]`: the FMU variable each signal is read from or written to, by name. An
+/// absent key takes its default; the runtime checks the names against `modelDescription.xml`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FmuMapping {
+    /// Joint name → input variable of its measured position (default `q_<joint>`, mapped when
+    /// the FMU has it).
+    pub q: BTreeMap<String, String>,
+    /// The input variables of the wrench `[fx, fy, fz, tx, ty, tz]` (N, N·m) (default those
+    /// six names, each mapped when the FMU has it).
+    pub wrench: Option<[String; 6]>,
+    /// Input variable set to 1 when the wrench is fresh and valid, else 0 (default
+    /// `wrench_valid`, mapped when the FMU has it).
+    pub wrench_valid: Option<String>,
+    /// Reference channel name → input variable (default `ref_<name>`, mapped when the FMU
+    /// has it).
+    pub references: BTreeMap<String, String>,
+    /// Joint name → output variable of its command (default `tau_<joint>`, or `rate_<joint>`
+    /// with `controller.command = "rate"`; every joint needs one).
+    pub commands: BTreeMap<String, String>,
+    /// Output variables logged as plugin channels (default every Float64 output that is no
+    /// command).
+    pub log: Option<Vec<String>>,
+    /// `loggingOn` of `fmi3InstantiateCoSimulation` (default false).
+    pub logging: bool,
 }
 
 /// What a controller's output means.

@@ -7,8 +7,8 @@ use toml::de::DeValue;
 
 use crate::error::quote;
 use crate::model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, Hardening, Material, OutputSpec, ParamValue,
-    Preset, RobotSpec, Safety, SensorSpec,
+    CommandKind, ControllerSpec, EnvironmentSpec, FmuMapping, Hardening, Material, OutputSpec,
+    ParamValue, Preset, RobotSpec, Safety, SensorSpec,
 };
 use crate::ranges;
 use crate::reader::{Bounds, Ctx, Field, Result, Table};
@@ -201,9 +201,61 @@ pub(crate) fn read_controller(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Control
             .opt_with("params", |f| params(ctx, f))?
             .unwrap_or_default(),
         max_step_ms: t.opt_with("max_step_ms", |f| f.number_in(MAX_STEP_MS))?,
+        fmu: FmuMapping::default(),
+    };
+    let is_fmu = spec.plugin.ends_with(".fmu");
+    let fmu = t.opt_with("fmu", |f| {
+        if is_fmu {
+            read_fmu(f.table()?)
+        } else {
+            Err(f.error(
+                "`[controller.fmu]` maps the variables of an FMU, but `controller.plugin` names \
+                 no `.fmu` file",
+            ))
+        }
+    })?;
+    t.finish()?;
+    Ok(ControllerSpec {
+        fmu: fmu.unwrap_or_default(),
+        ..spec
+    })
+}
+
+/// Reads `[controller.fmu]`.
+fn read_fmu(mut t: Table<'_>) -> Result<FmuMapping> {
+    let names = |f: &Field<'_>| -> Result<BTreeMap<String, String>> {
+        let table = f.table()?;
+        table
+            .entries()
+            .into_iter()
+            .map(|(key, value)| Ok((key.to_string(), variable(&value)?)))
+            .collect()
+    };
+    let mapping = FmuMapping {
+        q: t.opt_with("q", names)?.unwrap_or_default(),
+        wrench: t.opt_with("wrench", |f| {
+            let items = f.items()?;
+            let found = items.len();
+            let vars: Vec<String> = items.iter().map(variable).collect::<Result<_>>()?;
+            vars.try_into().map_err(|_| {
+                f.error(format!(
+                    "expected 6 variable names (fx, fy, fz, tx, ty, tz), found {found}"
+                ))
+            })
+        })?,
+        wrench_valid: t.opt_with("wrench_valid", variable)?,
+        references: t.opt_with("references", names)?.unwrap_or_default(),
+        commands: t.opt_with("commands", names)?.unwrap_or_default(),
+        log: t.opt_with("log", |f| f.items()?.iter().map(variable).collect())?,
+        logging: t.bool_or("logging", false)?,
     };
     t.finish()?;
-    Ok(spec)
+    Ok(mapping)
+}
+
+/// An FMU variable name: a non-empty string.
+fn variable(field: &Field<'_>) -> Result<String> {
+    Ok(field.nonempty_text()?.to_string())
 }
 
 /// `controller.max_step_ms`: more than 0, at most a minute.
@@ -211,15 +263,20 @@ const MAX_STEP_MS: Bounds = Bounds::POSITIVE.at_most(60_000.0);
 
 /// A plugin name stays as written; a path (a separator or a library extension) is resolved.
 fn plugin_location(ctx: &Ctx<'_>, plugin: &str) -> String {
-    let is_path = plugin.contains(['/', '\\'])
-        || [".so", ".dylib", ".dll"]
-            .iter()
-            .any(|ext| plugin.ends_with(ext));
-    if is_path {
+    if plugin_is_path(plugin) {
         ctx.resolve(plugin).to_string_lossy().into_owned()
     } else {
         plugin.to_string()
     }
+}
+
+/// Whether a `controller.plugin` value is a path rather than a name to search for: it has a
+/// path separator or ends in a library extension (`.so`, `.dylib`, `.dll`) or `.fmu`.
+pub fn plugin_is_path(plugin: &str) -> bool {
+    plugin.contains(['/', '\\'])
+        || [".so", ".dylib", ".dll", ".fmu"]
+            .iter()
+            .any(|ext| plugin.ends_with(ext))
 }
 
 /// `torque` or `rate`.

@@ -258,10 +258,12 @@ fn parses_a_full_example() {
 #[test]
 fn parses_the_readme_example() {
     let readme = include_str!("../../../scenes/README.md");
+    // The first block that is a whole scene (others are fragments, such as `[controller.fmu]`).
     let example = readme
         .split("```toml\n")
-        .nth(1)
-        .and_then(|rest| rest.split("```").next())
+        .skip(1)
+        .filter_map(|rest| rest.split("```").next())
+        .find(|block| block.starts_with("name = "))
         .unwrap_or_default();
     let s = scene(example);
     assert_eq!(s.timing.steps_per_tick, 34);
@@ -1526,4 +1528,76 @@ fn every_bundled_scene_is_within_the_ranges() {
         }
     }
     assert!(loaded >= 29, "{loaded} scenes");
+}
+
+#[test]
+fn reads_the_fmu_mapping() {
+    let fmu = BASE.replace("plugin = \"joint_pd\"", "plugin = \"ctl/pi.fmu\"");
+    let defaults = scene(&fmu).controller;
+    assert_eq!(defaults.plugin, dir().join("ctl/pi.fmu").to_string_lossy());
+    assert_eq!(defaults.fmu, FmuMapping::default());
+    let text = format!(
+        "{fmu}[controller.fmu]\nq = {{ j1 = \"angle\" }}\nwrench = [\"a\", \"b\", \"c\", \"d\", \"e\", \"f\"]\n\
+         wrench_valid = \"ok\"\nreferences = {{ force_n = \"f_ref\" }}\ncommands = {{ j1 = \"u\" }}\n\
+         log = [\"x\", \"y\"]\nlogging = true\n"
+    );
+    let m = scene(&text).controller.fmu;
+    let names = |pairs: &[(&str, &str)]| -> std::collections::BTreeMap<String, String> {
+        pairs
+            .iter()
+            .map(|(k, v)| ((*k).into(), (*v).into()))
+            .collect()
+    };
+    assert_eq!(m.q, names(&[("j1", "angle")]));
+    assert_eq!(
+        m.wrench,
+        Some(["a", "b", "c", "d", "e", "f"].map(String::from))
+    );
+    assert_eq!(m.wrench_valid.as_deref(), Some("ok"));
+    assert_eq!(m.references, names(&[("force_n", "f_ref")]));
+    assert_eq!(m.commands, names(&[("j1", "u")]));
+    assert_eq!(m.log, Some(vec!["x".into(), "y".into()]));
+    assert!(m.logging);
+}
+
+#[test]
+fn rejects_bad_fmu_mappings() {
+    let fmu = BASE.replace("plugin = \"joint_pd\"", "plugin = \"pi.fmu\"");
+    let bad = |tail: &str| format!("{fmu}[controller.fmu]\n{tail}");
+    assert_error(
+        &bad("wrench = [\"fx\"]\n"),
+        13,
+        10,
+        "controller.fmu.wrench",
+        "expected 6 variable names",
+    );
+    assert_error(
+        &bad("q = { j1 = \"\" }\n"),
+        13,
+        12,
+        "controller.fmu.q.j1",
+        "must not be empty",
+    );
+    assert_error(
+        &bad("q = { j1 = 3 }\n"),
+        13,
+        12,
+        "controller.fmu.q.j1",
+        "expected a string",
+    );
+    assert_error(
+        &bad("inputs = {}\n"),
+        13,
+        1,
+        "controller.fmu.inputs",
+        "unknown key `inputs`",
+    );
+    assert_error(
+        &with("[controller.fmu]\nlogging = true\n"),
+        12,
+        1,
+        "controller.fmu",
+        "names no `.fmu` file",
+    );
+    assert!(plugin_is_path("a.fmu") && plugin_is_path("lib/x") && !plugin_is_path("joint_pd"));
 }

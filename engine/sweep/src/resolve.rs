@@ -190,9 +190,7 @@ fn absolute_paths(doc: &mut Table, dir: &Path) {
         return;
     };
     if let Some(plugin @ Value::String(_)) = controller.get_mut("plugin") {
-        let is_path = plugin.as_str().is_some_and(|p| {
-            p.contains(['/', '\\']) || [".so", ".dylib", ".dll"].iter().any(|e| p.ends_with(e))
-        });
+        let is_path = plugin.as_str().is_some_and(forcelab_scene::plugin_is_path);
         if is_path {
             fix(plugin);
         }

@@ -1,4 +1,4 @@
-//! One controller instance: create, step, reset and destroy through the checked descriptor.
+//! One C-ABI plugin instance: create, step and destroy through the checked descriptor.
 
 use super::library::PluginLibrary;
 use super::model_services::ModelServices;
@@ -49,8 +49,8 @@ pub enum StepOutcome {
     Discard(String),
 }
 
-/// A live controller. Dropping it destroys the instance (unless it reported Fatal).
-pub struct ControllerInstance {
+/// A live plugin instance. Dropping it destroys the instance (unless it reported Fatal).
+pub struct PluginInstance {
     instance: *mut c_void,
     channels: Vec<PluginChannel>,
     routines: Vec<String>,
@@ -68,7 +68,7 @@ pub struct ControllerInstance {
     library: PluginLibrary,
 }
 
-impl ControllerInstance {
+impl PluginInstance {
     /// Calls the plugin's `create` and reads the channels it declares.
     pub fn create(library: PluginLibrary, setup: InstanceSetup<'_>) -> Result<Self, HostError> {
         let plugin = library.name_and_version().0;
@@ -249,7 +249,7 @@ impl ControllerInstance {
     }
 }
 
-impl Drop for ControllerInstance {
+impl Drop for PluginInstance {
     fn drop(&mut self) {
         if !self.fatal {
             let destroy = self.library.descriptor().destroy;

@@ -37,7 +37,7 @@ impl PluginSearch {
     /// Resolves a scene's `plugin` value: a path is used as is (it must be a regular file: a
     /// directory, FIFO or device is named as such), a name is searched for.
     pub fn resolve(&self, plugin: &str) -> Result<PathBuf, HostError> {
-        if looks_like_path(plugin) {
+        if forcelab_scene::plugin_is_path(plugin) {
             let path = PathBuf::from(plugin);
             return match forcelab_files::regular_file(&path) {
                 Ok(_) => Ok(path),
@@ -81,14 +81,6 @@ fn loader_reason(path: &Path, e: &libloading::Error) -> String {
         .strip_prefix(&shown)
         .and_then(|r| r.strip_prefix(": "))
         .map_or(reason.clone(), str::to_string)
-}
-
-fn looks_like_path(plugin: &str) -> bool {
-    plugin.contains('/')
-        || plugin.contains('\\')
-        || [".so", ".dylib", ".dll"]
-            .iter()
-            .any(|e| plugin.ends_with(e))
 }
 
 /// An opened plugin library whose descriptor passed the ABI checks.

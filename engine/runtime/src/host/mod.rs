@@ -1,13 +1,18 @@
-//! The controller host: loads a plugin library, checks its ABI, and drives one instance.
+//! The controller host: loads a plugin library (checking its ABI) or an FMI 3.0 FMU, and
+//! drives one instance.
 //!
 //! This module is the plugin boundary: the only place in the engine with `unsafe` code.
 
+pub mod controller;
+pub mod fmu;
 pub mod instance;
 pub mod library;
 pub mod model_services;
 mod storage;
 
-pub use instance::{ControllerInstance, InstanceSetup, StepOutcome};
+pub use controller::ControllerInstance;
+pub use fmu::{FmuError, FmuInstance, FmuSetup};
+pub use instance::{InstanceSetup, PluginInstance, StepOutcome};
 pub use library::{PluginLibrary, PluginSearch};
 pub use model_services::ServiceUse;
 
@@ -114,6 +119,9 @@ pub enum HostError {
         /// What is wrong with it.
         reason: String,
     },
+    /// An FMU could not be unpacked, read, mapped or loaded.
+    #[error(transparent)]
+    Fmu(#[from] FmuError),
     /// A call returned Error or Fatal.
     #[error("controller `{plugin}` returned {status} in {call} at tick {tick} (t = {time_s:.6} s): {message}")]
     CallFailed {
