@@ -285,6 +285,14 @@ impl LogSink {
         kept.push(text);
     }
 
+    /// Forgets the messages logged so far.
+    pub fn clear(&self) {
+        if let Ok(mut guard) = self.messages.lock() {
+            guard.0.clear();
+            guard.1 = 0;
+        }
+    }
+
     /// The messages logged since the last take, joined with `; ` (empty if none).
     pub fn take(&self) -> String {
         let Ok(mut guard) = self.messages.lock() else {
@@ -362,5 +370,9 @@ mod tests {
             MAX_MESSAGES
         );
         assert!(text.ends_with("; and 3 more message(s)"), "{text}");
+        // SAFETY: as above.
+        unsafe { log_message(env, OK, category.as_ptr(), message.as_ptr()) };
+        sink.clear();
+        assert_eq!(sink.take(), "");
     }
 }

@@ -287,6 +287,8 @@ impl FmuInstance {
         let (tick, time_s) = (input.tick, input.time_s);
         self.held.copy_from_slice(&self.commands);
         self.fill_inputs(input);
+        // Messages of earlier ticks that answered OK are not this tick's.
+        self.sink.clear();
         let worst = if self.failed {
             Err(("fmi3DoStep", "Error (earlier)"))
         } else {
