@@ -250,8 +250,13 @@ impl ParamSpec {
 
     /// The default value, `None` for a required parameter or one without a default.
     pub fn default_value(&self) -> Option<ParamValue> {
+        self.view().default_value()
+    }
+
+    /// The declaration read into owned values.
+    pub fn view(&self) -> DeclView {
         // SAFETY: the SDK's constructors only store pointers to 'static C strings and slices.
-        unsafe { DeclView::of(&self.0) }.default_value()
+        unsafe { DeclView::of(&self.0) }
     }
 }
 
@@ -318,23 +323,26 @@ impl DeclView {
     /// doubles (the ABI contract of `fl_param_decl`).
     pub unsafe fn of(d: &FlParamDecl) -> Self {
         let default_array = (!d.default_array.is_null()).then(|| {
-            // SAFETY: caller contract.
+            // SAFETY: caller contract: default_array_len doubles.
             unsafe { std::slice::from_raw_parts(d.default_array, d.default_array_len) }.to_vec()
         });
+        let [name, unit, doc, default_text] = [d.name, d.unit, d.doc, d.default_text].map(|p| {
+            // SAFETY: caller contract: each string is NUL-terminated or null.
+            unsafe { owned(p) }
+        });
         Self {
-            // SAFETY (all four): caller contract.
-            name: unsafe { owned(d.name) },
+            name,
             kind: ParamKind::from_code(d.kind),
             kind_code: d.kind,
             required: d.flags & FL_PARAM_REQUIRED != 0,
-            unit: unsafe { owned(d.unit) },
-            doc: unsafe { owned(d.doc) },
+            unit,
+            doc,
             min: d.min,
             max: d.max,
             min_exclusive: d.flags & FL_PARAM_MIN_EXCLUSIVE != 0,
             max_exclusive: d.flags & FL_PARAM_MAX_EXCLUSIVE != 0,
             default_number: d.default_number,
-            default_text: (!d.default_text.is_null()).then(|| unsafe { owned(d.default_text) }),
+            default_text: (!d.default_text.is_null()).then_some(default_text),
             default_array,
         }
     }
@@ -437,7 +445,7 @@ mod tests {
     #[test]
     fn declarations_read_back_and_check_values() {
         let kp = ParamSpec::number(c"kp", c"N/m", 5.0, c"stiffness").above(0.0);
-        let view = unsafe { DeclView::of(kp.raw()) };
+        let view = kp.view();
         assert_eq!(view.name, "kp");
         assert_eq!(view.default_value(), Some(ParamValue::Number(5.0)));
         assert!(view.check(&ParamValue::Number(1.0)).is_ok());
@@ -446,7 +454,7 @@ mod tests {
         let e = view.check(&ParamValue::Bool(true)).unwrap_err();
         assert_eq!(e, "expected a number, found a boolean");
         let gains = ParamSpec::per_joint(c"kd", c"", 1.0, c"").range(0.0, 10.0);
-        let view = unsafe { DeclView::of(gains.raw()) };
+        let view = gains.view();
         assert!(view.check(&ParamValue::Number(3.0)).is_ok());
         let e = view
             .check(&ParamValue::Numbers(vec![1.0, 11.0]))
@@ -454,7 +462,7 @@ mod tests {
         assert_eq!(e, "expected a value in [0, 10], found 11 (element 1)");
         let req = ParamSpec::number(c"m", c"kg", 1.0, c"").required();
         assert_eq!(req.default_value(), None);
-        assert!(unsafe { DeclView::of(req.raw()) }.required);
+        assert!(req.view().required);
         let axis = ParamSpec::numbers(c"axis", c"", &[0.0, 0.0, 1.0], c"");
         assert_eq!(
             axis.default_value(),

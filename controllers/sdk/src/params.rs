@@ -72,11 +72,7 @@ impl Params {
     /// The same parameters checked against, and defaulted from, the controller's declarations
     /// ([`Controller::PARAMS`](crate::Controller::PARAMS)): the `get_*` getters read them.
     pub fn with_specs(mut self, specs: &[ParamSpec]) -> Self {
-        // SAFETY: a ParamSpec only holds pointers to 'static C strings and slices.
-        self.specs = specs
-            .iter()
-            .map(|s| unsafe { DeclView::of(s.raw()) })
-            .collect();
+        self.specs = specs.iter().map(ParamSpec::view).collect();
         self.known.extend(self.specs.iter().map(|s| s.name.clone()));
         self
     }

@@ -135,8 +135,7 @@ mod tests {
         let spec = forcelab_sdk::ParamSpec::number(c"x", c"", 1.0, c"");
         let d = |n: &str| DeclView {
             name: n.to_string(),
-            // SAFETY: an SDK-built declaration points at 'static data.
-            ..unsafe { DeclView::of(spec.raw()) }
+            ..spec.view()
         };
         let declared = [d("kp_nm_rad"), d("kd_nm_s_rad")];
         let text = unknown("kd_nms_rad", "joint_pd", &declared);
