@@ -21,7 +21,13 @@ pub const BUILD_COMMAND: &str =
     "cargo build --release --workspace && cargo test --release --workspace";
 
 /// The plugins the tests load by name.
-pub const PLUGINS: [&str; 4] = ["joint_pd", "torque_playback", "c_joint_pd", "test_faults"];
+pub const PLUGINS: [&str; 5] = [
+    "joint_pd",
+    "torque_playback",
+    "c_joint_pd",
+    "cpp_joint_pd",
+    "test_faults",
+];
 
 /// The repository root (the parent of this crate's directory).
 pub fn repo_root() -> PathBuf {

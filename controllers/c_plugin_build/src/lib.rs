@@ -1,16 +1,31 @@
-//! Build-script helper for C controller plugins: compiles a C file against
-//! `controllers/include/forcelab_controller.h` into a shared library, with the flags every
-//! forcelab C plugin is held to (`-std=c99 -O2 -fPIC -shared -Wall -Wextra -Werror`).
+//! Build-script helper for C and C++ controller plugins: compiles a C file against
+//! `controllers/include/forcelab_controller.h` (or a C++ file against
+//! `forcelab_controller.hpp`) into a shared library, with the flags every forcelab plugin is
+//! held to (`-std=c99 -O2 -fPIC -shared -Wall -Wextra -Werror`; C++17 and hidden visibility
+//! for C++).
 //!
 //! Build scripts report failures by exiting with a message, so these functions do too.
 
 use std::env;
 use std::path::{Path, PathBuf};
-use std::process::exit;
+use std::process::{exit, Command};
 
 /// Compiler flags of every C plugin.
 pub const FLAGS: [&str; 7] = [
     "-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Werror",
+];
+
+/// Compiler flags of every C++ plugin: only the `FL_EXPORT` descriptor symbol is exported.
+pub const CXX_FLAGS: [&str; 9] = [
+    "-std=c++17",
+    "-O2",
+    "-fPIC",
+    "-shared",
+    "-fvisibility=hidden",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
 ];
 
 /// Ends the build script with `message`, prefixed by `who`.
@@ -38,16 +53,56 @@ pub fn library_name(stem: &str) -> String {
 /// Compiles `source` into the shared library `output` with [`FLAGS`], and tells cargo to
 /// rebuild when `source` changes.
 pub fn compile_shared(who: &str, source: &Path, output: &Path) {
-    println!("cargo:rerun-if-changed={}", source.display());
     let compiler = cc::Build::new().get_compiler();
+    run(who, compiler.to_command().args(FLAGS), source, output);
+}
+
+/// Compiles the C++ `source` into the shared library `output` with [`CXX_FLAGS`] and
+/// `-I include_dir`, and tells cargo to rebuild when `source` changes.
+pub fn compile_shared_cpp(who: &str, source: &Path, include_dir: &Path, output: &Path) {
+    let compiler = cc::Build::new().cpp(true).get_compiler();
+    let mut command = compiler.to_command();
+    command.args(CXX_FLAGS).arg("-I").arg(include_dir);
+    run(who, &mut command, source, output);
+}
+
+/// Checks that the C++ `source` compiles as C++11 (`-std=c++11 -fsyntax-only`, warnings as
+/// errors) with `-I include_dir`.
+pub fn check_cpp11(who: &str, source: &Path, include_dir: &Path) {
+    println!("cargo:rerun-if-changed={}", source.display());
+    let compiler = cc::Build::new().cpp(true).get_compiler();
     let status = compiler
         .to_command()
-        .args(FLAGS)
+        .args([
+            "-std=c++11",
+            "-fsyntax-only",
+            "-Wall",
+            "-Wextra",
+            "-Werror",
+            "-pedantic",
+        ])
+        .arg("-I")
+        .arg(include_dir)
+        .arg(source)
+        .status()
+        .unwrap_or_else(|e| fail(who, &format!("cannot run the C++ compiler: {e}")));
+    if !status.success() {
+        fail(
+            who,
+            &format!("{} is not valid C++11 ({status})", source.display()),
+        );
+    }
+}
+
+/// Runs `command source -o output`.
+fn run(who: &str, command: &mut Command, source: &Path, output: &Path) {
+    println!("cargo:rerun-if-changed={}", source.display());
+    let status = command
         .arg(source)
         .arg("-o")
         .arg(output)
         .status()
-        .unwrap_or_else(|e| fail(who, &format!("cannot run the C compiler: {e}")));
+        .unwrap_or_else(|e| fail(who, &format!("cannot run the compiler: {e}")));
     if !status.success() {
         fail(
             who,
