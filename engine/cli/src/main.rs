@@ -9,6 +9,7 @@ mod bench;
 mod bench_sweep;
 mod commands;
 mod jobs;
+mod new_controller;
 mod plot_cmd;
 mod plugin_cmd;
 mod progress;
@@ -85,6 +86,9 @@ enum Command {
         #[command(subcommand)]
         what: BenchTarget,
     },
+    /// Create a controller plugin project (Rust, C or C++) that builds and runs as generated:
+    /// the plugin (a joint PD holding the DD Arm II), its build files, a scene and a README.
+    NewController(new_controller::NewControllerArgs),
     /// The supervised child process of `run`, `render` and `check` (internal: started by
     /// forcelab itself, it reports its progress on stdout and takes orders on stdin).
     #[command(name = supervise::CHILD_COMMAND, hide = true)]
@@ -138,6 +142,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep_cmd::sweep(&args),
         Command::Child { job } => supervise::child_main(job.into()),
         Command::Plugin { what } => plugin_cmd::plugin(&what),
+        Command::NewController(args) => new_controller::main(&args),
         Command::Plot { log, channels, out } => exit_status(plot_cmd::plot(&log, channels, out)),
         Command::Bench {
             what: BenchTarget::Routines { json },
