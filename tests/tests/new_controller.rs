@@ -3,7 +3,7 @@
 //! with its own tools (cargo for Rust, make for C and C++, and CMake for C++ too), and
 //! `forcelab run .../scene.toml` from another working directory holds the DD Arm II at its
 //! start pose (every joint within 0.01 rad; without gravity compensation the shoulder sags
-//! about 0.05 rad, see `cpp_plugin.rs`).
+//! about 0.05 rad, see `cpp_plugin.rs`), after `forcelab plugin check` found no problem.
 
 use std::ffi::OsStr;
 use std::path::Path;
@@ -46,8 +46,24 @@ fn new_controller(cwd: &Path, name: &str, lang: &str, dir: &Path) -> std::proces
         .expect("run forcelab new-controller")
 }
 
-/// Runs the project's scene from `elsewhere` and checks that the arm held its pose.
-fn run_and_check_hold(project: &Path, name: &str, elsewhere: &Path, out: &Path) {
+/// `forcelab plugin check` on the project's library (in `project/lib_dir`) and its scene, then
+/// runs the scene from `elsewhere` and checks that the arm held its pose.
+fn check_and_run(project: &Path, name: &str, lib_dir: &str, elsewhere: &Path, out: &Path) {
+    let library = project.join(lib_dir);
+    let check = Command::new(binary_path())
+        .args(["plugin", "check"])
+        .arg(library.join(plugin_file(name)))
+        .arg(project.join("scene.toml"))
+        .current_dir(elsewhere)
+        .output()
+        .expect("run forcelab plugin check");
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{name}: plugin check found a problem:\n{}{}",
+        String::from_utf8_lossy(&check.stdout),
+        String::from_utf8_lossy(&check.stderr)
+    );
     let output = Command::new(binary_path())
         .arg("run")
         .arg(project.join("scene.toml"))
@@ -128,9 +144,10 @@ fn a_generated_rust_project_builds_with_cargo_and_holds_the_arm() {
             ("RUSTFLAGS", OsStr::new("-D warnings")),
         ],
     );
-    run_and_check_hold(
+    check_and_run(
         &project,
         "hold_rs",
+        "target/release",
         &dir.join("elsewhere"),
         &dir.join("out"),
     );
@@ -140,25 +157,33 @@ fn a_generated_rust_project_builds_with_cargo_and_holds_the_arm() {
 fn a_generated_c_project_builds_with_make_and_holds_the_arm() {
     let (dir, project) = generate("hold_c", "c");
     run_in(&project, "make", &[], &[]);
-    run_and_check_hold(&project, "hold_c", &dir.join("elsewhere"), &dir.join("out"));
+    check_and_run(
+        &project,
+        "hold_c",
+        "build",
+        &dir.join("elsewhere"),
+        &dir.join("out"),
+    );
 }
 
 #[test]
 fn a_generated_cpp_project_builds_with_make_and_cmake_and_holds_the_arm() {
     let (dir, project) = generate("hold_cpp", "cpp");
     run_in(&project, "make", &[], &[]);
-    run_and_check_hold(
+    check_and_run(
         &project,
         "hold_cpp",
+        "build",
         &dir.join("elsewhere"),
         &dir.join("out_make"),
     );
     run_in(&project, "make", &["clean"], &[]);
     run_in(&project, "cmake", &["-S", ".", "-B", "build"], &[]);
     run_in(&project, "cmake", &["--build", "build"], &[]);
-    run_and_check_hold(
+    check_and_run(
         &project,
         "hold_cpp",
+        "build",
         &dir.join("elsewhere"),
         &dir.join("out_cmake"),
     );
