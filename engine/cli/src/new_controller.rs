@@ -17,7 +17,7 @@ use anyhow::Context;
 /// Arguments of `forcelab new-controller`.
 #[derive(Debug, clap::Args)]
 pub struct NewControllerArgs {
-    /// Plugin name, [a-z][a-z0-9_]*: the library is libNAME.so.
+    /// Plugin name, matching `[a-z][a-z0-9_]*`: the library is libNAME.so.
     pub name: String,
     /// Language of the plugin.
     #[arg(long, value_enum)]
