@@ -10,8 +10,8 @@
  *   (the cost-table routines a controller runs per tick, for the processor model).
  * - 1.2 appended fl_descriptor.params / n_params (declared parameters, checked by the host
  *   against the scene before create), fl_instance_info.channel_roles and velocity_windows (what a
- *   channel means, so the host's metrics never depend on channel names), and the kind
- *   FL_PARAM_PER_JOINT for declarations.
+ *   channel means, so the host's metrics never depend on channel names), and the kinds
+ *   FL_PARAM_PER_JOINT and FL_PARAM_NUMBER_OR_ARRAY for declarations.
  *
  * A controller plugin is a shared library that exports one symbol (declared at the end of
  * this header; define it with FL_EXPORT):
@@ -94,6 +94,11 @@ typedef int32_t fl_status;
 /* ABI 1.2, declarations only: a number (for every joint) or an array of one number per joint.
  * Arrives as FL_PARAM_NUMBER or FL_PARAM_NUMBER_ARRAY. */
 #define FL_PARAM_PER_JOINT 4u
+/* ABI 1.2, declarations only: a number or an array of numbers of any length, which the plugin
+ * checks (e.g. x y z axis gains: a scalar for all three, or three numbers). Arrives as
+ * FL_PARAM_NUMBER or FL_PARAM_NUMBER_ARRAY; its default is default_array when set, else
+ * default_number. */
+#define FL_PARAM_NUMBER_OR_ARRAY 5u
 
 /* ABI 1.2: flags of a declared parameter (fl_param_decl.flags). */
 #define FL_PARAM_REQUIRED 1u      /* the scene must set it; no default */
@@ -202,15 +207,17 @@ typedef struct fl_channel {
  * table. */
 typedef struct fl_param_decl {
     const char *name;            /* [A-Za-z0-9_]+, unique; SI unit suffix by convention */
-    uint32_t kind;               /* FL_PARAM_NUMBER, _BOOL, _STRING, _NUMBER_ARRAY, _PER_JOINT */
+    uint32_t kind;               /* FL_PARAM_NUMBER, _BOOL, _STRING, _NUMBER_ARRAY, _PER_JOINT,
+                                    _NUMBER_OR_ARRAY */
     uint32_t flags;              /* FL_PARAM_REQUIRED | FL_PARAM_MIN_EXCLUSIVE | ... */
     const char *unit;            /* "N/m", "rad", "" ...; for numbers and arrays */
     const char *doc;             /* one line */
     double min;                  /* bounds of a number (each element of an array), inclusive */
     double max;                  /* unless flagged exclusive; -INFINITY / +INFINITY for none */
-    double default_number;       /* default of NUMBER, PER_JOINT (one value) or BOOL (0 or 1) */
+    double default_number;       /* default of NUMBER, PER_JOINT (one value), NUMBER_OR_ARRAY
+                                    (one value) or BOOL (0 or 1); NaN: none */
     const char *default_text;    /* default of STRING, else NULL */
-    const double *default_array; /* default of NUMBER_ARRAY, else NULL */
+    const double *default_array; /* default of NUMBER_ARRAY or NUMBER_OR_ARRAY, else NULL */
     size_t default_array_len;    /* its length */
 } fl_param_decl;
 

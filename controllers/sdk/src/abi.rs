@@ -35,6 +35,9 @@ pub const FL_PARAM_STRING: u32 = 2;
 pub const FL_PARAM_NUMBER_ARRAY: u32 = 3;
 /// ABI 1.2, declarations only: a number or one per joint (arrives as a number or an array).
 pub const FL_PARAM_PER_JOINT: u32 = 4;
+/// ABI 1.2, declarations only: a number or an array of any length the plugin checks (arrives as
+/// a number or an array).
+pub const FL_PARAM_NUMBER_OR_ARRAY: u32 = 5;
 
 /// ABI 1.2 declaration flag: the scene must set the parameter.
 pub const FL_PARAM_REQUIRED: u32 = 1;
@@ -242,7 +245,8 @@ pub struct FlChannel {
 pub struct FlParamDecl {
     /// Name, `[A-Za-z0-9_]+`.
     pub name: *const c_char,
-    /// One of `FL_PARAM_NUMBER`, `_BOOL`, `_STRING`, `_NUMBER_ARRAY`, `_PER_JOINT`.
+    /// One of `FL_PARAM_NUMBER`, `_BOOL`, `_STRING`, `_NUMBER_ARRAY`, `_PER_JOINT`,
+    /// `_NUMBER_OR_ARRAY`.
     pub kind: u32,
     /// `FL_PARAM_REQUIRED` | `FL_PARAM_MIN_EXCLUSIVE` | `FL_PARAM_MAX_EXCLUSIVE`.
     pub flags: u32,

@@ -24,7 +24,8 @@ use std::ffi::{c_char, CStr};
 
 use crate::abi::{
     FlParamDecl, FL_PARAM_BOOL, FL_PARAM_MAX_EXCLUSIVE, FL_PARAM_MIN_EXCLUSIVE, FL_PARAM_NUMBER,
-    FL_PARAM_NUMBER_ARRAY, FL_PARAM_PER_JOINT, FL_PARAM_REQUIRED, FL_PARAM_STRING,
+    FL_PARAM_NUMBER_ARRAY, FL_PARAM_NUMBER_OR_ARRAY, FL_PARAM_PER_JOINT, FL_PARAM_REQUIRED,
+    FL_PARAM_STRING,
 };
 use crate::ParamValue;
 
@@ -41,6 +42,8 @@ pub enum ParamKind {
     Numbers,
     /// A number (for every joint) or an array of one per joint.
     PerJoint,
+    /// A number or an array of numbers of any length, which the plugin checks (x y z gains).
+    NumberOrArray,
 }
 
 impl ParamKind {
@@ -52,6 +55,7 @@ impl ParamKind {
             FL_PARAM_STRING => Some(Self::Text),
             FL_PARAM_NUMBER_ARRAY => Some(Self::Numbers),
             FL_PARAM_PER_JOINT => Some(Self::PerJoint),
+            FL_PARAM_NUMBER_OR_ARRAY => Some(Self::NumberOrArray),
             _ => None,
         }
     }
@@ -64,6 +68,7 @@ impl ParamKind {
             Self::Text => "a string",
             Self::Numbers => "an array of numbers",
             Self::PerJoint => "a number or an array of one per joint",
+            Self::NumberOrArray => "a number or an array of numbers",
         }
     }
 
@@ -76,7 +81,7 @@ impl ParamKind {
                 | (Self::Text, ParamValue::Text(_))
                 | (Self::Numbers, ParamValue::Numbers(_))
                 | (
-                    Self::PerJoint,
+                    Self::PerJoint | Self::NumberOrArray,
                     ParamValue::Number(_) | ParamValue::Numbers(_)
                 )
         )
@@ -140,6 +145,32 @@ impl ParamSpec {
         Self(d)
     }
 
+    /// A number or an array of numbers of any length (the plugin checks the length), with one
+    /// default (NaN: optional without a default).
+    pub const fn number_or_array(
+        name: &'static CStr,
+        unit: &'static CStr,
+        default: f64,
+        doc: &'static CStr,
+    ) -> Self {
+        let mut d = decl(name, FL_PARAM_NUMBER_OR_ARRAY, unit, doc);
+        d.default_number = default;
+        Self(d)
+    }
+
+    /// A number or an array of numbers of any length, with an array as the default.
+    pub const fn number_or_array_of(
+        name: &'static CStr,
+        unit: &'static CStr,
+        default: &'static [f64],
+        doc: &'static CStr,
+    ) -> Self {
+        let mut d = decl(name, FL_PARAM_NUMBER_OR_ARRAY, unit, doc);
+        d.default_array = default.as_ptr();
+        d.default_array_len = default.len();
+        Self(d)
+    }
+
     /// An array of numbers with a default (empty: optional without a default).
     pub const fn numbers(
         name: &'static CStr,
@@ -160,6 +191,12 @@ impl ParamSpec {
         let mut d = decl(name, FL_PARAM_BOOL, c"", doc);
         d.default_number = if default { 1.0 } else { 0.0 };
         Self(d)
+    }
+
+    /// A boolean without a default: passed only when the scene sets it (the controller picks
+    /// the default, e.g. from another parameter).
+    pub const fn optional_flag(name: &'static CStr, doc: &'static CStr) -> Self {
+        Self(decl(name, FL_PARAM_BOOL, c"", doc))
     }
 
     /// A string with a default.
@@ -358,6 +395,10 @@ impl DeclView {
             ParamKind::Bool => number.map(|x| ParamValue::Bool(x != 0.0)),
             ParamKind::Text => self.default_text.clone().map(ParamValue::Text),
             ParamKind::Numbers => self.default_array.clone().map(ParamValue::Numbers),
+            ParamKind::NumberOrArray => match &self.default_array {
+                Some(v) => Some(ParamValue::Numbers(v.clone())),
+                None => number.map(ParamValue::Number),
+            },
         }
     }
 
@@ -469,6 +510,19 @@ mod tests {
             Some(ParamValue::Numbers(vec![0.0, 0.0, 1.0]))
         );
         assert_eq!(ParamSpec::optional_text(c"path", c"").default_value(), None);
+        assert_eq!(ParamSpec::optional_flag(c"ff", c"").default_value(), None);
+        let gains = ParamSpec::number_or_array(c"k", c"N/m", 4.0, c"").at_least(0.0);
+        assert_eq!(gains.kind(), Some(ParamKind::NumberOrArray));
+        assert_eq!(gains.default_value(), Some(ParamValue::Number(4.0)));
+        let view = unsafe { DeclView::of(gains.raw()) };
+        assert!(view.check(&ParamValue::Numbers(vec![1.0; 5])).is_ok());
+        assert!(view.check(&ParamValue::Number(-1.0)).is_err());
+        assert!(view.check(&ParamValue::Text("x".into())).is_err());
+        let windows = ParamSpec::number_or_array_of(c"w", c"", &[5.0, 3.0], c"");
+        assert_eq!(
+            windows.default_value(),
+            Some(ParamValue::Numbers(vec![5.0, 3.0]))
+        );
         assert_eq!(
             ParamSpec::flag(c"on", true, c"").default_value(),
             Some(ParamValue::Bool(true))

@@ -128,6 +128,15 @@ impl Params {
         }
     }
 
+    /// A declared boolean without a default: `None` when the scene does not set it.
+    pub fn get_optional_bool(&mut self, name: &str) -> Result<Option<bool>, ControllerError> {
+        match self.get(name)? {
+            None => Ok(None),
+            Some(ParamValue::Bool(b)) => Ok(Some(b)),
+            Some(other) => Err(Self::type_error(name, "a boolean", &other)),
+        }
+    }
+
     /// A declared string.
     pub fn get_text(&mut self, name: &str) -> Result<String, ControllerError> {
         self.get_optional_text(name)?.ok_or_else(|| {
@@ -157,7 +166,26 @@ impl Params {
     /// A declared per-joint parameter for `n` joints: a number broadcasts, an array must have
     /// `n` values.
     pub fn get_joints(&mut self, name: &str, n: usize) -> Result<Vec<f64>, ControllerError> {
-        match self.get_some(name)? {
+        let value = self.get_some(name)?;
+        Self::broadcast(name, value, n)
+    }
+
+    /// A declared number-or-array parameter as `n` values (x y z gains: `n = 3`): a number
+    /// broadcasts, an array must have `n` values; `None` when it has no value (no default and
+    /// not set by the scene).
+    pub fn get_vector(
+        &mut self,
+        name: &str,
+        n: usize,
+    ) -> Result<Option<Vec<f64>>, ControllerError> {
+        self.get(name)?
+            .map(|value| Self::broadcast(name, value, n))
+            .transpose()
+    }
+
+    /// `n` copies of a number, or an array of exactly `n` numbers.
+    fn broadcast(name: &str, value: ParamValue, n: usize) -> Result<Vec<f64>, ControllerError> {
+        match value {
             ParamValue::Number(x) => Ok(vec![x; n]),
             ParamValue::Numbers(v) if v.len() == n => Ok(v),
             other => {
@@ -405,5 +433,34 @@ mod tests {
         assert!(p.non_negative_or("neg", 1.0).is_err());
         assert!(p.finite_or("nan", 1.0).is_err());
         assert_eq!(p.positive_or("absent", 2.5), Ok(2.5));
+    }
+
+    #[test]
+    fn declared_getters_read_the_scene_else_the_default() {
+        const SPECS: &[ParamSpec] = &[
+            ParamSpec::number_or_array(c"k_n_m", c"N/m", 400.0, c"").at_least(0.0),
+            ParamSpec::number_or_array(c"lambda_kg", c"kg", f64::NAN, c""),
+            ParamSpec::optional_flag(c"feedforward", c""),
+            ParamSpec::per_joint(c"kp", c"", 2.0, c""),
+        ];
+        let mut p =
+            params(vec![("k_n_m", ParamValue::Numbers(vec![1.0, 2.0, 3.0]))]).with_specs(SPECS);
+        assert_eq!(p.get_vector("k_n_m", 3), Ok(Some(vec![1.0, 2.0, 3.0])));
+        assert!(p.get_vector("k_n_m", 2).is_err());
+        assert_eq!(p.get_vector("lambda_kg", 3), Ok(None));
+        assert_eq!(p.get_optional_bool("feedforward"), Ok(None));
+        assert_eq!(p.get_joints("kp", 2), Ok(vec![2.0; 2]));
+        assert!(p.get_number("undeclared").is_err());
+        assert_eq!(p.finish(), Ok(()));
+        let mut p = params(vec![
+            ("k_n_m", ParamValue::Number(-1.0)),
+            ("feedforward", ParamValue::Bool(true)),
+        ])
+        .with_specs(SPECS);
+        assert_eq!(
+            p.get_vector("k_n_m", 3).map_err(|e| e.to_string()),
+            Err("parameter `k_n_m`: expected a value >= 0, found -1".into())
+        );
+        assert_eq!(p.get_optional_bool("feedforward"), Ok(Some(true)));
     }
 }
