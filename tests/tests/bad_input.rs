@@ -510,8 +510,9 @@ fn check_accepts_a_good_scene_and_rejects_a_bad_one() {
         &stderr,
         &[
             "is not runnable",
-            "controller `test_faults` failed to create",
-            "unknown parameter `unknown_param`",
+            "bad.toml:",
+            "`controller.params.unknown_param`",
+            "unknown parameter `unknown_param` for test_faults",
         ],
     );
 }

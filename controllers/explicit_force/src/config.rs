@@ -1,9 +1,134 @@
 //! The scene parameters of `explicit_force`, read and checked at create.
 
-use forcelab_sdk::{ControllerError, Params};
+use forcelab_sdk::{ControllerError, ParamSpec, Params};
 use nalgebra::Vector3;
+use task_space::settings::VELOCITY_WINDOW;
 
 use crate::law::{ForceGains, ImpactSchedule, Mode};
+
+/// A number ≥ 0 with a default.
+const fn non_negative(
+    name: &'static std::ffi::CStr,
+    unit: &'static std::ffi::CStr,
+    default: f64,
+    doc: &'static std::ffi::CStr,
+) -> ParamSpec {
+    ParamSpec::number(name, unit, default, doc).at_least(0.0)
+}
+
+/// The parameters `explicit_force` accepts (ABI 1.2 declarations).
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::text(
+        c"mode",
+        c"integral",
+        c"proportional, integral, pi, pd, pd_filtered, lowpass2 or impact",
+    ),
+    ParamSpec::numbers(
+        c"force_axis",
+        c"",
+        &[0.0, 0.0, -1.0],
+        c"force direction, 3 numbers (normalised, non-zero), in force_axis_frame",
+    ),
+    ParamSpec::text(
+        c"force_axis_frame",
+        c"world",
+        c"frame of force_axis: world, or tool (turns with robot.tool_link)",
+    ),
+    ParamSpec::number(
+        c"force_n",
+        c"N",
+        10.0,
+        c"reference force when the scene has no force_n reference channel",
+    ),
+    non_negative(c"kfp", c"", 0.5, c"K_fp, proportional force gain"),
+    non_negative(c"kfi_1_s", c"1/s", 22.5, c"K_fi, integral force gain"),
+    non_negative(c"kfd_s", c"s", 0.0, c"K_fd, derivative force gain"),
+    non_negative(
+        c"kv_n_s_m",
+        c"N*s/m",
+        0.0,
+        c"K_v, active damping along the axis in force control",
+    ),
+    ParamSpec::optional_flag(
+        c"feedforward",
+        c"add f_c (default: true for proportional, pd, pd_filtered; false otherwise)",
+    ),
+    ParamSpec::number(
+        c"filter_a_rad_s",
+        c"rad/s",
+        10.0,
+        c"a of the filter a/(s+a)",
+    )
+    .above(0.0),
+    ParamSpec::number(c"impact_gain", c"", -0.5, c"K_fp of the impact phase (< 0)").below(0.0),
+    non_negative(
+        c"impact_duration_s",
+        c"s",
+        0.15,
+        c"negative-gain impact phase",
+    ),
+    non_negative(
+        c"blend_duration_s",
+        c"s",
+        0.15,
+        c"blend to integral control",
+    ),
+    non_negative(
+        c"kp_pos_n_m",
+        c"N/m",
+        20000.0,
+        c"eq. 25 stiffness, translation",
+    ),
+    non_negative(
+        c"kd_pos_n_s_m",
+        c"N*s/m",
+        150.0,
+        c"eq. 25 damping, translation",
+    ),
+    non_negative(
+        c"kp_rot_nm_rad",
+        c"N*m/rad",
+        50.0,
+        c"eq. 25 stiffness, rotation",
+    ),
+    non_negative(
+        c"kd_rot_nm_s_rad",
+        c"N*m*s/rad",
+        0.3,
+        c"eq. 25 damping, rotation",
+    ),
+    ParamSpec::number(
+        c"approach_velocity_m_s",
+        c"m/s",
+        0.002,
+        c"approach speed along the axis in position mode (may be 0 or negative)",
+    ),
+    ParamSpec::number(
+        c"switch_on_n",
+        c"N",
+        2.0,
+        c"enter force control above this force",
+    ),
+    ParamSpec::number(
+        c"switch_off_n",
+        c"N",
+        1.0,
+        c"leave force control below this force (<= switch_on_n)",
+    ),
+    ParamSpec::number(
+        c"switch_rate_hz",
+        c"Hz",
+        150.0,
+        c"rate of the hybrid switch",
+    )
+    .above(0.0),
+    ParamSpec::flag(
+        c"bidirectional",
+        true,
+        c"leave force control below switch_off_n",
+    ),
+    VELOCITY_WINDOW,
+];
 
 /// Gains of the first-order impedance (Cartesian PD, eq. 25) on the position-controlled
 /// directions.
@@ -84,7 +209,7 @@ pub struct Config {
 }
 
 fn axis(p: &mut Params) -> Result<Vector3<f64>, ControllerError> {
-    let v = p.numbers("force_axis")?.unwrap_or(vec![0.0, 0.0, -1.0]);
+    let v = p.get_numbers("force_axis")?;
     let bad = |why: &str| ControllerError::new(format!("parameter `force_axis`: {why}"));
     let [x, y, z] = v[..] else {
         return Err(bad(&format!("expected 3 numbers, found {}", v.len())));
@@ -99,41 +224,35 @@ fn axis(p: &mut Params) -> Result<Vector3<f64>, ControllerError> {
 }
 
 fn impact(p: &mut Params) -> Result<ImpactSchedule, ControllerError> {
-    let gain = p.finite_or("impact_gain", -0.5)?;
-    if gain >= 0.0 {
-        return Err(ControllerError::new(format!(
-            "parameter `impact_gain`: the impact phase uses a negative proportional gain, found {gain}"
-        )));
-    }
     Ok(ImpactSchedule {
-        gain,
-        impact_duration_s: p.non_negative_or("impact_duration_s", 0.15)?,
-        blend_duration_s: p.non_negative_or("blend_duration_s", 0.15)?,
+        gain: p.get_number("impact_gain")?,
+        impact_duration_s: p.get_number("impact_duration_s")?,
+        blend_duration_s: p.get_number("blend_duration_s")?,
     })
 }
 
 fn force_gains(p: &mut Params) -> Result<ForceGains, ControllerError> {
     Ok(ForceGains {
-        kfp: p.non_negative_or("kfp", 0.5)?,
-        kfi_1_s: p.non_negative_or("kfi_1_s", 22.5)?,
-        kfd_s: p.non_negative_or("kfd_s", 0.0)?,
-        kv_n_s_m: p.non_negative_or("kv_n_s_m", 0.0)?,
+        kfp: p.get_number("kfp")?,
+        kfi_1_s: p.get_number("kfi_1_s")?,
+        kfd_s: p.get_number("kfd_s")?,
+        kv_n_s_m: p.get_number("kv_n_s_m")?,
         impact: impact(p)?,
     })
 }
 
 fn position(p: &mut Params) -> Result<PositionGains, ControllerError> {
     Ok(PositionGains {
-        kp_n_m: p.non_negative_or("kp_pos_n_m", 20000.0)?,
-        kd_n_s_m: p.non_negative_or("kd_pos_n_s_m", 150.0)?,
-        kp_nm_rad: p.non_negative_or("kp_rot_nm_rad", 50.0)?,
-        kd_nm_s_rad: p.non_negative_or("kd_rot_nm_s_rad", 0.3)?,
+        kp_n_m: p.get_number("kp_pos_n_m")?,
+        kd_n_s_m: p.get_number("kd_pos_n_s_m")?,
+        kp_nm_rad: p.get_number("kp_rot_nm_rad")?,
+        kd_nm_s_rad: p.get_number("kd_rot_nm_s_rad")?,
     })
 }
 
 fn switch(p: &mut Params) -> Result<SwitchConfig, ControllerError> {
-    let on_n = p.finite_or("switch_on_n", 2.0)?;
-    let off_n = p.finite_or("switch_off_n", 1.0)?;
+    let on_n = p.get_number("switch_on_n")?;
+    let off_n = p.get_number("switch_off_n")?;
     if off_n > on_n {
         return Err(ControllerError::new(format!(
             "parameters `switch_off_n` ({off_n}) must be <= `switch_on_n` ({on_n})"
@@ -142,25 +261,26 @@ fn switch(p: &mut Params) -> Result<SwitchConfig, ControllerError> {
     Ok(SwitchConfig {
         on_n,
         off_n,
-        rate_hz: p.positive_or("switch_rate_hz", 150.0)?,
-        bidirectional: p.bool_or("bidirectional", true)?,
+        rate_hz: p.get_number("switch_rate_hz")?,
+        bidirectional: p.get_bool("bidirectional")?,
     })
 }
 
 impl Config {
     /// Reads every parameter (not calling [`Params::finish`]) for a robot of `n` joints.
     pub fn read(p: &mut Params, n: usize) -> Result<Self, ControllerError> {
-        let mode = Mode::parse(&p.string_or("mode", "integral")?)?;
+        let mode = Mode::parse(&p.get_text("mode")?)?;
+        let feedforward = p.get_optional_bool("feedforward")?;
         Ok(Self {
             mode,
             force_axis: axis(p)?,
-            axis_frame: AxisFrame::parse(&p.string_or("force_axis_frame", "world")?)?,
-            force_n: p.finite_or("force_n", 10.0)?,
+            axis_frame: AxisFrame::parse(&p.get_text("force_axis_frame")?)?,
+            force_n: p.get_number("force_n")?,
             gains: force_gains(p)?,
-            feedforward: p.bool_or("feedforward", mode.default_feedforward())?,
-            filter_a_rad_s: p.positive_or("filter_a_rad_s", 10.0)?,
+            feedforward: feedforward.unwrap_or(mode.default_feedforward()),
+            filter_a_rad_s: p.get_number("filter_a_rad_s")?,
             position: position(p)?,
-            approach_velocity_m_s: p.finite_or("approach_velocity_m_s", 0.002)?,
+            approach_velocity_m_s: p.get_number("approach_velocity_m_s")?,
             switch: switch(p)?,
             velocity_window: task_space::settings::windows(p, n)?,
         })
@@ -177,7 +297,8 @@ mod tests {
         let mut p = Params::new(
             "explicit_force",
             values.into_iter().map(|(k, v)| (k.to_owned(), v)),
-        );
+        )
+        .with_specs(PARAMS);
         Config::read(&mut p, 7)
             .and_then(|c| p.finish().map(|()| c))
             .map_err(|e| e.to_string())
@@ -219,13 +340,12 @@ mod tests {
         assert!(err("force_axis", ParamValue::Numbers(vec![0.0; 3])).contains("non-zero"));
         assert!(err("force_axis", ParamValue::Numbers(vec![1.0])).contains("3 numbers"));
         assert!(err("force_axis_frame", ParamValue::Text("base".into())).contains("world or tool"));
-        assert!(err("impact_gain", ParamValue::Number(0.5)).contains("negative"));
+        assert!(err("impact_gain", ParamValue::Number(0.5)).contains("expected a value < 0"));
         assert!(err("switch_off_n", ParamValue::Number(3.0)).contains("<= `switch_on_n`"));
-        assert!(
-            err("kfp", ParamValue::Number(-1.0)).contains("`kfp`: expected a finite number >= 0")
-        );
+        assert!(err("kfp", ParamValue::Number(-1.0)).contains("`kfp`: expected a value >= 0"));
         assert!(err("velocity_window", ParamValue::Numbers(vec![2.5])).contains("whole"));
         assert!(err("velocity_window", ParamValue::Text("x".into())).contains("or an array"));
+        assert!(err("feedforward", ParamValue::Number(1.0)).contains("expected a boolean"));
         assert!(err("kfpp", ParamValue::Number(1.0)).starts_with("unknown parameter `kfpp`"));
     }
 }

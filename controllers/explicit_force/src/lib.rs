@@ -33,7 +33,7 @@
 //! Log channels (the paper's legend): `RefForc` (N), `MezForc` (N), `Filter_Forc` (N), `Fdot`
 //! (N/s), `MezXVel` (m/s), `MezP` (m), `SHybrid` (1 force, 0 position), `force_cmd` (N, log
 //! column `ctl_force_cmd_n`: the force commanded along the axis, by the force law or the
-//! impedance). Parameters: see `controllers/README.md`.
+//! impedance). Parameters: [`config::PARAMS`] and `controllers/README.md`.
 
 pub mod cartesian;
 pub mod config;
@@ -44,7 +44,7 @@ pub mod switch;
 
 use forcelab_sdk::{
     export_controller, Channel, ChannelRole, Controller, ControllerError, CreateContext, Model,
-    StepInput, StepOutput, StepStatus,
+    ParamSpec, StepInput, StepOutput, StepStatus,
 };
 use task_space::setup::{model_services, requirement, tool_link};
 const PLUGIN: &str = "explicit_force";
@@ -72,6 +72,8 @@ fn requirements(ctx: &CreateContext<'_>) -> Result<(Links, Model), ControllerErr
 }
 
 impl Controller for ExplicitForce {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(config::PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         let n = ctx.robot().n_joints();
         let cfg = Config::read(ctx.params(), n)?;

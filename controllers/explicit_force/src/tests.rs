@@ -57,6 +57,7 @@ fn params(values: &[(&str, ParamValue)]) -> Params {
         "explicit_force",
         values.iter().map(|(k, v)| ((*k).to_owned(), v.clone())),
     )
+    .with_specs(crate::config::PARAMS)
 }
 
 fn core(values: &[(&str, ParamValue)], refs: &[&str]) -> Core {

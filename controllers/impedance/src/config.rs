@@ -1,10 +1,54 @@
 //! The scene parameters of `impedance`, read and checked at create.
 
-use forcelab_sdk::{ControllerError, Params};
+use forcelab_sdk::{ControllerError, ParamSpec, Params};
 use nalgebra::Vector6;
 
 use crate::cartesian::Resolution;
-use crate::settings::{axes, mode, positive_axes, positive_axes_or, six, windows};
+use crate::settings::{axes, mode, optional_axes, six, windows, VELOCITY_WINDOW};
+
+/// The parameters `impedance` accepts (ABI 1.2 declarations). The triples take a number for all
+/// three world axes or three numbers (x y z; rotations about x y z).
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::text(
+        c"mode",
+        c"dynamics",
+        c"\"dynamics\" (eq. 20) or \"steady_state\" (eq. 22)",
+    ),
+    ParamSpec::number_or_array(c"m_kg", c"kg", 1.0, c"diagonal M, translation").above(0.0),
+    ParamSpec::number_or_array(c"m_rot_kg_m2", c"kg*m^2", 0.1, c"diagonal M, rotation").above(0.0),
+    ParamSpec::number_or_array(c"c_n_s_m", c"N*s/m", 40.0, c"diagonal C, translation")
+        .at_least(0.0),
+    ParamSpec::number_or_array(
+        c"c_rot_nm_s_rad",
+        c"N*m*s/rad",
+        2.0,
+        c"diagonal C, rotation",
+    )
+    .at_least(0.0),
+    ParamSpec::number_or_array(c"k_n_m", c"N/m", 400.0, c"diagonal K, translation").at_least(0.0),
+    ParamSpec::number_or_array(c"k_rot_nm_rad", c"N*m/rad", 40.0, c"diagonal K, rotation")
+        .at_least(0.0),
+    ParamSpec::number_or_array(
+        c"lambda_kg",
+        c"kg",
+        f64::NAN,
+        c"diagonal Lambda, translation (steady_state only; default M)",
+    )
+    .above(0.0),
+    ParamSpec::number_or_array(
+        c"lambda_rot_kg_m2",
+        c"kg*m^2",
+        f64::NAN,
+        c"diagonal Lambda, rotation (steady_state only; default M)",
+    )
+    .above(0.0),
+    ParamSpec::flag(
+        c"use_force",
+        true,
+        c"f_m from the F/T sensor (needs [robot.sensor]); false: f_m = 0",
+    ),
+    VELOCITY_WINDOW,
+];
 
 /// Which form of second-order impedance control (Volpe & Khosla §3.2–3.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,6 +91,27 @@ pub struct Config {
     pub velocity_window: Vec<usize>,
 }
 
+/// Λ of the steady-state law from `lambda_kg` and `lambda_rot_kg_m2` (default `M`); in dynamics
+/// mode, which has no Λ, setting either is an error.
+fn lambda(p: &mut Params, mode: Mode, m: &Vector6<f64>) -> Result<Vector6<f64>, ControllerError> {
+    let linear = optional_axes(p, "lambda_kg")?;
+    let angular = optional_axes(p, "lambda_rot_kg_m2")?;
+    if mode == Mode::Dynamics {
+        if let Some(name) = [("lambda_kg", linear), ("lambda_rot_kg_m2", angular)]
+            .iter()
+            .find_map(|(name, v)| v.map(|_| *name))
+        {
+            return Err(ControllerError::new(format!(
+                "parameter `{name}`: only for mode = \"steady_state\" (dynamics mode has no Lambda)"
+            )));
+        }
+    }
+    Ok(six(
+        linear.unwrap_or_else(|| m.fixed_rows::<3>(0).into_owned()),
+        angular.unwrap_or_else(|| m.fixed_rows::<3>(3).into_owned()),
+    ))
+}
+
 impl Config {
     /// Reads every parameter (not calling [`Params::finish`]) for a robot of `n` joints.
     pub fn read(p: &mut Params, n: usize) -> Result<Self, ControllerError> {
@@ -56,28 +121,17 @@ impl Config {
                 ("dynamics", Mode::Dynamics),
                 ("steady_state", Mode::SteadyState),
             ],
-            "dynamics",
         )?;
-        let m = six(
-            positive_axes(p, "m_kg", 1.0)?,
-            positive_axes(p, "m_rot_kg_m2", 0.1)?,
-        );
-        let c = six(axes(p, "c_n_s_m", 40.0)?, axes(p, "c_rot_nm_s_rad", 2.0)?);
-        let k = six(axes(p, "k_n_m", 400.0)?, axes(p, "k_rot_nm_rad", 40.0)?);
-        let lambda = match mode {
-            Mode::Dynamics => m,
-            Mode::SteadyState => six(
-                positive_axes_or(p, "lambda_kg", m.fixed_rows::<3>(0).into_owned())?,
-                positive_axes_or(p, "lambda_rot_kg_m2", m.fixed_rows::<3>(3).into_owned())?,
-            ),
-        };
+        let m = six(axes(p, "m_kg")?, axes(p, "m_rot_kg_m2")?);
+        let c = six(axes(p, "c_n_s_m")?, axes(p, "c_rot_nm_s_rad")?);
+        let k = six(axes(p, "k_n_m")?, axes(p, "k_rot_nm_rad")?);
         Ok(Self {
             mode,
             m,
             c,
             k,
-            lambda,
-            use_force: p.bool_or("use_force", true)?,
+            lambda: lambda(p, mode, &m)?,
+            use_force: p.get_bool("use_force")?,
             velocity_window: windows(p, n)?,
         })
     }

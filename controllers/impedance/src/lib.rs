@@ -31,7 +31,8 @@
 //!
 //! Log channels: `MezP_tool_x|y|z` (m, measured tool position), `RefP_tool_x|y|z` (m,
 //! commanded), `MezXVel_tool_x|y|z` (m/s), `pos_err` (m, `|x_c − x_m|`), `MezForc` (N, the
-//! measured force along −z, i.e. pushing down). Parameters: see `controllers/README.md`.
+//! measured force along −z, i.e. pushing down). Parameters: [`config::PARAMS`] and
+//! `controllers/README.md`.
 #![forbid(unsafe_code)]
 
 pub mod config;
@@ -39,8 +40,8 @@ pub mod law;
 pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
-    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, ParamSpec,
+    StepInput, StepOutput, StepStatus,
 };
 use task_space::setup::{model_services, requirement, tool_link};
 const PLUGIN: &str = "impedance";
@@ -74,6 +75,8 @@ fn requirements(
 }
 
 impl Controller for Impedance {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(config::PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         let n = ctx.robot().n_joints();
         let cfg = Config::read(ctx.params(), n)?;

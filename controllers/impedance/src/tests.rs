@@ -10,7 +10,8 @@ fn config(values: &[(&str, ParamValue)]) -> Result<Config, String> {
     let mut p = Params::new(
         "impedance",
         values.iter().map(|(k, v)| ((*k).to_owned(), v.clone())),
-    );
+    )
+    .with_specs(config::PARAMS);
     Config::read(&mut p, 6)
         .and_then(|c| p.finish().map(|()| c))
         .map_err(|e| e.to_string())
@@ -137,10 +138,20 @@ fn a_singular_jacobian_is_an_error_in_dynamics_mode_only() {
 fn parameters_are_checked_per_mode() {
     let err = |v: &[(&str, ParamValue)]| config(v).err().unwrap_or_default();
     let lambda = ("lambda_kg", ParamValue::Number(10.0));
-    assert!(err(std::slice::from_ref(&lambda)).starts_with("unknown parameter `lambda_kg`"));
+    let msg = err(std::slice::from_ref(&lambda));
+    assert!(
+        msg.contains("`lambda_kg`: only for mode = \"steady_state\""),
+        "{msg}"
+    );
     assert!(config(&[("mode", text("steady_state")), lambda]).is_ok());
     assert!(err(&[("mode", text("fast"))]).contains("unknown mode \"fast\""));
-    assert!(err(&[("m_kg", ParamValue::Number(0.0))]).contains("`m_kg`: must be finite and > 0"));
+    let msg = err(&[("m_kg", ParamValue::Number(0.0))]);
+    assert!(
+        msg.contains("`m_kg`: expected a value > 0, found 0"),
+        "{msg}"
+    );
+    let msg = err(&[("m_kgg", ParamValue::Number(1.0))]);
+    assert!(msg.starts_with("unknown parameter `m_kgg`"), "{msg}");
     assert!(err(&[("k_n_m", ParamValue::Numbers(vec![1.0; 2]))]).contains("array of 3"));
     let c = config(&[]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!((c.mode, c.use_force), (config::Mode::Dynamics, true));
@@ -154,7 +165,8 @@ fn create_names_what_is_missing() {
         let mut p = Params::new(
             "impedance",
             values.into_iter().map(|(k, v)| (k.to_owned(), v)),
-        );
+        )
+        .with_specs(config::PARAMS);
         Impedance::create(&mut CreateContext::new(0.01, 0, robot, &mut p, &[]))
             .err()
             .map(|e| e.to_string())

@@ -1,7 +1,7 @@
 //! The `jic` plugin's scene parameters (`[controller.params]`), parsed and checked at create.
 
-use forcelab_sdk::{ControllerError, Params};
-use jic_core::rig::{Design, N_STATES};
+use forcelab_sdk::{ControllerError, ParamSpec, Params};
+use jic_core::rig::{Design, N_STATES, SEED_ALPHA_HAT_RATE_N_S, SEED_F_D_N, SEED_SIGMA};
 
 /// Which law turns the estimate into the control force (README §9).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -78,28 +78,125 @@ fn choice<T: Copy>(name: &str, value: &str, options: &[(&str, T)]) -> Result<T, 
 /// Default diag(Q) on [x_r, x_s, ẋ_r, ẋ_s, x_e, ẋ_e, z, ξ] in SI units (README §10).
 pub const DEFAULT_Q: [f64; N_STATES] = [1.0, 1.0, 10.0, 1e-3, 1e-6, 1e-9, 1e-6, 1.0];
 
+/// A number > 0 with a default.
+const fn positive(
+    name: &'static std::ffi::CStr,
+    unit: &'static std::ffi::CStr,
+    default: f64,
+    doc: &'static std::ffi::CStr,
+) -> ParamSpec {
+    ParamSpec::number(name, unit, default, doc).above(0.0)
+}
+
+/// The parameters `jic` accepts (ABI 1.2 declarations; README §10 explains each).
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::numbers(
+        c"q_diag",
+        c"SI",
+        &DEFAULT_Q,
+        c"diag(Q) on [x_r, x_s, xd_r, xd_s, x_e, xd_e, z, xi], 8 numbers",
+    )
+    .at_least(0.0),
+    positive(c"r", c"1/N^2", 1.0, c"R of the JLQ cost"),
+    positive(
+        c"sigma",
+        c"1/N",
+        SEED_SIGMA,
+        c"steepness sigma of phi (Fig. 2)",
+    ),
+    ParamSpec::number(
+        c"alpha_hat_rate_n_s",
+        c"N/s",
+        SEED_ALPHA_HAT_RATE_N_S,
+        c"the frozen alpha-hat rate of the transition rates",
+    ),
+    ParamSpec::number(c"f_d_n", c"N", SEED_F_D_N, c"desired contact force f_d"),
+    ParamSpec::number(c"free_push_n", c"N", 0.0, c"explicit free-mode push f_push"),
+    ParamSpec::text(
+        c"law",
+        c"expected",
+        c"expected, weighted or regime (README section 9)",
+    ),
+    ParamSpec::text(
+        c"observer",
+        c"full",
+        c"full, reduced or differencing (README section 11)",
+    ),
+    ParamSpec::flag(
+        c"bias",
+        true,
+        c"bias terms (false: no feed-forward k and no push)",
+    ),
+    positive(
+        c"filter_tau_s",
+        c"s",
+        0.02,
+        c"time constant tau_f of the force filter",
+    ),
+    ParamSpec::number(
+        c"threshold_n",
+        c"N",
+        0.1,
+        c"regime threshold nu on the filtered force",
+    ),
+    ParamSpec::number(
+        c"expected_surface_rad",
+        c"rad",
+        0.0,
+        c"beam angle where the controller expects the surface",
+    ),
+    ParamSpec::number(
+        c"initial_estimate_rad",
+        c"rad",
+        f64::NAN,
+        c"the observer's initial beam angle (default: the first measurement)",
+    ),
+    positive(c"lever_m", c"m", 0.40, c"pivot to contact point L"),
+    positive(
+        c"servo_gain_nm_per_rad_s",
+        c"N*m*s/rad",
+        0.06 * 30.0 * 0.75 * 3.7234,
+        c"rate-servo torque per rate error K_t*N*eta*K_p",
+    ),
+    ParamSpec::number(
+        c"force_sign",
+        c"",
+        1.0,
+        c"sign of the gauge's wrench[1] that reads a push on the block as positive",
+    ),
+    positive(c"max_rate_rad_s", c"rad/s", 3.0, c"rate command limit"),
+    positive(
+        c"observer_w",
+        c"(m/s^2)^2*s",
+        1e3,
+        c"observer process noise on the velocity rows (W)",
+    ),
+    positive(
+        c"observer_v",
+        c"m^2*s",
+        1e-8,
+        c"observer position-measurement noise (V)",
+    ),
+];
+
 impl Config {
-    /// Reads every parameter (see the crate docs for names and defaults); unknown names are
-    /// an error.
+    /// Reads every parameter (declared in [`PARAMS`]); unknown names are an error.
     pub fn from_params(p: &mut Params) -> Result<Self, ControllerError> {
         let mut design = Design::seed();
-        design.q_diag = DEFAULT_Q;
-        if let Some(q) = p.numbers("q_diag")? {
-            design.q_diag = q.try_into().map_err(|q: Vec<f64>| {
-                ControllerError::new(format!(
-                    "parameter `q_diag` needs {N_STATES} numbers, found {}",
-                    q.len()
-                ))
-            })?;
-        }
-        design.r = p.positive_or("r", 1.0)?;
-        design.sigma = p.positive_or("sigma", design.sigma)?;
-        design.alpha_hat_rate = p.finite_or("alpha_hat_rate_n_s", design.alpha_hat_rate)?;
-        design.f_d = p.finite_or("f_d_n", design.f_d)?;
-        design.f_push = p.finite_or("free_push_n", 0.0)?;
+        design.q_diag = p.get_numbers("q_diag")?.try_into().map_err(|q: Vec<f64>| {
+            ControllerError::new(format!(
+                "parameter `q_diag` needs {N_STATES} numbers, found {}",
+                q.len()
+            ))
+        })?;
+        design.r = p.get_number("r")?;
+        design.sigma = p.get_number("sigma")?;
+        design.alpha_hat_rate = p.get_number("alpha_hat_rate_n_s")?;
+        design.f_d = p.get_number("f_d_n")?;
+        design.f_push = p.get_number("free_push_n")?;
         let law = choice(
             "law",
-            &p.string_or("law", "expected")?,
+            &p.get_text("law")?,
             &[
                 ("expected", Law::Expected),
                 ("weighted", Law::Weighted),
@@ -108,14 +205,14 @@ impl Config {
         )?;
         let observer = choice(
             "observer",
-            &p.string_or("observer", "full")?,
+            &p.get_text("observer")?,
             &[
                 ("full", ObserverKind::Full),
                 ("reduced", ObserverKind::Reduced),
                 ("differencing", ObserverKind::Differencing),
             ],
         )?;
-        let bias = p.bool_or("bias", true)?;
+        let bias = p.get_bool("bias")?;
         if !bias {
             design.f_push = 0.0;
         }
@@ -124,17 +221,16 @@ impl Config {
             law,
             observer,
             bias,
-            filter_tau_s: p.positive_or("filter_tau_s", 0.02)?,
-            threshold_n: p.finite_or("threshold_n", 0.1)?,
-            expected_surface_rad: p.finite_or("expected_surface_rad", 0.0)?,
-            lever_m: p.positive_or("lever_m", 0.40)?,
-            servo_gain_nm_s_rad: p
-                .positive_or("servo_gain_nm_per_rad_s", 0.06 * 30.0 * 0.75 * 3.7234)?,
-            force_sign: p.finite_or("force_sign", 1.0)?,
-            max_rate_rad_s: p.positive_or("max_rate_rad_s", 3.0)?,
-            observer_w: p.positive_or("observer_w", 1e3)?,
-            observer_v: p.positive_or("observer_v", 1e-8)?,
-            initial_estimate_rad: p.number("initial_estimate_rad")?,
+            filter_tau_s: p.get_number("filter_tau_s")?,
+            threshold_n: p.get_number("threshold_n")?,
+            expected_surface_rad: p.get_number("expected_surface_rad")?,
+            lever_m: p.get_number("lever_m")?,
+            servo_gain_nm_s_rad: p.get_number("servo_gain_nm_per_rad_s")?,
+            force_sign: p.get_number("force_sign")?,
+            max_rate_rad_s: p.get_number("max_rate_rad_s")?,
+            observer_w: p.get_number("observer_w")?,
+            observer_v: p.get_number("observer_v")?,
+            initial_estimate_rad: p.get_optional_number("initial_estimate_rad")?,
         };
         p.finish()?;
         Ok(cfg)

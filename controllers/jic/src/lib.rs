@@ -22,7 +22,7 @@ pub mod observer;
 
 use forcelab_sdk::{
     export_controller, Channel, ChannelRole, CommandKind, Controller, ControllerError,
-    CreateContext, StepInput, StepOutput, StepStatus,
+    CreateContext, ParamSpec, StepInput, StepOutput, StepStatus,
 };
 use jic_core::rig::{idx, BeamRig};
 
@@ -56,6 +56,8 @@ fn nominal_rig(ctx: &CreateContext<'_>, cfg: &Config) -> Result<BeamRig, Control
 }
 
 impl Controller for Jic {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(config::PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         if ctx.robot().command_kind != CommandKind::JointRate {
             return Err(ControllerError::new(

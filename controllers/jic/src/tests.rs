@@ -7,7 +7,8 @@ const T: f64 = 0.018;
 fn create(kind: CommandKind, values: Vec<(&str, ParamValue)>) -> Result<Jic, ControllerError> {
     let mut robot = RobotInfo::with_joints(&["beam_joint"]);
     robot.command_kind = kind;
-    let mut params = Params::new("jic", values.into_iter().map(|(k, v)| (k.to_owned(), v)));
+    let mut params = Params::new("jic", values.into_iter().map(|(k, v)| (k.to_owned(), v)))
+        .with_specs(config::PARAMS);
     Jic::create(&mut CreateContext::new(T, 0, &robot, &mut params, &[]))
 }
 

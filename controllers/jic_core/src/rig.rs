@@ -270,15 +270,22 @@ pub struct Design {
     pub f_push: f64,
 }
 
+/// σ of the seed design, 1/N.
+pub const SEED_SIGMA: f64 = 1e-11;
+/// α̂̇ of the seed design, N/s.
+pub const SEED_ALPHA_HAT_RATE_N_S: f64 = 100.0;
+/// f_d of the seed design, N.
+pub const SEED_F_D_N: f64 = 4.0;
+
 impl Design {
     /// Seed-like design: small Q, σ = 1e-11, f_d = 4, no push.
     pub fn seed() -> Self {
         Self {
             q_diag: [1.0, 1.0, 1e-3, 1e-3, 1e-6, 1e-9, 1e-6, 1.0],
             r: 1.0,
-            sigma: 1e-11,
-            alpha_hat_rate: 100.0,
-            f_d: 4.0,
+            sigma: SEED_SIGMA,
+            alpha_hat_rate: SEED_ALPHA_HAT_RATE_N_S,
+            f_d: SEED_F_D_N,
             d0_hat: 0.0,
             f_push: 0.0,
         }

@@ -2,18 +2,41 @@
 //! term), `τ = K_p (q_ref − q) − K_d q̇_est + g(q)`, with `q̇_est` by n-cycle differencing
 //! (eq. 27).
 //!
-//! Parameters: `kp_nm_rad` (scalar or per joint, default 200), `kd_nm_s_rad` (default 20),
-//! `gravity_compensation` (default true, needs the model services), `velocity_window` (n of
-//! eq. 27, scalar or per joint, default 1). Reference: channel `q_<joint>` (rad) where the scene
-//! defines it, else the position measured at tick 0. Log channels: `q_err_<joint>` (rad).
+//! Parameters: [`PARAMS`] (`kp_nm_rad`, `kd_nm_s_rad`, `gravity_compensation`,
+//! `velocity_window`, with their units, defaults and ranges). Reference: channel `q_<joint>`
+//! (rad) where the scene defines it, else the position measured at tick 0. Log channels:
+//! `q_err_<joint>` (rad).
 
 use forcelab_sdk::{
     export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext,
-    DifferencingVelocity, Model, Params, StepInput, StepOutput, StepStatus,
+    DifferencingVelocity, Model, ParamSpec, Params, StepInput, StepOutput, StepStatus,
 };
 
-/// Largest accepted `velocity_window`, cycles.
-const MAX_VELOCITY_WINDOW: f64 = 10_000.0;
+/// The parameters `joint_pd` accepts (ABI 1.2 declarations): the host checks the scene against
+/// them and fills in the defaults.
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::per_joint(c"kp_nm_rad", c"N*m/rad", 200.0, c"K_p, stiffness per joint")
+        .at_least(0.0),
+    ParamSpec::per_joint(
+        c"kd_nm_s_rad",
+        c"N*m*s/rad",
+        20.0,
+        c"K_d, damping per joint",
+    )
+    .at_least(0.0),
+    ParamSpec::flag(
+        c"gravity_compensation",
+        true,
+        c"add g(q) (needs the host's model services)",
+    ),
+    ParamSpec::per_joint(
+        c"velocity_window",
+        c"cycles",
+        1.0,
+        c"n of eq. 27 per joint, a whole number",
+    )
+    .range(1.0, 10_000.0),
+];
 
 /// The joint PD controller.
 pub struct JointPd {
@@ -31,31 +54,17 @@ pub struct JointPd {
     gravity_nm: Vec<f64>,
 }
 
-fn gains(
-    params: &mut Params,
-    name: &str,
-    n: usize,
-    default: f64,
-) -> Result<Vec<f64>, ControllerError> {
-    let values = params.per_joint(name, n, default)?;
-    match values.iter().find(|k| !(k.is_finite() && **k >= 0.0)) {
-        Some(bad) => Err(ControllerError::new(format!(
-            "parameter `{name}`: gains must be finite and >= 0, found {bad}"
-        ))),
-        None => Ok(values),
-    }
-}
-
+/// `velocity_window` per joint: whole numbers (the range is declared in [`PARAMS`]).
 fn windows(params: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError> {
-    let values = params.per_joint("velocity_window", n, 1.0)?;
-    values
+    params
+        .get_joints("velocity_window", n)?
         .iter()
         .map(|&w| {
-            if w.fract() == 0.0 && (1.0..=MAX_VELOCITY_WINDOW).contains(&w) {
+            if w.fract() == 0.0 {
                 Ok(w as usize)
             } else {
                 Err(ControllerError::new(format!(
-                    "parameter `velocity_window`: expected whole numbers of cycles in 1..={MAX_VELOCITY_WINDOW}, found {w}"
+                    "parameter `velocity_window`: expected whole numbers of cycles, found {w}"
                 )))
             }
         })
@@ -63,7 +72,7 @@ fn windows(params: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError>
 }
 
 fn gravity_model(ctx: &mut CreateContext<'_>) -> Result<Option<Model>, ControllerError> {
-    if !ctx.params().bool_or("gravity_compensation", true)? {
+    if !ctx.params().get_bool("gravity_compensation")? {
         return Ok(None);
     }
     ctx.model().map(Some).ok_or_else(|| {
@@ -74,6 +83,8 @@ fn gravity_model(ctx: &mut CreateContext<'_>) -> Result<Option<Model>, Controlle
 }
 
 impl Controller for JointPd {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         if ctx.robot().command_kind != CommandKind::JointTorque {
             return Err(ControllerError::new(
@@ -82,8 +93,8 @@ impl Controller for JointPd {
         }
         let joints = ctx.robot().joint_names.clone();
         let n = joints.len();
-        let kp_nm_rad = gains(ctx.params(), "kp_nm_rad", n, 200.0)?;
-        let kd_nm_s_rad = gains(ctx.params(), "kd_nm_s_rad", n, 20.0)?;
+        let kp_nm_rad = ctx.params().get_joints("kp_nm_rad", n)?;
+        let kd_nm_s_rad = ctx.params().get_joints("kd_nm_s_rad", n)?;
         let model = gravity_model(ctx)?;
         let windows = windows(ctx.params(), n)?;
         ctx.params().finish()?;
@@ -162,7 +173,8 @@ mod tests {
         let mut params = Params::new(
             "joint_pd",
             values.into_iter().map(|(k, v)| (k.to_owned(), v)),
-        );
+        )
+        .with_specs(PARAMS);
         let refs: Vec<String> = references.iter().map(|s| (*s).to_owned()).collect();
         JointPd::create(&mut CreateContext::new(0.5, 0, &robot, &mut params, &refs))
     }
@@ -216,7 +228,7 @@ mod tests {
         };
         assert!(
             msg(vec![no_gravity(), ("kpp", ParamValue::Number(1.0))]).starts_with(
-                "unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, kd_nm_s_rad"
+                "unknown parameter `kpp` for controller joint_pd (known: kp_nm_rad, kd_nm_s_rad, gravity_compensation, velocity_window)"
             )
         );
         assert!(msg(vec![]).contains("needs the host's model services"));
@@ -224,11 +236,16 @@ mod tests {
             no_gravity(),
             ("velocity_window", ParamValue::Number(1.5))
         ])
-        .contains("velocity_window"));
+        .contains("`velocity_window`: expected whole numbers"));
+        assert!(msg(vec![
+            no_gravity(),
+            ("velocity_window", ParamValue::Number(0.0))
+        ])
+        .contains("`velocity_window`: expected a value in [1, 10000], found 0"));
         assert!(msg(vec![
             no_gravity(),
             ("kd_nm_s_rad", ParamValue::Number(-1.0))
         ])
-        .contains("finite and >= 0"));
+        .contains("`kd_nm_s_rad`: expected a value >= 0, found -1"));
     }
 }

@@ -1,11 +1,121 @@
 //! The scene parameters of `position_control`, read and checked at create. Each mode reads
-//! only its own parameters, so a parameter of another mode is rejected as unknown.
+//! only its own parameters; the others are accepted (they are declared) and unused.
 
-use forcelab_sdk::{ControllerError, Params};
+use forcelab_sdk::{ControllerError, ParamSpec, Params};
 use nalgebra::{Vector3, Vector6};
 
 use crate::cartesian::Resolution;
-use crate::settings::{axes, gains, mode, positive_axes, six, vector3, windows};
+use crate::settings::{axes, mode, six, values, windows, VELOCITY_WINDOW};
+
+/// A gain ≥ 0 taking a number or an array whose length the mode decides (x y z, or per joint).
+const fn gain(
+    name: &'static std::ffi::CStr,
+    unit: &'static std::ffi::CStr,
+    default: f64,
+    doc: &'static std::ffi::CStr,
+) -> ParamSpec {
+    ParamSpec::number_or_array(name, unit, default, doc).at_least(0.0)
+}
+
+/// A joint gain ≥ 0, a number or one per joint.
+const fn joint_gain(
+    name: &'static std::ffi::CStr,
+    unit: &'static std::ffi::CStr,
+    default: f64,
+    doc: &'static std::ffi::CStr,
+) -> ParamSpec {
+    ParamSpec::per_joint(name, unit, default, doc).at_least(0.0)
+}
+
+/// The parameters `position_control` accepts (ABI 1.2 declarations), by mode. Cartesian gains
+/// take a number for x y z or three numbers.
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::text(
+        c"mode",
+        c"joint_pid",
+        c"joint_pid, computed_torque, cartesian_pd or resolved_acceleration",
+    ),
+    joint_gain(
+        c"kp_nm_rad",
+        c"N*m/rad",
+        200.0,
+        c"joint_pid: K_theta per joint",
+    ),
+    joint_gain(
+        c"kv_nm_s_rad",
+        c"N*m*s/rad",
+        20.0,
+        c"joint_pid: K_omega per joint",
+    ),
+    joint_gain(
+        c"ki_nm_rad_s",
+        c"N*m/(rad*s)",
+        0.0,
+        c"joint_pid: K_i per joint",
+    ),
+    gain(
+        c"kp_1_s2",
+        c"1/s^2",
+        400.0,
+        c"computed_torque: K_theta per joint; resolved_acceleration: K_p x y z",
+    ),
+    gain(
+        c"kv_1_s",
+        c"1/s",
+        40.0,
+        c"computed_torque: K_omega per joint; resolved_acceleration: K_v x y z",
+    ),
+    gain(c"kp_n_m", c"N/m", 20000.0, c"cartesian_pd: K_p x y z"),
+    gain(c"kv_n_s_m", c"N*s/m", 400.0, c"cartesian_pd: K_v x y z"),
+    gain(
+        c"kp_rot_nm_rad",
+        c"N*m/rad",
+        300.0,
+        c"cartesian_pd: K_p, rotations",
+    ),
+    gain(
+        c"kv_rot_nm_s_rad",
+        c"N*m*s/rad",
+        5.0,
+        c"cartesian_pd: K_v, rotations",
+    ),
+    gain(
+        c"kp_rot_1_s2",
+        c"1/s^2",
+        400.0,
+        c"resolved_acceleration: K_p, rotations",
+    ),
+    gain(
+        c"kv_rot_1_s",
+        c"1/s",
+        40.0,
+        c"resolved_acceleration: K_v, rotations",
+    ),
+    ParamSpec::flag(
+        c"gravity_compensation",
+        true,
+        c"joint_pid, cartesian_pd: add g(q) (always on in the computed-torque modes)",
+    ),
+    ParamSpec::flag(
+        c"acceleration_feedforward",
+        true,
+        c"computed_torque, resolved_acceleration: feed the reference acceleration forward",
+    ),
+    ParamSpec::number_or_array(
+        c"artificial_force_n",
+        c"N",
+        0.0,
+        c"resolved_acceleration: artificial force f_a, x y z",
+    ),
+    ParamSpec::number_or_array(
+        c"artificial_mass_kg",
+        c"kg",
+        1.0,
+        c"resolved_acceleration: mass M_a of the artificial force, x y z",
+    )
+    .above(0.0),
+    VELOCITY_WINDOW,
+];
 
 /// The position control method (Volpe & Khosla §4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,13 +205,13 @@ pub struct Config {
 fn joint_gains(p: &mut Params, mode: Mode, n: usize) -> Result<JointGains, ControllerError> {
     Ok(match mode {
         Mode::JointPid => JointGains {
-            kp: gains(p, "kp_nm_rad", n, 200.0)?,
-            kv: gains(p, "kv_nm_s_rad", n, 20.0)?,
-            ki: gains(p, "ki_nm_rad_s", n, 0.0)?,
+            kp: p.get_joints("kp_nm_rad", n)?,
+            kv: p.get_joints("kv_nm_s_rad", n)?,
+            ki: p.get_joints("ki_nm_rad_s", n)?,
         },
         Mode::ComputedTorque => JointGains {
-            kp: gains(p, "kp_1_s2", n, 400.0)?,
-            kv: gains(p, "kv_1_s", n, 40.0)?,
+            kp: values(p, "kp_1_s2", n)?,
+            kv: values(p, "kv_1_s", n)?,
             ki: vec![0.0; n],
         },
         _ => JointGains::default(),
@@ -111,18 +221,12 @@ fn joint_gains(p: &mut Params, mode: Mode, n: usize) -> Result<JointGains, Contr
 fn cartesian_gains(p: &mut Params, mode: Mode) -> Result<CartesianGains, ControllerError> {
     Ok(match mode {
         Mode::CartesianPd => CartesianGains {
-            kp: six(
-                axes(p, "kp_n_m", 20000.0)?,
-                axes(p, "kp_rot_nm_rad", 300.0)?,
-            ),
-            kv: six(
-                axes(p, "kv_n_s_m", 400.0)?,
-                axes(p, "kv_rot_nm_s_rad", 5.0)?,
-            ),
+            kp: six(axes(p, "kp_n_m")?, axes(p, "kp_rot_nm_rad")?),
+            kv: six(axes(p, "kv_n_s_m")?, axes(p, "kv_rot_nm_s_rad")?),
         },
         Mode::ResolvedAcceleration => CartesianGains {
-            kp: six(axes(p, "kp_1_s2", 400.0)?, axes(p, "kp_rot_1_s2", 400.0)?),
-            kv: six(axes(p, "kv_1_s", 40.0)?, axes(p, "kv_rot_1_s", 40.0)?),
+            kp: six(axes(p, "kp_1_s2")?, axes(p, "kp_rot_1_s2")?),
+            kv: six(axes(p, "kv_1_s")?, axes(p, "kv_rot_1_s")?),
         },
         _ => CartesianGains {
             kp: Vector6::zeros(),
@@ -135,18 +239,18 @@ fn artificial(p: &mut Params, mode: Mode) -> Result<Vector6<f64>, ControllerErro
     if mode != Mode::ResolvedAcceleration {
         return Ok(Vector6::zeros());
     }
-    let force = vector3(p, "artificial_force_n", Vector3::zeros())?;
-    let mass = positive_axes(p, "artificial_mass_kg", 1.0)?;
+    let force = axes(p, "artificial_force_n")?;
+    let mass = axes(p, "artificial_mass_kg")?;
     Ok(six(-force.component_div(&mass), Vector3::zeros()))
 }
 
 impl Config {
     /// Reads every parameter (not calling [`Params::finish`]) for a robot of `n` joints.
     pub fn read(p: &mut Params, n: usize) -> Result<Self, ControllerError> {
-        let mode = mode(p, &MODES, "joint_pid")?;
+        let mode = mode(p, &MODES)?;
         let dynamic = matches!(mode, Mode::ComputedTorque | Mode::ResolvedAcceleration);
-        let gravity = dynamic || p.bool_or("gravity_compensation", true)?;
-        let feedforward = dynamic && p.bool_or("acceleration_feedforward", true)?;
+        let gravity = dynamic || p.get_bool("gravity_compensation")?;
+        let feedforward = dynamic && p.get_bool("acceleration_feedforward")?;
         Ok(Self {
             mode,
             joint: joint_gains(p, mode, n)?,

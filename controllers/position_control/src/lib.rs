@@ -27,7 +27,7 @@
 //!
 //! Log channels: `MezP_tool_x|y|z` (m, measured tool position), `RefP_tool_x|y|z` (m,
 //! commanded: `x_c`, or `F(θ_c)` in the joint modes), `MezXVel_tool_x|y|z` (m/s), `pos_err`
-//! (m, `|x_c − x_m|`). Parameters: see `controllers/README.md`.
+//! (m, `|x_c − x_m|`). Parameters: [`config::PARAMS`] and `controllers/README.md`.
 #![forbid(unsafe_code)]
 
 pub mod config;
@@ -35,8 +35,8 @@ pub mod law;
 pub use task_space::{cartesian, settings, signals};
 
 use forcelab_sdk::{
-    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, ParamSpec,
+    StepInput, StepOutput, StepStatus,
 };
 use task_space::setup::{model_services, tool_link};
 
@@ -60,6 +60,8 @@ fn requirements(ctx: &CreateContext<'_>) -> Result<(usize, Model), ControllerErr
 }
 
 impl Controller for PositionControl {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(config::PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
         let joints = ctx.robot().joint_names.clone();
         let cfg = Config::read(ctx.params(), joints.len())?;

@@ -18,7 +18,8 @@ fn config(values: &[(&str, ParamValue)]) -> Result<Config, String> {
     let mut p = Params::new(
         "position_control",
         values.iter().map(|(k, v)| ((*k).to_owned(), v.clone())),
-    );
+    )
+    .with_specs(config::PARAMS);
     Config::read(&mut p, 6)
         .and_then(|c| p.finish().map(|()| c))
         .map_err(|e| e.to_string())
@@ -156,9 +157,21 @@ fn each_mode_reads_its_own_parameters_and_names_its_routines() {
     let err = |v: &[(&str, ParamValue)]| config(v).err().unwrap_or_default();
     let ki = ("ki_nm_rad_s", ParamValue::Number(1.0));
     let pd = ("mode", text("cartesian_pd"));
-    assert!(err(&[pd.clone(), ki.clone()]).starts_with("unknown parameter `ki_nm_rad_s`"));
+    // Declared, so accepted in every mode; cartesian_pd does not read it.
+    let c = config(&[pd.clone(), ki.clone()]).map(|c| c.joint);
+    assert_eq!(c, Ok(config::JointGains::default()));
+    assert!(err(&[("kip_nm_rad_s", ParamValue::Number(1.0))]).starts_with("unknown parameter"));
     assert!(err(&[("mode", text("pid"))]).contains("unknown mode \"pid\""));
-    assert!(err(&[("kp_nm_rad", ParamValue::Number(-1.0))]).contains("finite and >= 0"));
+    let msg = err(&[("kp_nm_rad", ParamValue::Number(-1.0))]);
+    assert!(
+        msg.contains("`kp_nm_rad`: expected a value >= 0, found -1"),
+        "{msg}"
+    );
+    let axes = [pd.clone(), ("kp_n_m", ParamValue::Numbers(vec![1.0; 6]))];
+    assert!(err(&axes).contains("`kp_n_m`: expected a number or an array of 3 numbers"));
+    let computed = ("mode", text("computed_torque"));
+    let c = config(&[computed, ("kp_1_s2", ParamValue::Numbers(vec![2.0; 6]))]);
+    assert_eq!(c.map(|c| c.joint.kp), Ok(vec![2.0; 6]));
     let routines = |v: &[(&str, ParamValue)]| config(v).map(|c| c.routines()).unwrap_or_default();
     assert_eq!(routines(&[ki]), ["pid", "gravcomp"]);
     assert_eq!(
@@ -197,7 +210,7 @@ fn feedforward_can_be_switched_off() {
 
 #[test]
 fn create_names_what_is_missing() {
-    let mut p = Params::new("position_control", Vec::new());
+    let mut p = Params::new("position_control", Vec::new()).with_specs(config::PARAMS);
     let robot = RobotInfo::with_joints(&JOINTS);
     let err = PositionControl::create(&mut CreateContext::new(0.01, 0, &robot, &mut p, &[]))
         .err()

@@ -1,100 +1,44 @@
-//! Parameter readers shared by the `impedance` and `position_control` plugins
-//! (`position_control` includes this file with `#[path]`). Every reader names the parameter in
-//! its error; nothing here panics on user input.
+//! Parameters shared by the task-space plugins (`explicit_force`, `impedance`,
+//! `position_control`): the declaration [`VELOCITY_WINDOW`], written once for all three, and
+//! the readers that shape declared values (x y z triples, windows, modes). Names, defaults and
+//! ranges live in each plugin's `PARAMS` table; these readers add only what a table cannot say
+//! (an array's length, whole numbers, the list of modes). Nothing here panics on user input.
 
-use forcelab_sdk::{ControllerError, Params};
+use forcelab_sdk::{ControllerError, ParamSpec, ParamValue, Params};
 use nalgebra::{Vector3, Vector6};
 
 /// Default n of eq. 27 per joint: 5 for joints 1–3, 3 for the wrist (Volpe & Khosla §6.1);
 /// the last value extends to further joints.
-pub const DEFAULT_WINDOWS: [usize; 6] = [5, 5, 5, 3, 3, 3];
-/// Largest accepted `velocity_window`, cycles.
-const MAX_WINDOW: f64 = 10_000.0;
+pub const DEFAULT_WINDOWS: &[f64] = &[5.0, 5.0, 5.0, 3.0, 3.0, 3.0];
+
+/// `velocity_window`: n of eq. 27 per joint for the plugin's own velocity estimate.
+pub const VELOCITY_WINDOW: ParamSpec = ParamSpec::number_or_array_of(
+    c"velocity_window",
+    c"cycles",
+    DEFAULT_WINDOWS,
+    c"n of eq. 27 (whole numbers): one for every joint, or an array extended with its last value",
+)
+.range(1.0, 10_000.0);
 
 fn error(name: &str, what: impl std::fmt::Display) -> ControllerError {
     ControllerError::new(format!("parameter `{name}`: {what}"))
 }
 
-/// A number or an array of `n` numbers (a scalar broadcasts), `None` when the scene does not
-/// set it.
-fn vector(p: &mut Params, name: &str, n: usize) -> Result<Option<Vec<f64>>, ControllerError> {
-    let expected = || {
-        error(
-            name,
-            format!("expected a number or an array of {n} numbers"),
-        )
-    };
-    let values = match p.number(name) {
-        Ok(x) => x.map(|x| vec![x; n]),
-        Err(_) => p.numbers(name).map_err(|_| expected())?,
-    };
-    match values {
-        Some(v) if v.len() != n => Err(expected()),
-        other => Ok(other),
-    }
+/// A declared number-or-array parameter as `n` values (a number broadcasts); it must have a
+/// value (a default or the scene's).
+pub fn values(p: &mut Params, name: &str, n: usize) -> Result<Vec<f64>, ControllerError> {
+    p.get_vector(name, n)?
+        .ok_or_else(|| error(name, "is required; the scene does not set it"))
 }
 
-/// `n` gains, finite and ≥ 0; `default` for each where the scene does not set them.
-pub fn gains(
-    p: &mut Params,
-    name: &str,
-    n: usize,
-    default: f64,
-) -> Result<Vec<f64>, ControllerError> {
-    let values = vector(p, name, n)?.unwrap_or_else(|| vec![default; n]);
-    match values.iter().find(|k| !(k.is_finite() && **k >= 0.0)) {
-        Some(bad) => Err(error(
-            name,
-            format!("gains must be finite and >= 0, found {bad}"),
-        )),
-        None => Ok(values),
-    }
+/// A declared x y z triple (a number for all three axes, or three numbers).
+pub fn axes(p: &mut Params, name: &str) -> Result<Vector3<f64>, ControllerError> {
+    Ok(Vector3::from_vec(values(p, name, 3)?))
 }
 
-/// Three per-axis gains (x, y, z), finite and ≥ 0.
-pub fn axes(p: &mut Params, name: &str, default: f64) -> Result<Vector3<f64>, ControllerError> {
-    Ok(Vector3::from_vec(gains(p, name, 3, default)?))
-}
-
-/// Three per-axis values that must be > 0 (masses, inertias).
-pub fn positive_axes(
-    p: &mut Params,
-    name: &str,
-    default: f64,
-) -> Result<Vector3<f64>, ControllerError> {
-    positive_axes_or(p, name, Vector3::repeat(default))
-}
-
-/// Three per-axis values that must be > 0, `default` (per axis) where the scene does not set
-/// them.
-pub fn positive_axes_or(
-    p: &mut Params,
-    name: &str,
-    default: Vector3<f64>,
-) -> Result<Vector3<f64>, ControllerError> {
-    let v = match vector(p, name, 3)? {
-        Some(v) => Vector3::from_vec(v),
-        None => default,
-    };
-    match v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
-        Some(bad) => Err(error(name, format!("must be finite and > 0, found {bad}"))),
-        None => Ok(v),
-    }
-}
-
-/// Three finite values of any sign (e.g. a force), `default` where not set.
-pub fn vector3(
-    p: &mut Params,
-    name: &str,
-    default: Vector3<f64>,
-) -> Result<Vector3<f64>, ControllerError> {
-    let Some(v) = vector(p, name, 3)? else {
-        return Ok(default);
-    };
-    match v.iter().find(|x| !x.is_finite()) {
-        Some(bad) => Err(error(name, format!("expected finite numbers, found {bad}"))),
-        None => Ok(Vector3::from_vec(v)),
-    }
+/// A declared x y z triple without a default: `None` when the scene does not set it.
+pub fn optional_axes(p: &mut Params, name: &str) -> Result<Option<Vector3<f64>>, ControllerError> {
+    Ok(p.get_vector(name, 3)?.map(Vector3::from_vec))
 }
 
 /// The 6-vector of a translational and a rotational 3-vector.
@@ -104,41 +48,36 @@ pub fn six(linear: Vector3<f64>, angular: Vector3<f64>) -> Vector6<f64> {
     )
 }
 
-/// `velocity_window`: n of eq. 27 per joint, a scalar for every joint or an array (extended
-/// with its last value to `n` joints); default [`DEFAULT_WINDOWS`].
+/// [`VELOCITY_WINDOW`] for `n` joints: a number for every joint, or an array extended with its
+/// last value (truncated) to `n`; whole numbers.
 pub fn windows(p: &mut Params, n: usize) -> Result<Vec<usize>, ControllerError> {
     let name = "velocity_window";
-    let values = match p.number(name) {
-        Ok(Some(w)) => vec![w],
-        Ok(None) => DEFAULT_WINDOWS.iter().map(|&w| w as f64).collect(),
-        Err(_) => p
-            .numbers(name)
-            .map_err(|_| error(name, "expected a number or an array of numbers"))?
-            .unwrap_or_default(),
+    let values = match p.get(name)? {
+        Some(ParamValue::Number(w)) => vec![w],
+        Some(ParamValue::Numbers(v)) => v,
+        _ => Vec::new(),
     };
-    let last = values.last().copied().unwrap_or(1.0);
+    let Some(&last) = values.last() else {
+        return Err(error(name, "expected a number or a non-empty array"));
+    };
     (0..n)
         .map(|j| {
             let w = values.get(j).copied().unwrap_or(last);
-            if w.fract() == 0.0 && (1.0..=MAX_WINDOW).contains(&w) {
+            if w.fract() == 0.0 {
                 Ok(w as usize)
             } else {
                 Err(error(
                     name,
-                    format!("expected whole numbers of cycles in 1..={MAX_WINDOW}, found {w}"),
+                    format!("expected whole numbers of cycles, found {w}"),
                 ))
             }
         })
         .collect()
 }
 
-/// The string parameter `mode`, one of `choices` (name, value); `default` when not set.
-pub fn mode<T: Copy>(
-    p: &mut Params,
-    choices: &[(&str, T)],
-    default: &str,
-) -> Result<T, ControllerError> {
-    let text = p.string_or("mode", default)?;
+/// The declared string parameter `mode`, one of `choices` (name, value).
+pub fn mode<T: Copy>(p: &mut Params, choices: &[(&str, T)]) -> Result<T, ControllerError> {
+    let text = p.get_text("mode")?;
     choices
         .iter()
         .find(|(name, _)| *name == text)
@@ -154,15 +93,21 @@ pub fn mode<T: Copy>(
 
 #[cfg(test)]
 mod tests {
-    use forcelab_sdk::ParamValue;
-
     use super::*;
+
+    const SPECS: &[ParamSpec] = &[
+        ParamSpec::text(c"mode", c"a", c""),
+        ParamSpec::number_or_array(c"k", c"N/m", 4.0, c"").at_least(0.0),
+        ParamSpec::number_or_array(c"lambda", c"kg", f64::NAN, c"").above(0.0),
+        VELOCITY_WINDOW,
+    ];
 
     fn params(values: &[(&str, ParamValue)]) -> Params {
         Params::new(
             "t",
             values.iter().map(|(k, v)| ((*k).to_owned(), v.clone())),
         )
+        .with_specs(SPECS)
     }
 
     fn message<T: std::fmt::Debug>(r: Result<T, ControllerError>) -> String {
@@ -170,23 +115,20 @@ mod tests {
     }
 
     #[test]
-    fn vectors_broadcast_and_are_checked() {
-        let mut p = params(&[
-            ("a", ParamValue::Number(2.0)),
-            ("b", ParamValue::Numbers(vec![1.0, 2.0])),
-            ("c", ParamValue::Numbers(vec![1.0, -2.0, 3.0])),
-            ("d", ParamValue::Bool(true)),
-            ("m", ParamValue::Numbers(vec![1.0, 0.0, 3.0])),
-        ]);
-        assert_eq!(axes(&mut p, "a", 0.0), Ok(Vector3::repeat(2.0)));
-        assert_eq!(axes(&mut p, "z", 4.0), Ok(Vector3::repeat(4.0)));
-        assert!(message(axes(&mut p, "b", 0.0)).contains("array of 3 numbers"));
-        assert!(message(axes(&mut p, "c", 0.0)).contains("finite and >= 0, found -2"));
-        assert!(message(axes(&mut p, "d", 0.0)).contains("`d`: expected a number"));
-        assert!(message(positive_axes(&mut p, "m", 1.0)).contains("must be finite and > 0"));
+    fn triples_broadcast_and_are_checked() {
+        assert_eq!(axes(&mut params(&[]), "k"), Ok(Vector3::repeat(4.0)));
+        let two = ParamValue::Numbers(vec![1.0, 2.0]);
+        assert!(message(axes(&mut params(&[("k", two)]), "k")).contains("array of 3 numbers"));
+        let negative = ParamValue::Numbers(vec![1.0, -2.0, 3.0]);
+        let msg = message(axes(&mut params(&[("k", negative)]), "k"));
+        assert!(msg.contains("expected a value >= 0, found -2"), "{msg}");
+        let msg = message(axes(&mut params(&[("k", ParamValue::Bool(true))]), "k"));
+        assert!(msg.contains("`k`: expected a number or an array"), "{msg}");
+        assert_eq!(optional_axes(&mut params(&[]), "lambda"), Ok(None));
+        let lambda = ParamValue::Numbers(vec![1.0, 2.0, 3.0]);
         assert_eq!(
-            vector3(&mut p, "c", Vector3::zeros()),
-            Ok(Vector3::new(1.0, -2.0, 3.0))
+            optional_axes(&mut params(&[("lambda", lambda)]), "lambda"),
+            Ok(Some(Vector3::new(1.0, 2.0, 3.0)))
         );
     }
 
@@ -194,16 +136,21 @@ mod tests {
     fn windows_and_modes() {
         let mut p = params(&[("mode", ParamValue::Text("b".into()))]);
         assert_eq!(windows(&mut p, 7), Ok(vec![5, 5, 5, 3, 3, 3, 3]));
-        assert_eq!(mode(&mut p, &[("a", 1), ("b", 2)], "a"), Ok(2));
+        assert_eq!(mode(&mut p, &[("a", 1), ("b", 2)]), Ok(2));
+        let mut p = params(&[("velocity_window", ParamValue::Numbers(vec![2.0, 4.0]))]);
+        assert_eq!(windows(&mut p, 3), Ok(vec![2, 4, 4]));
+        assert_eq!(mode(&mut p, &[("a", 1), ("b", 2)]), Ok(1));
         let mut p = params(&[
             ("mode", ParamValue::Text("c".into())),
             ("velocity_window", ParamValue::Number(2.5)),
         ]);
         assert!(message(windows(&mut p, 2)).contains("whole numbers"));
-        let msg = message(mode(&mut p, &[("a", 1), ("b", 2)], "a"));
+        let msg = message(mode(&mut p, &[("a", 1), ("b", 2)]));
         assert!(
             msg.contains("unknown mode \"c\" (known: \"a\", \"b\")"),
             "{msg}"
         );
+        let mut p = params(&[("velocity_window", ParamValue::Number(0.0))]);
+        assert!(message(windows(&mut p, 2)).contains("in [1, 10000]"));
     }
 }

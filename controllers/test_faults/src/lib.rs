@@ -26,17 +26,54 @@
 //! | `"stack_overflow"` | unbounded recursion, 4 KiB a frame: Rust's guard-page handler reports it and aborts (SIGABRT) |
 //! | `"huge_alloc"` | asks for 100 GB (`Vec::with_capacity`): the allocator refuses and Rust aborts (SIGABRT); where the kernel overcommits and it succeeds, returns `FL_ERROR` saying so |
 //!
-//! Parameters: `mode` (string), `at_tick` (whole number ≥ 0, default 10), `joint` (index of the
-//! joint in command order, default 0), `blowup_nm` (number, default 1e12), `slow_ms` (number ≥
-//! 0, default 200), `exit_code` (whole number 0–255, default 0), `in_create` (boolean, default
-//! false: only for the modes from `segfault` on), `pace_ms` (number ≥ 0, default 0: every step
-//! before `at_tick` sleeps this long, so that a run has flushed rows of its log before the
-//! fault). Log channel: `faulty` (0 before `at_tick`, 1 from then on).
+//! Parameters: [`PARAMS`] (`mode`, `at_tick`, `joint`, `blowup_nm`, `slow_ms`, `pace_ms`,
+//! `exit_code`, `in_create`, with defaults and ranges). Log channel: `faulty` (0 before
+//! `at_tick`, 1 from then on).
 
 use forcelab_sdk::{
-    export_controller, Channel, Controller, ControllerError, CreateContext, Model, StepInput,
-    StepOutput, StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, Model, ParamSpec,
+    StepInput, StepOutput, StepStatus,
 };
+
+/// The parameters `test_faults` accepts (ABI 1.2 declarations).
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::text(c"mode", c"ok", c"the fault (see the table of modes)"),
+    ParamSpec::number(c"at_tick", c"", 10.0, c"first faulty tick, a whole number").range(0.0, 1e15),
+    ParamSpec::number(
+        c"joint",
+        c"",
+        0.0,
+        c"index of the joint (command order) the nan and blowup modes command",
+    )
+    .range(0.0, 1e15),
+    ParamSpec::number(c"blowup_nm", c"N*m", 1e12, c"the blowup mode's command"),
+    ParamSpec::number(
+        c"slow_ms",
+        c"ms",
+        200.0,
+        c"the slow mode's sleep in every step",
+    )
+    .at_least(0.0),
+    ParamSpec::number(
+        c"pace_ms",
+        c"ms",
+        0.0,
+        c"sleep in every step before at_tick (so the log has flushed rows before the fault)",
+    )
+    .at_least(0.0),
+    ParamSpec::number(
+        c"exit_code",
+        c"",
+        0.0,
+        c"the exit mode's status, a whole number",
+    )
+    .range(0.0, 255.0),
+    ParamSpec::flag(
+        c"in_create",
+        false,
+        c"strike in create (only the modes from segfault on)",
+    ),
+];
 
 /// What the plugin does from `at_tick` on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -186,42 +223,37 @@ pub struct TestFaults {
     gravity_nm: Vec<f64>,
 }
 
-/// A whole, non-negative number parameter.
-fn whole(ctx: &mut CreateContext<'_>, name: &str, default: f64) -> Result<u64, ControllerError> {
-    let value = ctx.params().number_or(name, default)?;
-    if value.fract() == 0.0 && (0.0..=1e15).contains(&value) {
+/// A whole-number parameter (its range, within 0..=1e15, is declared in [`PARAMS`]).
+fn whole(ctx: &mut CreateContext<'_>, name: &str) -> Result<u64, ControllerError> {
+    let value = ctx.params().get_number(name)?;
+    if value.fract() == 0.0 {
         Ok(value as u64)
     } else {
         Err(ControllerError::new(format!(
-            "parameter `{name}`: expected a whole number >= 0, found {value}"
+            "parameter `{name}`: expected a whole number, found {value}"
         )))
     }
 }
 
 impl Controller for TestFaults {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
-        let mode = Mode::parse(&ctx.params().string_or("mode", "ok")?)?;
-        let at_tick = whole(ctx, "at_tick", 10.0)?;
+        let mode = Mode::parse(&ctx.params().get_text("mode")?)?;
+        let at_tick = whole(ctx, "at_tick")?;
         let n = ctx.robot().joint_names.len();
-        let joint = usize::try_from(whole(ctx, "joint", 0.0)?).unwrap_or(usize::MAX);
+        let joint = usize::try_from(whole(ctx, "joint")?).unwrap_or(usize::MAX);
         if joint >= n {
             return Err(ControllerError::new(format!(
                 "parameter `joint`: the robot has {n} joints, found index {joint}"
             )));
         }
-        let blowup_nm = ctx.params().number_or("blowup_nm", 1e12)?;
-        let slow_ms = ctx.params().non_negative_or("slow_ms", 200.0)?;
-        let pace_ms = ctx.params().non_negative_or("pace_ms", 0.0)?;
-        let exit_code = whole(ctx, "exit_code", 0.0)?;
-        let exit_code = i32::try_from(exit_code)
-            .ok()
-            .filter(|c| *c <= 255)
-            .ok_or_else(|| {
-                ControllerError::new(format!(
-                    "parameter `exit_code`: expected 0 to 255, found {exit_code}"
-                ))
-            })?;
-        let in_create = ctx.params().bool_or("in_create", false)?;
+        let blowup_nm = ctx.params().get_number("blowup_nm")?;
+        let slow_ms = ctx.params().get_number("slow_ms")?;
+        let pace_ms = ctx.params().get_number("pace_ms")?;
+        // Declared in 0..=255.
+        let exit_code = i32::try_from(whole(ctx, "exit_code")?).unwrap_or(i32::MAX);
+        let in_create = ctx.params().get_bool("in_create")?;
         ctx.params().finish()?;
         if in_create {
             if !mode.kills_the_process() {
@@ -318,7 +350,8 @@ mod tests {
         let mut params = Params::new(
             "test_faults",
             values.into_iter().map(|(k, v)| (k.to_owned(), v)),
-        );
+        )
+        .with_specs(PARAMS);
         TestFaults::create(&mut CreateContext::new(0.01, 0, &robot, &mut params, &[]))
     }
 
@@ -354,7 +387,7 @@ mod tests {
         assert!(msg(vec![("at_tick", ParamValue::Number(1.5))]).contains("whole number"));
         assert!(msg(vec![("joint", ParamValue::Number(2.0))]).contains("has 2 joints"));
         assert!(msg(vec![("x", ParamValue::Number(2.0))]).contains("unknown parameter `x`"));
-        assert!(msg(vec![("exit_code", ParamValue::Number(256.0))]).contains("0 to 255"));
+        assert!(msg(vec![("exit_code", ParamValue::Number(256.0))]).contains("in [0, 255]"));
         let nan_in_create = vec![
             ("mode", ParamValue::Text("nan".into())),
             ("in_create", ParamValue::Bool(true)),

@@ -12,9 +12,23 @@
 mod table;
 
 use forcelab_sdk::{
-    export_controller, Channel, Controller, ControllerError, CreateContext, StepInput, StepOutput,
-    StepStatus,
+    export_controller, Channel, Controller, ControllerError, CreateContext, ParamSpec, StepInput,
+    StepOutput, StepStatus,
 };
+
+/// The parameters `torque_playback` accepts (ABI 1.2 declarations).
+pub const PARAMS: &[ParamSpec] = &[
+    ParamSpec::optional_text(
+        c"table_path",
+        c"CSV of joint commands: time_s, then one column per joint (relative to the scene)",
+    )
+    .required(),
+    ParamSpec::text(
+        c"interpolation",
+        c"linear",
+        c"linear, or zoh (each row held until the next)",
+    ),
+];
 
 pub use table::{Interpolation, Table};
 
@@ -35,11 +49,11 @@ fn read_table(path: &str, joints: &[String]) -> Result<Table, ControllerError> {
 }
 
 impl Controller for TorquePlayback {
+    const PARAMS: Option<&'static [ParamSpec]> = Some(PARAMS);
+
     fn create(ctx: &mut CreateContext<'_>) -> Result<Self, ControllerError> {
-        let path = ctx.params().string("table_path")?.ok_or_else(|| {
-            ControllerError::new("parameter `table_path` is required (a CSV of joint torques)")
-        })?;
-        let mode = Interpolation::parse(&ctx.params().string_or("interpolation", "linear")?)?;
+        let path = ctx.params().get_text("table_path")?;
+        let mode = Interpolation::parse(&ctx.params().get_text("interpolation")?)?;
         ctx.params().finish()?;
         Ok(Self {
             table: read_table(&path, &ctx.robot().joint_names)?,
@@ -87,7 +101,7 @@ mod tests {
         if let Some(m) = mode {
             values.push(("interpolation".to_owned(), ParamValue::Text(m.into())));
         }
-        let mut params = Params::new("torque_playback", values);
+        let mut params = Params::new("torque_playback", values).with_specs(PARAMS);
         TorquePlayback::create(&mut CreateContext::new(0.1, 0, &robot, &mut params, &[]))
     }
 
@@ -131,5 +145,12 @@ mod tests {
         }
         let err = create("x.csv", Some("cubic")).err().unwrap().to_string();
         assert!(err.contains("expected \"linear\" or \"zoh\""), "{err}");
+        let mut params = Params::new("torque_playback", []).with_specs(PARAMS);
+        let robot = RobotInfo::with_joints(&["j1"]);
+        let err = TorquePlayback::create(&mut CreateContext::new(0.1, 0, &robot, &mut params, &[]))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains("`table_path` is required"), "{err}");
     }
 }
