@@ -514,7 +514,7 @@ mod tests {
         let gains = ParamSpec::number_or_array(c"k", c"N/m", 4.0, c"").at_least(0.0);
         assert_eq!(gains.kind(), Some(ParamKind::NumberOrArray));
         assert_eq!(gains.default_value(), Some(ParamValue::Number(4.0)));
-        let view = unsafe { DeclView::of(gains.raw()) };
+        let view = gains.view();
         assert!(view.check(&ParamValue::Numbers(vec![1.0; 5])).is_ok());
         assert!(view.check(&ParamValue::Number(-1.0)).is_err());
         assert!(view.check(&ParamValue::Text("x".into())).is_err());

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 pub struct DeclaredParam {
     /// Name.
     pub name: String,
-    /// `number`, `bool`, `string`, `number_array`, `per_joint`.
+    /// `number`, `bool`, `string`, `number_array`, `per_joint`, `number_or_array`.
     pub kind: String,
     /// SI unit ("" when none).
     pub unit: String,
@@ -51,6 +51,7 @@ pub fn kind_name(kind: ParamKind) -> &'static str {
         ParamKind::Text => "string",
         ParamKind::Numbers => "number_array",
         ParamKind::PerJoint => "per_joint",
+        ParamKind::NumberOrArray => "number_or_array",
     }
 }
 
