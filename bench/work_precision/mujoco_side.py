@@ -115,7 +115,7 @@ def main():
     model_check = check_model(m, adr, fl)
 
     rows = [
-        dict(r, engine="forcelab", integrator="Rapier (4 substeps, default)")
+        dict(r, engine="forcelab")
         for r in fl["runs"]
     ]
     for name, integ in INTEGRATORS.items():

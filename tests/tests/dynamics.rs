@@ -26,6 +26,7 @@ fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f6
     dynamics.inverse_dynamics(model, q, qd, qdd, &mut tau);
     let config = PlantConfig {
         dt_s: DT_S,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q.to_vec(),
         initial_qd: qd.to_vec(),
@@ -150,6 +151,7 @@ fn rnea_hold_torques_keep_a_moving_arm_at_constant_velocity() {
     let qd0 = [0.2, -0.3, 0.4, 0.6, -0.5, 0.8];
     let config = PlantConfig {
         dt_s: DT_S,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
         initial_qd: qd0.to_vec(),
@@ -209,6 +211,7 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
     };
     let config = PlantConfig {
         dt_s: DT_S,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         gravity_m_s2: nalgebra::Vector3::zeros(),
         initial_q: vec![0.0],
         initial_qd: vec![0.0],

@@ -18,7 +18,6 @@
 use forcelab_model::{load_urdf, Dynamics, LoadOptions, RobotModel};
 use forcelab_plant::{Plant, PlantConfig};
 use nalgebra::{DMatrix, DVector, Vector3};
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -26,6 +25,8 @@ use std::time::Instant;
 const DURATION_S: f64 = 1.0;
 /// Steps per simulated second of the plant: 10 200 is the scenes' default 98.04 µs step.
 const PLANT_STEPS: [u32; 5] = [2550, 5100, 10200, 20400, 40800];
+/// Rapier substeps per step of the convergence study (`timing.substeps`; 4 is the default).
+const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
 /// Reference: RK4 at a tenth of the default step.
 const REFERENCE_STEPS: u32 = 102_000;
 /// Initial joint positions j1…j6, rad: a non-singular pose (elbow bent, wrist off its j5 = 0
@@ -127,10 +128,12 @@ fn run_plant(
     model: &RobotModel,
     q0: &[f64],
     steps: u32,
+    substeps: usize,
     repeats: u32,
 ) -> Result<(Vec<f64>, Vec<f64>, f64), String> {
     let config = PlantConfig {
         dt_s: DURATION_S / f64::from(steps),
+        substeps,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
         initial_qd: vec![0.0; model.dof],
@@ -204,29 +207,31 @@ fn main() -> Result<(), String> {
         (e_ref - e0) / e0.abs()
     );
 
-    let mut rows = String::new();
-    for (i, &steps) in PLANT_STEPS.iter().enumerate() {
-        let (q, qd, wall_s) = run_plant(&model, &q0, steps, repeats)?;
-        let err = max_abs_diff(&q, &q_ref);
-        let drift = (ode.energy_j(&q, &qd) - e0) / e0.abs();
-        let dt_us = 1e6 * DURATION_S / f64::from(steps);
-        eprintln!(
-            "forcelab dt {dt_us:8.2} µs: error {err:.2e} rad, {:.3} s wall per sim s, \
-             energy drift {drift:.1e}",
-            wall_s / DURATION_S
-        );
-        let sep = if i + 1 < PLANT_STEPS.len() { "," } else { "" };
-        let _ = writeln!(
-            rows,
-            "    {{\"engine\": \"forcelab\", \"integrator\": \"rapier (substeps 4 default)\", \
-             \"dt_s\": {:.9e}, \"steps\": {steps}, \"max_err_rad\": {err:.6e}, \
-             \"wall_s_per_sim_s\": {:.6e}, \"energy_drift_rel\": {drift:.6e}, \
-             \"q_final\": {}}}{sep}",
-            DURATION_S / f64::from(steps),
-            wall_s / DURATION_S,
-            json_list(&q)
-        );
+    let mut runs = Vec::new();
+    for &substeps in &SUBSTEPS {
+        for &steps in &PLANT_STEPS {
+            let (q, qd, wall_s) = run_plant(&model, &q0, steps, substeps, repeats)?;
+            let err = max_abs_diff(&q, &q_ref);
+            let drift = (ode.energy_j(&q, &qd) - e0) / e0.abs();
+            let dt_us = 1e6 * DURATION_S / f64::from(steps);
+            eprintln!(
+                "forcelab dt {dt_us:8.2} µs, {substeps} substeps: error {err:.2e} rad, \
+                 {:.3} s wall per sim s, energy drift {drift:.1e}",
+                wall_s / DURATION_S
+            );
+            runs.push(format!(
+                "    {{\"engine\": \"forcelab\", \"integrator\": \"Rapier ({substeps} substeps{})\", \
+                 \"substeps\": {substeps}, \"dt_s\": {:.9e}, \"steps\": {steps}, \
+                 \"max_err_rad\": {err:.6e}, \"wall_s_per_sim_s\": {:.6e}, \
+                 \"energy_drift_rel\": {drift:.6e}, \"q_final\": {}}}",
+                if substeps == forcelab_plant::DEFAULT_SUBSTEPS { ", default" } else { "" },
+                DURATION_S / f64::from(steps),
+                wall_s / DURATION_S,
+                json_list(&q)
+            ));
+        }
     }
+    let rows = runs.join(",\n") + "\n";
     let joints: Vec<String> = model
         .moving_joints()
         .map(|j| format!("\"{}\"", j.name))

@@ -7,6 +7,10 @@ use nalgebra::Vector3;
 pub struct PlantConfig {
     /// Physics step, s.
     pub dt_s: f64,
+    /// Rapier substeps per physics step (`IntegrationParameters::num_solver_iterations`; Rapier's
+    /// default is 4). Cost grows linearly with it; the integration error falls about as 1/n
+    /// (BENCHMARKS.md, "Substeps").
+    pub substeps: usize,
     /// Gravity in the world (= robot base) frame, m/s².
     pub gravity_m_s2: Vector3<f64>,
     /// Initial joint positions in the model's dof order, rad or m.
@@ -26,6 +30,9 @@ pub struct PlantConfig {
     /// The compliant environment surface, if any.
     pub environment: Option<EnvironmentConfig>,
 }
+
+/// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`).
+pub const DEFAULT_SUBSTEPS: usize = 4;
 
 /// A URDF fixed joint turned into a compliant 6-axis spring-damper: the strain-gauge section.
 #[derive(Debug, Clone, PartialEq)]

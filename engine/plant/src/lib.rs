@@ -19,6 +19,8 @@ pub mod error;
 pub mod plant;
 pub mod sensor;
 
-pub use config::{EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening};
+pub use config::{
+    EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening, DEFAULT_SUBSTEPS,
+};
 pub use error::PlantError;
 pub use plant::{ContactTruth, Plant};

@@ -101,7 +101,11 @@ impl Plant {
         let assembly = Assembly::new(model, sensor_joint);
         let mut world = PhysicsWorld::new();
         world.gravity = vec_to_glam(&config.gravity_m_s2);
-        configure_integration(&mut world.integration_parameters, config.dt_s);
+        configure_integration(
+            &mut world.integration_parameters,
+            config.dt_s,
+            config.substeps,
+        );
         let bodies = insert_bodies(&mut world, model, &assembly)?;
         let mut plant = Self {
             world,
@@ -744,8 +748,9 @@ fn sensor_joint_index(model: &RobotModel, s: &SensorJointConfig) -> Result<usize
 /// the demo scenes: the beam's final angle and the arm's impact peak stop changing).
 const CONTACT_NATURAL_FREQUENCY_HZ: f64 = 1e5;
 
-fn configure_integration(params: &mut IntegrationParameters, dt_s: f64) {
+fn configure_integration(params: &mut IntegrationParameters, dt_s: f64, substeps: usize) {
     params.dt = dt_s;
+    params.num_solver_iterations = substeps.max(1);
     params.contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
     params.static_contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
     // Penetration slop: the default (1 mm) is three orders of magnitude above a stiff sensor's

@@ -28,6 +28,7 @@ fn model(multiplier: f64, offset: f64) -> RobotModel {
 fn config(q: [f64; 2], dt_s: f64) -> PlantConfig {
     PlantConfig {
         dt_s,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         gravity_m_s2: Vector3::new(0.0, 0.0, -9.81),
         initial_q: q.to_vec(),
         initial_qd: vec![0.0; 2],

@@ -85,6 +85,7 @@ fn pendulum(mass_kg: f64, length_m: f64, inertia: f64) -> RobotModel {
 fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
     PlantConfig {
         dt_s,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         gravity_m_s2: gravity,
         initial_q: vec![0.0; dof],
         initial_qd: vec![0.0; dof],

@@ -185,6 +185,8 @@ pub struct Manifest {
     pub physics_dt_s: f64,
     /// Physics steps per control tick.
     pub steps_per_tick: u32,
+    /// Rapier substeps per physics step (`timing.substeps`).
+    pub substeps: u32,
     /// The columns of `log.csv` with their units.
     pub channels: Vec<Channel>,
     /// What the plugin declared: ABI, parameters (and those used), channels with roles,

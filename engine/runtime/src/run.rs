@@ -219,6 +219,7 @@ impl<'a> Simulation<'a> {
             control_rate_hz: scene.timing.control_rate_hz,
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
+            substeps: scene.timing.substeps,
             channels: layout.channels.clone(),
             plugin: plugin.report,
             plot_channels: scene.output.plot_channels.clone(),

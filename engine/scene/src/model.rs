@@ -63,6 +63,8 @@ pub struct Timing {
     pub physics_dt_s: f64,
     /// Physics steps per controller tick.
     pub steps_per_tick: u32,
+    /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`).
+    pub substeps: u32,
     /// Compute latency: when the command of a tick is applied.
     pub latency: forcelab_devices::latency::LatencySpec,
 }

@@ -13,6 +13,10 @@ pub const MAX_PHYSICS_STEPS: u64 = 1_000_000_000;
 pub(crate) const DURATION_S: Bounds = Bounds::POSITIVE.at_most(MAX_DURATION_S);
 /// `timing.control_rate_hz`: 1 Hz … 100 kHz.
 pub(crate) const CONTROL_RATE_HZ: Bounds = Bounds::between(1.0, 1e5);
+/// `timing.substeps`: Rapier substeps per physics step (its `num_solver_iterations`), 1 … 64.
+pub(crate) const SUBSTEPS: (u64, u64) = (1, 64);
+/// The default of `timing.substeps`: Rapier's.
+pub const DEFAULT_SUBSTEPS: u32 = 4;
 /// Shortest `timing.physics_dt_s`, s (0.1 µs; the longest is the control period).
 pub(crate) const MIN_PHYSICS_DT_S: f64 = 1e-7;
 

@@ -1601,3 +1601,29 @@ fn rejects_bad_fmu_mappings() {
     );
     assert!(plugin_is_path("a.fmu") && plugin_is_path("lib/x") && !plugin_is_path("joint_pd"));
 }
+
+#[test]
+fn substeps_default_to_rapier_s_and_are_checked() {
+    assert_eq!(scene(BASE).timing.substeps, 4);
+    let eight = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nsubsteps = 8",
+    );
+    assert_eq!(scene(&eight).timing.substeps, 8);
+    let zero = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nsubsteps = 0",
+    );
+    assert_error(
+        &zero,
+        6,
+        12,
+        "timing.substeps",
+        "0 substeps: must be a whole number from 1 to 64",
+    );
+    let half = BASE.replace(
+        "control_rate_hz = 1000.0",
+        "control_rate_hz = 1000.0\nsubsteps = 2.5",
+    );
+    assert_error(&half, 6, 12, "timing.substeps", "an integer");
+}

@@ -1,7 +1,9 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
 use crate::model::Timing;
-use crate::ranges::{CONTROL_RATE_HZ, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S};
+use crate::ranges::{
+    CONTROL_RATE_HZ, DEFAULT_SUBSTEPS, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SUBSTEPS,
+};
 use crate::reader::{number_text, Bounds, Field, Result, Table};
 
 /// The largest default physics step, s.
@@ -13,6 +15,21 @@ const MAX_STEPS_PER_TICK: f64 = 1e6;
 
 /// Reads and checks `[timing]` for a scene of `duration_s` (read from `duration`): at least
 /// one control period long, and at most [`MAX_PHYSICS_STEPS`] physics steps.
+/// `timing.substeps`: a whole number in [`SUBSTEPS`], default [`DEFAULT_SUBSTEPS`].
+fn read_substeps(table: &mut Table<'_>) -> Result<u32> {
+    let Some(field) = table.opt("substeps") else {
+        return Ok(DEFAULT_SUBSTEPS);
+    };
+    let n = field.u64()?;
+    let (lo, hi) = SUBSTEPS;
+    if !(lo..=hi).contains(&n) {
+        return Err(field.error(format!(
+            "{n} substeps: must be a whole number from {lo} to {hi} (Rapier substeps per physics step; default {DEFAULT_SUBSTEPS})"
+        )));
+    }
+    Ok(n as u32)
+}
+
 pub(crate) fn read_timing(
     mut table: Table<'_>,
     duration: &Field<'_>,
@@ -45,6 +62,7 @@ pub(crate) fn read_timing(
              physics step"
         )));
     }
+    let substeps = read_substeps(&mut table)?;
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
     Ok(Timing {
@@ -52,6 +70,7 @@ pub(crate) fn read_timing(
         control_period_s,
         physics_dt_s: control_period_s / f64::from(steps),
         steps_per_tick: steps,
+        substeps,
         latency,
     })
 }
