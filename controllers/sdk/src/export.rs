@@ -18,7 +18,7 @@ use crate::abi::{
 };
 use crate::host;
 use crate::{
-    Channel, Controller, ControllerError, CreateContext, Params, StepInput, StepOutput, StepStatus,
+    Channel, Controller, ControllerError, CreateContext, StepInput, StepOutput, StepStatus,
 };
 
 /// What the export macro knows about a plugin: its controller type, name and version.
@@ -377,8 +377,7 @@ unsafe fn create_body<P: Plugin>(
     // SAFETY: the args' pointers are valid under the ABI contract.
     let mut host_args = unsafe { host::create_args(args, name)? };
     if let Some(specs) = P::Controller::PARAMS {
-        host_args.params =
-            std::mem::replace(&mut host_args.params, Params::new(name, [])).with_specs(specs);
+        host_args.params.declare(specs);
     }
     let controller = {
         let mut ctx = CreateContext::new(

@@ -72,9 +72,14 @@ impl Params {
     /// The same parameters checked against, and defaulted from, the controller's declarations
     /// ([`Controller::PARAMS`](crate::Controller::PARAMS)): the `get_*` getters read them.
     pub fn with_specs(mut self, specs: &[ParamSpec]) -> Self {
+        self.declare(specs);
+        self
+    }
+
+    /// Checks and defaults these parameters from `specs` from now on (see [`Self::with_specs`]).
+    pub fn declare(&mut self, specs: &[ParamSpec]) {
         self.specs = specs.iter().map(ParamSpec::view).collect();
         self.known.extend(self.specs.iter().map(|s| s.name.clone()));
-        self
     }
 
     /// A declared parameter's value: the scene's (checked against the declaration), else the

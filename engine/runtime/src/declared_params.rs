@@ -105,7 +105,8 @@ fn check_value(decl: &DeclView, value: &ParamValue, n_joints: usize) -> Result<(
     }
 }
 
-fn to_sdk(value: &ParamValue) -> forcelab_sdk::ParamValue {
+/// A scene parameter value as the SDK's (the same four shapes).
+pub(crate) fn to_sdk(value: &ParamValue) -> forcelab_sdk::ParamValue {
     match value {
         ParamValue::Number(x) => forcelab_sdk::ParamValue::Number(*x),
         ParamValue::Bool(b) => forcelab_sdk::ParamValue::Bool(*b),

@@ -3,6 +3,7 @@
 //! velocity windows. Written into `manifest.json` (`plugin`) and printed by
 //! `forcelab plugin info`.
 
+use crate::declared_params::to_sdk;
 use crate::host::{ControllerInstance, HostError, PluginLibrary};
 use forcelab_scene::ParamValue;
 use forcelab_sdk::{ChannelRole, DeclView, ParamKind};
@@ -62,16 +63,6 @@ fn json_of_sdk(v: &forcelab_sdk::ParamValue) -> serde_json::Value {
         V::Bool(b) => serde_json::json!(b),
         V::Text(s) => serde_json::json!(s),
         V::Numbers(v) => serde_json::json!(v),
-    }
-}
-
-/// A scene parameter value as JSON.
-pub fn json_of(v: &ParamValue) -> serde_json::Value {
-    match v {
-        ParamValue::Number(x) => serde_json::json!(x),
-        ParamValue::Bool(b) => serde_json::json!(b),
-        ParamValue::Text(s) => serde_json::json!(s),
-        ParamValue::Numbers(v) => serde_json::json!(v),
     }
 }
 
@@ -167,7 +158,7 @@ impl PluginReport {
             descriptor,
             params_used: params
                 .iter()
-                .map(|(k, v)| (k.clone(), json_of(v)))
+                .map(|(k, v)| (k.clone(), json_of_sdk(&to_sdk(v))))
                 .collect(),
             channels: instance
                 .channels()
