@@ -25,8 +25,9 @@ use std::time::Instant;
 const DURATION_S: f64 = 1.0;
 /// Steps per simulated second of the plant: 10 200 is the scenes' default 98.04 µs step.
 const PLANT_STEPS: [u32; 5] = [2550, 5100, 10200, 20400, 40800];
-/// Rapier substeps per step of the convergence study (`timing.substeps`; 4 is the default).
-const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
+/// Rapier substeps per step and Coriolis treatment (semi-implicit or not) of the convergence
+/// study (`timing.substeps`, `timing.coriolis`; 4 substeps, explicit, is the default).
+const CONFIGS: [(usize, bool); 5] = [(1, false), (2, false), (4, false), (8, false), (4, true)];
 /// Reference: RK4 at a tenth of the default step.
 const REFERENCE_STEPS: u32 = 102_000;
 /// Initial joint positions j1…j6, rad: a non-singular pose (elbow bent, wrist off its j5 = 0
@@ -128,12 +129,13 @@ fn run_plant(
     model: &RobotModel,
     q0: &[f64],
     steps: u32,
-    substeps: usize,
+    (substeps, semi_implicit_coriolis): (usize, bool),
     repeats: u32,
 ) -> Result<(Vec<f64>, Vec<f64>, f64), String> {
     let config = PlantConfig {
         dt_s: DURATION_S / f64::from(steps),
         substeps,
+        semi_implicit_coriolis,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
         initial_qd: vec![0.0; model.dof],
@@ -208,23 +210,33 @@ fn main() -> Result<(), String> {
     );
 
     let mut runs = Vec::new();
-    for &substeps in &SUBSTEPS {
+    for &(substeps, semi_implicit) in &CONFIGS {
+        let coriolis = if semi_implicit {
+            "semi-implicit"
+        } else {
+            "explicit"
+        };
         for &steps in &PLANT_STEPS {
-            let (q, qd, wall_s) = run_plant(&model, &q0, steps, substeps, repeats)?;
+            let (q, qd, wall_s) =
+                run_plant(&model, &q0, steps, (substeps, semi_implicit), repeats)?;
             let err = max_abs_diff(&q, &q_ref);
             let drift = (ode.energy_j(&q, &qd) - e0) / e0.abs();
             let dt_us = 1e6 * DURATION_S / f64::from(steps);
             eprintln!(
-                "forcelab dt {dt_us:8.2} µs, {substeps} substeps: error {err:.2e} rad, \
+                "forcelab dt {dt_us:8.2} µs, {substeps} substeps, {coriolis} Coriolis: error {err:.2e} rad, \
                  {:.3} s wall per sim s, energy drift {drift:.1e}",
                 wall_s / DURATION_S
             );
             runs.push(format!(
-                "    {{\"engine\": \"forcelab\", \"integrator\": \"Rapier ({substeps} substeps{})\", \
-                 \"substeps\": {substeps}, \"dt_s\": {:.9e}, \"steps\": {steps}, \
+                "    {{\"engine\": \"forcelab\", \"integrator\": \"Rapier ({substeps} substeps, {coriolis}{})\", \
+                 \"substeps\": {substeps}, \"coriolis\": \"{coriolis}\", \"dt_s\": {:.9e}, \"steps\": {steps}, \
                  \"max_err_rad\": {err:.6e}, \"wall_s_per_sim_s\": {:.6e}, \
                  \"energy_drift_rel\": {drift:.6e}, \"q_final\": {}}}",
-                if substeps == forcelab_plant::DEFAULT_SUBSTEPS { ", default" } else { "" },
+                if substeps == forcelab_plant::DEFAULT_SUBSTEPS && !semi_implicit {
+                    ", default"
+                } else {
+                    ""
+                },
                 DURATION_S / f64::from(steps),
                 wall_s / DURATION_S,
                 json_list(&q)

@@ -11,6 +11,10 @@ pub struct PlantConfig {
     /// default is 4). Cost grows linearly with it; the integration error falls about as 1/n
     /// (BENCHMARKS.md, "Substeps").
     pub substeps: usize,
+    /// Linearize the Coriolis, centrifugal and gyroscopic forces into the acceleration's matrix
+    /// (Rapier's semi-implicit treatment) instead of evaluating them at each substep's start
+    /// (`false`, explicit: semi-implicit Euler, half the error; BENCHMARKS.md, "Coriolis").
+    pub semi_implicit_coriolis: bool,
     /// Gravity in the world (= robot base) frame, m/s².
     pub gravity_m_s2: Vector3<f64>,
     /// Initial joint positions in the model's dof order, rad or m.

@@ -126,7 +126,19 @@ impl Plant {
             plant.insert_environment(env)?;
         }
         plant.set_initial_state(model, config);
+        plant.set_coriolis_treatment(config.semi_implicit_coriolis);
         Ok(plant)
+    }
+
+    /// Sets the Coriolis treatment of the robot's and the environment's multibodies.
+    fn set_coriolis_treatment(&mut self, semi_implicit: bool) {
+        let robot = self.robot_joint;
+        let environment = self.environment.as_ref().map(|e| e.joint);
+        for handle in [robot, environment].into_iter().flatten() {
+            if let Some((mb, _)) = self.world.multibody_joints.get_mut(handle) {
+                mb.set_implicit_coriolis(semi_implicit);
+            }
+        }
     }
 
     /// Number of actuated joints (the model's coordinates; `<mimic>` followers excluded).

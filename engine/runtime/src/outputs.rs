@@ -187,6 +187,8 @@ pub struct Manifest {
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`).
     pub substeps: u32,
+    /// How the velocity-product forces are integrated (`timing.coriolis`).
+    pub coriolis: &'static str,
     /// The columns of `log.csv` with their units.
     pub channels: Vec<Channel>,
     /// What the plugin declared: ABI, parameters (and those used), channels with roles,

@@ -220,6 +220,7 @@ impl<'a> Simulation<'a> {
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
             substeps: scene.timing.substeps,
+            coriolis: scene.timing.coriolis.name(),
             channels: layout.channels.clone(),
             plugin: plugin.report,
             plot_channels: scene.output.plot_channels.clone(),

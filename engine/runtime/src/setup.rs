@@ -244,6 +244,7 @@ fn plant_config(
     Ok(PlantConfig {
         dt_s: scene.timing.physics_dt_s,
         substeps: scene.timing.substeps as usize,
+        semi_implicit_coriolis: scene.timing.coriolis == forcelab_scene::Coriolis::SemiImplicit,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,

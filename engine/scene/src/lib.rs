@@ -31,9 +31,9 @@ use toml::de::DeTable;
 pub use error::{line_column, SceneError};
 pub use locations::Locations;
 pub use model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, Event, EventAction, FmuMapping, Hardening,
-    Material, OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene, SensorSpec,
-    Timing,
+    CommandKind, ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping,
+    Hardening, Material, OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene,
+    SensorSpec, Timing,
 };
 pub use profile::Profile;
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};

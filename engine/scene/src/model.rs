@@ -52,6 +52,30 @@ pub struct Scene {
     pub locations: crate::Locations,
 }
 
+/// How the plant integrates the velocity-product (Coriolis, centrifugal and gyroscopic) forces
+/// of the robot's multibody in each substep (`timing.coriolis`; BENCHMARKS.md, "Coriolis").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coriolis {
+    /// Evaluated at the substep's start velocities; the acceleration is solved with the mass
+    /// matrix (semi-implicit Euler, as MuJoCo's `Euler`): the default.
+    #[default]
+    Explicit,
+    /// Linearized in the velocities into the acceleration's matrix (Rapier's own treatment):
+    /// more damping of fast rotations, about twice the integration error, and a second,
+    /// non-symmetric factorization per substep.
+    SemiImplicit,
+}
+
+impl Coriolis {
+    /// The scene-file spelling (`"explicit"`, `"semi_implicit"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::SemiImplicit => "semi_implicit",
+        }
+    }
+}
+
 /// Control rate and the physics step that divides it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timing {
@@ -65,6 +89,8 @@ pub struct Timing {
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`).
     pub substeps: u32,
+    /// How the plant integrates the velocity-product forces (`timing.coriolis`).
+    pub coriolis: Coriolis,
     /// Compute latency: when the command of a tick is applied.
     pub latency: forcelab_devices::latency::LatencySpec,
 }

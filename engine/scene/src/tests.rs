@@ -1627,3 +1627,31 @@ fn substeps_default_to_rapier_s_and_are_checked() {
     );
     assert_error(&half, 6, 12, "timing.substeps", "an integer");
 }
+
+#[test]
+fn coriolis_defaults_to_explicit_and_is_checked() {
+    use crate::Coriolis;
+    assert_eq!(scene(BASE).timing.coriolis, Coriolis::Explicit);
+    let with = |value: &str| {
+        BASE.replace(
+            "control_rate_hz = 1000.0",
+            &format!("control_rate_hz = 1000.0\ncoriolis = {value}"),
+        )
+    };
+    assert_eq!(
+        scene(&with("\"semi_implicit\"")).timing.coriolis,
+        Coriolis::SemiImplicit
+    );
+    assert_eq!(
+        scene(&with("\"explicit\"")).timing.coriolis,
+        Coriolis::Explicit
+    );
+    assert_error(
+        &with("\"implicit\""),
+        6,
+        12,
+        "timing.coriolis",
+        "unknown coriolis treatment `implicit`; expected \"explicit\" (the default) or \"semi_implicit\"",
+    );
+    assert_error(&with("1"), 6, 12, "timing.coriolis", "a string");
+}

@@ -1,6 +1,6 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
-use crate::model::Timing;
+use crate::model::{Coriolis, Timing};
 use crate::ranges::{
     CONTROL_RATE_HZ, DEFAULT_SUBSTEPS, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SUBSTEPS,
 };
@@ -28,6 +28,21 @@ fn read_substeps(table: &mut Table<'_>) -> Result<u32> {
         )));
     }
     Ok(n as u32)
+}
+
+/// `timing.coriolis`: `"explicit"` (default) or `"semi_implicit"`.
+fn read_coriolis(table: &mut Table<'_>) -> Result<Coriolis> {
+    let Some(field) = table.opt("coriolis") else {
+        return Ok(Coriolis::default());
+    };
+    match field.text()? {
+        "explicit" => Ok(Coriolis::Explicit),
+        "semi_implicit" => Ok(Coriolis::SemiImplicit),
+        other => Err(field.error(format!(
+            "unknown coriolis treatment `{}`; expected \"explicit\" (the default) or \"semi_implicit\"",
+            crate::error::quote(other)
+        ))),
+    }
 }
 
 pub(crate) fn read_timing(
@@ -63,6 +78,7 @@ pub(crate) fn read_timing(
         )));
     }
     let substeps = read_substeps(&mut table)?;
+    let coriolis = read_coriolis(&mut table)?;
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
     Ok(Timing {
@@ -71,6 +87,7 @@ pub(crate) fn read_timing(
         physics_dt_s: control_period_s / f64::from(steps),
         steps_per_tick: steps,
         substeps,
+        coriolis,
         latency,
     })
 }
