@@ -150,7 +150,17 @@ pub fn run_scene_file(
 
 /// Reads `summary.json` of a run.
 pub fn read_summary(out: &Path) -> serde_json::Value {
-    let path = out.join("summary.json");
+    read_json(out, "summary.json")
+}
+
+/// Reads `manifest.json` of a run.
+pub fn read_manifest(out: &Path) -> serde_json::Value {
+    read_json(out, "manifest.json")
+}
+
+/// Reads the JSON file `name` of a run's output folder.
+fn read_json(out: &Path, name: &str) -> serde_json::Value {
+    let path = out.join(name);
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{} is not JSON: {e}", path.display()))

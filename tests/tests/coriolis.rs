@@ -4,7 +4,9 @@
 //! the substeps shrink (both are first-order in the substep); `manifest.json` records the
 //! treatment; an unknown value is a scene error at its line.
 
-use forcelab_tests::{dd_arm_hold_scene, forcelab_check, forcelab_run, max_abs_diff, Csv, TempDir};
+use forcelab_tests::{
+    dd_arm_hold_scene, forcelab_check, forcelab_run, max_abs_diff, read_manifest, Csv, TempDir,
+};
 
 const SWING: &str = "[robot.initial_qd]\nj1 = 1.5\nj4 = 4.0\nj6 = 6.0\n";
 
@@ -22,10 +24,7 @@ fn run(dir: &TempDir, coriolis: Option<&str>, substeps: u32) -> Vec<f64> {
     let out = dir.join(&format!("out_{name}"));
     let (code, _, stderr) = forcelab_run(&scene, &out);
     assert_eq!(code, Some(0), "{stderr}");
-    let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("manifest.json")).expect("manifest.json"),
-    )
-    .expect("JSON");
+    let manifest = read_manifest(&out);
     assert_eq!(manifest["coriolis"], coriolis.unwrap_or("explicit"));
     let log = Csv::log(&out);
     let columns: Vec<usize> = (1..=6)

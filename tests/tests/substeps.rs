@@ -2,7 +2,7 @@
 //! run at 1, 2, 4 and 16 substeps, converges at first order towards the 16-substep run (the
 //! integration error goes with dt / substeps), and `manifest.json` records the count.
 
-use forcelab_tests::{beam_scene, forcelab_run, Csv, TempDir};
+use forcelab_tests::{beam_scene, forcelab_run, read_manifest, Csv, TempDir};
 
 /// The kicked hold at `substeps` (None: the default); returns the true joint velocity column.
 fn run(dir: &TempDir, substeps: Option<u32>) -> Vec<f64> {
@@ -27,10 +27,7 @@ fn run(dir: &TempDir, substeps: Option<u32>) -> Vec<f64> {
     let out = dir.join(&format!("out_{name}"));
     let (code, _, stderr) = forcelab_run(&scene, &out);
     assert_eq!(code, Some(0), "{stderr}");
-    let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("manifest.json")).expect("manifest.json"),
-    )
-    .expect("JSON");
+    let manifest = read_manifest(&out);
     assert_eq!(manifest["substeps"], substeps.unwrap_or(4));
     let log = Csv::log(&out);
     let q = log.index("true_qd_beam_joint_rad_s");
