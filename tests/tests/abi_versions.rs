@@ -7,8 +7,7 @@
 //! - `forcelab plugin info` and `forcelab plugin check` report what a plugin declares and how it
 //!   fares, for good plugins and a crashing one.
 
-use forcelab_tests::{beam_scene, forcelab, forcelab_run, read_summary, TempDir};
-use std::path::Path;
+use forcelab_tests::{beam_scene, forcelab, forcelab_run, read_manifest, read_summary, TempDir};
 
 /// The frozen plugins' libraries, built by tests/build.rs.
 const ABI_1_0: &str = env!("FORCELAB_TEST_ABI_1_0_SO");
@@ -36,11 +35,6 @@ fn run(dir: &TempDir, name: &str, text: &str) -> (Option<i32>, String, std::path
     (code, stderr, out)
 }
 
-fn manifest(out: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("manifest.json")).expect("manifest.json");
-    serde_json::from_str(&text).expect("JSON")
-}
-
 #[test]
 fn plugins_built_against_abi_1_0_and_1_1_run_as_today_s_build_does() {
     let dir = TempDir::new("abi_versions");
@@ -52,7 +46,7 @@ fn plugins_built_against_abi_1_0_and_1_1_run_as_today_s_build_does() {
         let name = format!("v{}", version.replace('.', "_"));
         let (code, stderr, out) = run(&dir, &name, &hold_scene(lib, params));
         assert_eq!(code, Some(0), "ABI {version}: {stderr}");
-        let m = manifest(&out);
+        let m = read_manifest(&out);
         assert_eq!(m["plugin"]["abi"], version, "{m}");
         assert!(m["plugin"]["params"].is_null(), "1.0/1.1 declare nothing");
         let log = std::fs::read(out.join("log.csv")).expect("log.csv");
@@ -64,7 +58,7 @@ fn plugins_built_against_abi_1_0_and_1_1_run_as_today_s_build_does() {
     // The hold itself: the kick is undone.
     let summary = read_summary(&today);
     assert_eq!(summary["status"], "ok");
-    let m = manifest(&today);
+    let m = read_manifest(&today);
     assert_eq!(m["plugin"]["abi"], "1.2");
     assert_eq!(m["plugin"]["params_used"]["kp"], 20.0);
 }
@@ -104,7 +98,7 @@ fn declared_parameters_of_a_c_plugin_are_checked_at_their_line_and_defaulted() {
     // Left out, kp and kd take their declared defaults (200 and 20), handed to create.
     let (code, stderr, out) = run(&dir, "defaults", &hold_scene("c_joint_pd", ""));
     assert_eq!(code, Some(0), "{stderr}");
-    let used = &manifest(&out)["plugin"]["params_used"];
+    let used = &read_manifest(&out)["plugin"]["params_used"];
     assert_eq!(
         (used["kp"].as_f64(), used["kd"].as_f64()),
         (Some(200.0), Some(20.0))

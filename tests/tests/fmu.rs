@@ -16,7 +16,8 @@
 
 use forcelab_tests::fmu::build_pi_force_fmu;
 use forcelab_tests::{
-    binary_path, mean_std, read_summary, repo_path, require_plugins, toml_path, Csv, TempDir,
+    binary_path, mean_std, read_manifest, read_summary, repo_path, require_plugins, toml_path, Csv,
+    TempDir,
 };
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -126,8 +127,7 @@ fn a_pi_force_fmu_presses_the_beam_on_the_block_at_the_reference() {
     assert_empty(&tmp);
     let summary = read_summary(&out);
     assert_eq!(summary["status"], "ok", "{summary}");
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let manifest = read_manifest(&out);
     assert_eq!(
         (
             manifest["plugin_name"].as_str(),

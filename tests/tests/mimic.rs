@@ -3,7 +3,9 @@
 //! `joint_pd`. The controller sees the shoulder and the leading finger only; the follower is
 //! held on its leader by the plant, logged as ground truth, and warned about once.
 
-use forcelab_tests::{fixture, read_summary, run_scene_file, toml_path, Csv, TempDir};
+use forcelab_tests::{
+    fixture, read_manifest, read_summary, run_scene_file, toml_path, Csv, TempDir,
+};
 
 /// The scene: the arm held at 0.5 rad, the fingers opened 10 → 30 mm by a ramp on the leader.
 fn scene(extra_initial_q: &str) -> String {
@@ -96,8 +98,7 @@ fn the_follower_rides_on_its_leader_and_the_controller_sees_the_leaders_only() {
         ["true_q_finger_right_joint_m"],
         "the follower has no command or measured q of its own"
     );
-    let manifest: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let manifest = read_manifest(&out);
     assert_eq!(manifest["warnings"], summary["warnings"]);
 
     let leader = column(&log, "q_finger_left_joint_m");

@@ -9,7 +9,9 @@ use std::ffi::OsStr;
 use std::path::Path;
 use std::process::Command;
 
-use forcelab_tests::{binary_path, plugin_file, read_summary, require_plugins, Csv, TempDir};
+use forcelab_tests::{
+    binary_path, plugin_file, read_manifest, read_summary, require_plugins, Csv, TempDir,
+};
 
 /// Largest |q − q(0)| of any joint over the run, rad.
 const HOLD_TOLERANCE_RAD: f64 = 0.01;
@@ -81,10 +83,7 @@ fn check_and_run(project: &Path, name: &str, lib_dir: &str, elsewhere: &Path, ou
         String::from_utf8_lossy(&output.stderr)
     );
     assert_eq!(read_summary(out)["status"], "ok");
-    let manifest: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out.join("manifest.json")).expect("manifest.json"),
-    )
-    .expect("manifest JSON");
+    let manifest = read_manifest(out);
     assert_eq!(manifest["plugin_name"], name);
     let plugin_path = manifest["plugin_path"].as_str().expect("plugin_path");
     assert!(

@@ -8,7 +8,7 @@
 
 use forcelab_model::{load_urdf, Dynamics, LoadOptions};
 use forcelab_tests::{
-    beam_scene, max_abs_diff, read_summary, repo_path, run_scene_file, Csv, TempDir,
+    beam_scene, max_abs_diff, read_manifest, read_summary, repo_path, run_scene_file, Csv, TempDir,
 };
 
 /// Mean of the last `fraction` of a series.
@@ -18,13 +18,8 @@ fn tail_mean(values: &[f64], fraction: f64) -> f64 {
     tail.iter().sum::<f64>() / tail.len() as f64
 }
 
-fn manifest(out: &std::path::Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(out.join("manifest.json")).expect("manifest.json");
-    serde_json::from_str(&text).expect("manifest.json is JSON")
-}
-
 fn assert_loaded_from_disk(out: &std::path::Path, plugin: &str) {
-    let m = manifest(out);
+    let m = read_manifest(out);
     let path = m["plugin_path"].as_str().expect("plugin_path");
     assert!(
         path.ends_with(&forcelab_tests::plugin_file(plugin)),
