@@ -1,18 +1,13 @@
 //! Builds the C plugin `libc_joint_pd.so` into the cargo profile directory (next to the Rust
 //! plugins and the `forcelab` binary).
 
-use c_plugin_build::{compile_shared, env_path, fail, library_name};
+use c_plugin_build::{compile_shared, env_path, library_name, profile_dir};
 
 const WHO: &str = "c_joint_pd";
 
 fn main() {
     let manifest_dir = env_path(WHO, "CARGO_MANIFEST_DIR");
-    let out_dir = env_path(WHO, "OUT_DIR");
-    // OUT_DIR = target/<profile>/build/c_joint_pd-<hash>/out
-    let profile_dir = out_dir
-        .ancestors()
-        .nth(3)
-        .unwrap_or_else(|| fail(WHO, "OUT_DIR is not target/<profile>/build/<crate>/out"));
+    let profile_dir = profile_dir(WHO);
     let header = manifest_dir.join("../include/forcelab_controller.h");
     println!("cargo:rerun-if-changed={}", header.display());
     let plugin = profile_dir.join(library_name("c_joint_pd"));

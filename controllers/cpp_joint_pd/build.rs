@@ -2,18 +2,13 @@
 //! Rust plugins and the `forcelab` binary), and checks that `forcelab_controller.hpp` compiles
 //! as C++11 (`cxx11_check.cpp`).
 
-use c_plugin_build::{check_cpp11, compile_shared_cpp, env_path, fail, library_name};
+use c_plugin_build::{check_cpp11, compile_shared_cpp, env_path, library_name, profile_dir};
 
 const WHO: &str = "cpp_joint_pd";
 
 fn main() {
     let manifest_dir = env_path(WHO, "CARGO_MANIFEST_DIR");
-    let out_dir = env_path(WHO, "OUT_DIR");
-    // OUT_DIR = target/<profile>/build/cpp_joint_pd-<hash>/out
-    let profile_dir = out_dir
-        .ancestors()
-        .nth(3)
-        .unwrap_or_else(|| fail(WHO, "OUT_DIR is not target/<profile>/build/<crate>/out"));
+    let profile_dir = profile_dir(WHO);
     let include = manifest_dir.join("../include");
     for header in ["forcelab_controller.h", "forcelab_controller.hpp"] {
         println!("cargo:rerun-if-changed={}", include.join(header).display());

@@ -41,6 +41,17 @@ pub fn env_path(who: &str, key: &str) -> PathBuf {
         .unwrap_or_else(|| fail(who, &format!("cargo did not set {key}")))
 }
 
+/// The cargo profile directory (`target/<profile>`, next to the `forcelab` binary and the Rust
+/// plugins), from the build script's `OUT_DIR` = `target/<profile>/build/<crate>-<hash>/out`.
+pub fn profile_dir(who: &str) -> PathBuf {
+    let out_dir = env_path(who, "OUT_DIR");
+    out_dir
+        .ancestors()
+        .nth(3)
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| fail(who, "OUT_DIR is not target/<profile>/build/<crate>/out"))
+}
+
 /// The shared-library file name for `stem` on the target (`lib<stem>.so` on Linux).
 pub fn library_name(stem: &str) -> String {
     match env::var("CARGO_CFG_TARGET_OS").as_deref() {
