@@ -6,8 +6,8 @@
 //!   (q̈ = M(q)⁻¹·(τ − C(q, q̇) − g(q)) from its CRBA and RNEA, independent of Rapier) at a tenth
 //!   of the default step, plus the same at half that step (how accurate the reference is);
 //! - for each plant step: the max abs joint error of the final positions against the reference
-//!   (rad), the wall time of the stepping loop per simulated second (s/s, best of the repeats)
-//!   and the relative energy drift.
+//!   (rad), the wall time of the stepping loop per simulated second (s/s, best of the repeats;
+//!   every case runs once per round, the rounds in turn) and the relative energy drift.
 //!
 //! The joint limits are removed (the fall swings past them; the reference has none), and the
 //! plant has no sensor joint, no environment and no contact links.
@@ -124,13 +124,12 @@ fn json_list(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-/// One plant run: (final q, final q̇, best wall seconds of the stepping loop).
+/// One plant run: (final q, final q̇, wall seconds of the stepping loop).
 fn run_plant(
     model: &RobotModel,
     q0: &[f64],
     steps: u32,
     (substeps, semi_implicit_coriolis): (usize, bool),
-    repeats: u32,
 ) -> Result<(Vec<f64>, Vec<f64>, f64), String> {
     let config = PlantConfig {
         dt_s: DURATION_S / f64::from(steps),
@@ -148,19 +147,16 @@ fn run_plant(
     };
     let n = model.dof;
     let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);
-    let mut best = f64::INFINITY;
-    for _ in 0..repeats.max(1) {
-        let mut plant = Plant::new(model, &config).map_err(|e| e.to_string())?;
-        plant.set_joint_efforts(&vec![0.0; n]);
-        let start = Instant::now();
-        for _ in 0..steps {
-            plant.step();
-        }
-        best = best.min(start.elapsed().as_secs_f64());
-        plant.joint_positions(&mut q);
-        plant.joint_velocities(&mut qd);
+    let mut plant = Plant::new(model, &config).map_err(|e| e.to_string())?;
+    plant.set_joint_efforts(&vec![0.0; n]);
+    let start = Instant::now();
+    for _ in 0..steps {
+        plant.step();
     }
-    Ok((q, qd, best))
+    let wall_s = start.elapsed().as_secs_f64();
+    plant.joint_positions(&mut q);
+    plant.joint_velocities(&mut qd);
+    Ok((q, qd, wall_s))
 }
 
 fn main() -> Result<(), String> {
@@ -209,16 +205,31 @@ fn main() -> Result<(), String> {
         (e_ref - e0) / e0.abs()
     );
 
+    // Every case once per round, the rounds one after another: on a shared machine a slow
+    // spell then costs each case one of its repeats, not all of them.
+    let cases: Vec<(usize, bool, u32)> = CONFIGS
+        .iter()
+        .flat_map(|&(substeps, semi)| PLANT_STEPS.iter().map(move |&n| (substeps, semi, n)))
+        .collect();
+    let mut results = Vec::with_capacity(cases.len());
+    for round in 0..repeats.max(1) {
+        for (i, &(substeps, semi_implicit, steps)) in cases.iter().enumerate() {
+            let (q, qd, wall_s) = run_plant(&model, &q0, steps, (substeps, semi_implicit))?;
+            if round == 0 {
+                results.push((q, qd, wall_s));
+            } else if let Some(best) = results.get_mut(i) {
+                best.2 = best.2.min(wall_s);
+            }
+        }
+    }
     let mut runs = Vec::new();
-    for &(substeps, semi_implicit) in &CONFIGS {
+    for (&(substeps, semi_implicit, steps), (q, qd, wall_s)) in cases.iter().zip(results) {
         let coriolis = if semi_implicit {
             "semi-implicit"
         } else {
             "explicit"
         };
-        for &steps in &PLANT_STEPS {
-            let (q, qd, wall_s) =
-                run_plant(&model, &q0, steps, (substeps, semi_implicit), repeats)?;
+        {
             let err = max_abs_diff(&q, &q_ref);
             let drift = (ode.energy_j(&q, &qd) - e0) / e0.abs();
             let dt_us = 1e6 * DURATION_S / f64::from(steps);
