@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Work-precision benchmark (issue 15, item 1): DD Arm II, 1 s free fall, forcelab vs MuJoCo.
-# One command: builds the forcelab side (release), creates the benchmark-only venv with
-# mujoco, numpy and matplotlib on first use, runs both sides, prints the table and writes
-# out/work_precision/{forcelab.json,results.json,work_precision.png}. Not part of CI.
-# Env: REPEATS (best of, default 3), CARGO_TARGET_DIR (default target/).
+# Work-precision benchmark (issue 15, item 1): DD Arm II, 1 s free fall, forcelab vs MuJoCo;
+# then the arm press (force after impact), forcelab at 4 steps x 6 substep counts against its
+# finest run. One command: builds the forcelab side (release), creates the benchmark-only venv
+# with mujoco, numpy and matplotlib on first use, runs both cases, prints the tables and writes
+# out/work_precision/{forcelab.json,results.json,work_precision.png,press.json,press.png}
+# (the press sweep's variants under out/work_precision/press/). Not part of CI.
+# Env: REPEATS (best of, default 3), PRESS_REPEATS (rounds of the press sweep, default 2),
+# CARGO_TARGET_DIR (default target/).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -17,6 +20,15 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import mujoco, numpy,
     python3 -m venv "$venv"
     "$venv/bin/pip" install -q mujoco numpy matplotlib
 fi
-(cd "$root" && cargo build --release -q -p forcelab-plant --example work_precision)
+(cd "$root" && cargo build --release -q --workspace &&
+    cargo build --release -q -p forcelab-plant --example work_precision)
 "$target/release/examples/work_precision" "$urdf" "$out/forcelab.json" "$repeats"
 "$venv/bin/python" "$here/mujoco_side.py" "$urdf" "$out/forcelab.json" "$out" "$repeats"
+# The arm press: 24 whole runs of scenes/demo/arm_press.toml, one at a time (their wall times
+# are the cost), in PRESS_REPEATS rounds (default 2; the best wall time of each variant).
+press_dirs=()
+for round in $(seq "${PRESS_REPEATS:-2}"); do
+    "$target/release/forcelab" sweep "$here/press.toml" --jobs 1 --out "$out/press/round$round"
+    press_dirs+=("$out/press/round$round")
+done
+"$venv/bin/python" "$here/press.py" "$out" "${press_dirs[@]}"
