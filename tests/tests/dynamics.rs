@@ -27,6 +27,7 @@ fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f6
     let config = PlantConfig {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis: false,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q.to_vec(),
@@ -153,6 +154,7 @@ fn rnea_hold_torques_keep_a_moving_arm_at_constant_velocity() {
     let config = PlantConfig {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis: false,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
@@ -214,6 +216,7 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
     let config = PlantConfig {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis: false,
         gravity_m_s2: nalgebra::Vector3::zeros(),
         initial_q: vec![0.0],

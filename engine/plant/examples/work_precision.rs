@@ -134,6 +134,7 @@ fn run_plant(
     let config = PlantConfig {
         dt_s: DURATION_S / f64::from(steps),
         substeps,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),

@@ -11,6 +11,9 @@ pub struct PlantConfig {
     /// default is 4). Cost grows linearly with it; the integration error falls about as 1/n
     /// (BENCHMARKS.md, "Substeps").
     pub substeps: usize,
+    /// Gauss–Seidel iterations of the constraint solver per substep
+    /// (`IntegrationParameters::num_internal_pgs_iterations`; Rapier's default is 1).
+    pub solver_iterations: usize,
     /// Linearize the Coriolis, centrifugal and gyroscopic forces into the acceleration's matrix
     /// (Rapier's semi-implicit treatment) instead of evaluating them at each substep's start
     /// (`false`, explicit: semi-implicit Euler, half the error; BENCHMARKS.md, "Coriolis").
@@ -37,6 +40,10 @@ pub struct PlantConfig {
 
 /// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`).
 pub const DEFAULT_SUBSTEPS: usize = 4;
+
+/// Rapier's default solver iterations per substep, forcelab's default too
+/// (`timing.solver_iterations`).
+pub const DEFAULT_SOLVER_ITERATIONS: usize = 1;
 
 /// A URDF fixed joint turned into a compliant 6-axis spring-damper: the strain-gauge section.
 #[derive(Debug, Clone, PartialEq)]

@@ -20,7 +20,8 @@ pub mod plant;
 pub mod sensor;
 
 pub use config::{
-    EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening, DEFAULT_SUBSTEPS,
+    EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening, DEFAULT_SOLVER_ITERATIONS,
+    DEFAULT_SUBSTEPS,
 };
 pub use error::PlantError;
 pub use plant::{ContactTruth, Plant};

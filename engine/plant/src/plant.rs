@@ -101,11 +101,7 @@ impl Plant {
         let assembly = Assembly::new(model, sensor_joint);
         let mut world = PhysicsWorld::new();
         world.gravity = vec_to_glam(&config.gravity_m_s2);
-        configure_integration(
-            &mut world.integration_parameters,
-            config.dt_s,
-            config.substeps,
-        );
+        configure_integration(&mut world.integration_parameters, config);
         let bodies = insert_bodies(&mut world, model, &assembly)?;
         let mut plant = Self {
             world,
@@ -760,9 +756,10 @@ fn sensor_joint_index(model: &RobotModel, s: &SensorJointConfig) -> Result<usize
 /// the demo scenes: the beam's final angle and the arm's impact peak stop changing).
 const CONTACT_NATURAL_FREQUENCY_HZ: f64 = 1e5;
 
-fn configure_integration(params: &mut IntegrationParameters, dt_s: f64, substeps: usize) {
-    params.dt = dt_s;
-    params.num_solver_iterations = substeps.max(1);
+fn configure_integration(params: &mut IntegrationParameters, config: &PlantConfig) {
+    params.dt = config.dt_s;
+    params.num_solver_iterations = config.substeps.max(1);
+    params.num_internal_pgs_iterations = config.solver_iterations.max(1);
     params.contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
     params.static_contact_softness.natural_frequency = CONTACT_NATURAL_FREQUENCY_HZ;
     // Penetration slop: the default (1 mm) is three orders of magnitude above a stiff sensor's

@@ -86,6 +86,7 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
     PlantConfig {
         dt_s,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis: false,
         gravity_m_s2: gravity,
         initial_q: vec![0.0; dof],

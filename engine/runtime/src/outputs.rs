@@ -187,6 +187,8 @@ pub struct Manifest {
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`).
     pub substeps: u32,
+    /// Constraint-solver iterations per substep (`timing.solver_iterations`).
+    pub solver_iterations: u32,
     /// How the velocity-product forces are integrated (`timing.coriolis`).
     pub coriolis: &'static str,
     /// The columns of `log.csv` with their units.

@@ -220,6 +220,7 @@ impl<'a> Simulation<'a> {
             physics_dt_s: scene.timing.physics_dt_s,
             steps_per_tick: scene.timing.steps_per_tick,
             substeps: scene.timing.substeps,
+            solver_iterations: scene.timing.solver_iterations,
             coriolis: scene.timing.coriolis.name(),
             channels: layout.channels.clone(),
             plugin: plugin.report,

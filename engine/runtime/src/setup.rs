@@ -244,6 +244,7 @@ fn plant_config(
     Ok(PlantConfig {
         dt_s: scene.timing.physics_dt_s,
         substeps: scene.timing.substeps as usize,
+        solver_iterations: scene.timing.solver_iterations as usize,
         semi_implicit_coriolis: scene.timing.coriolis == forcelab_scene::Coriolis::SemiImplicit,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,

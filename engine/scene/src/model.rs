@@ -89,6 +89,9 @@ pub struct Timing {
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`).
     pub substeps: u32,
+    /// Gauss–Seidel iterations of the constraint solver per substep
+    /// (`timing.solver_iterations`; Rapier's `num_internal_pgs_iterations`).
+    pub solver_iterations: u32,
     /// How the plant integrates the velocity-product forces (`timing.coriolis`).
     pub coriolis: Coriolis,
     /// Compute latency: when the command of a tick is applied.

@@ -1629,6 +1629,40 @@ fn substeps_default_to_rapier_s_and_are_checked() {
 }
 
 #[test]
+fn solver_iterations_default_to_rapier_s_and_are_checked() {
+    assert_eq!(scene(BASE).timing.solver_iterations, 1);
+    let with = |value: &str| {
+        BASE.replace(
+            "control_rate_hz = 1000.0",
+            &format!("control_rate_hz = 1000.0\nsolver_iterations = {value}"),
+        )
+    };
+    assert_eq!(scene(&with("4")).timing.solver_iterations, 4);
+    assert_eq!(scene(&with("4")).timing.substeps, 4, "substeps unchanged");
+    assert_error(
+        &with("65"),
+        6,
+        21,
+        "timing.solver_iterations",
+        "65 solver_iterations: must be a whole number from 1 to 64 (constraint-solver iterations per substep; default 1)",
+    );
+    assert_error(
+        &with("0"),
+        6,
+        21,
+        "timing.solver_iterations",
+        "from 1 to 64",
+    );
+    assert_error(
+        &with("2.5"),
+        6,
+        21,
+        "timing.solver_iterations",
+        "an integer",
+    );
+}
+
+#[test]
 fn coriolis_defaults_to_explicit_and_is_checked() {
     use crate::Coriolis;
     assert_eq!(scene(BASE).timing.coriolis, Coriolis::Explicit);

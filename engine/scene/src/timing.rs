@@ -2,7 +2,8 @@
 
 use crate::model::{Coriolis, Timing};
 use crate::ranges::{
-    CONTROL_RATE_HZ, DEFAULT_SUBSTEPS, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SUBSTEPS,
+    CONTROL_RATE_HZ, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS, MAX_PHYSICS_STEPS,
+    MIN_PHYSICS_DT_S, SOLVER_ITERATIONS, SUBSTEPS,
 };
 use crate::reader::{number_text, Bounds, Field, Result, Table};
 
@@ -17,16 +18,46 @@ const MAX_STEPS_PER_TICK: f64 = 1e6;
 /// one control period long, and at most [`MAX_PHYSICS_STEPS`] physics steps.
 /// `timing.substeps`: a whole number in [`SUBSTEPS`], default [`DEFAULT_SUBSTEPS`].
 fn read_substeps(table: &mut Table<'_>) -> Result<u32> {
-    let Some(field) = table.opt("substeps") else {
-        return Ok(DEFAULT_SUBSTEPS);
+    read_count(
+        table,
+        "substeps",
+        SUBSTEPS,
+        DEFAULT_SUBSTEPS,
+        "Rapier substeps per physics step",
+    )
+}
+
+/// `timing.solver_iterations`: a whole number in [`SOLVER_ITERATIONS`], default
+/// [`DEFAULT_SOLVER_ITERATIONS`].
+fn read_solver_iterations(table: &mut Table<'_>) -> Result<u32> {
+    read_count(
+        table,
+        "solver_iterations",
+        SOLVER_ITERATIONS,
+        DEFAULT_SOLVER_ITERATIONS,
+        "constraint-solver iterations per substep",
+    )
+}
+
+/// An optional whole number `key` in `lo..=hi`, `default` when absent; `what` names it in the
+/// error.
+fn read_count(
+    table: &mut Table<'_>,
+    key: &'static str,
+    (lo, hi): (u64, u64),
+    default: u32,
+    what: &str,
+) -> Result<u32> {
+    let Some(field) = table.opt(key) else {
+        return Ok(default);
     };
     let n = field.u64()?;
-    let (lo, hi) = SUBSTEPS;
     if !(lo..=hi).contains(&n) {
         return Err(field.error(format!(
-            "{n} substeps: must be a whole number from {lo} to {hi} (Rapier substeps per physics step; default {DEFAULT_SUBSTEPS})"
+            "{n} {key}: must be a whole number from {lo} to {hi} ({what}; default {default})"
         )));
     }
+    // `hi` fits a u32.
     Ok(n as u32)
 }
 
@@ -78,6 +109,7 @@ pub(crate) fn read_timing(
         )));
     }
     let substeps = read_substeps(&mut table)?;
+    let solver_iterations = read_solver_iterations(&mut table)?;
     let coriolis = read_coriolis(&mut table)?;
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
@@ -87,6 +119,7 @@ pub(crate) fn read_timing(
         physics_dt_s: control_period_s / f64::from(steps),
         steps_per_tick: steps,
         substeps,
+        solver_iterations,
         coriolis,
         latency,
     })
