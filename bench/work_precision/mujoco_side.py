@@ -27,22 +27,31 @@ INTEGRATORS = {
 }
 
 
-def load_model(urdf_path):
-    """The URDF as MuJoCo compiles it: inertias as written, no geometry, no joint dynamics."""
+def urdf_for_mujoco(urdf_path, keep_dynamics=False, fusestatic=True):
+    """The URDF's text as MuJoCo is given it: comments, visuals, collisions and materials
+    removed, inertias kept exactly as written (no balancing, no inertia from geometry).
+    `keep_dynamics`: keep the joints' <dynamics damping friction> (MuJoCo's URDF parser maps
+    them to joint damping and frictionloss); `fusestatic`: let MuJoCo fuse the links joined by
+    fixed joints (its URDF default) or keep every link a body of its own."""
     text = open(urdf_path, encoding="utf-8").read()
     text = re.sub(r"<!--.*?-->", "", text, flags=re.S)
     for tag in ("visual", "collision"):
         text = re.sub(rf"<{tag}>.*?</{tag}>", "", text, flags=re.S)
-    text = re.sub(r"<dynamics[^>]*/>", "", text)
+    if not keep_dynamics:
+        text = re.sub(r"<dynamics[^>]*/>", "", text)
     text = re.sub(r"<material[^>]*>.*?</material>", "", text, flags=re.S)
     text = re.sub(r"<material[^>]*/>", "", text)
-    # Keep the URDF inertias exactly (no balancing, no inertia from geometry).
-    text = text.replace(
+    fuse = "" if fusestatic else " fusestatic=\"false\""
+    return text.replace(
         "<robot name=\"dd_arm_ii\">",
         "<robot name=\"dd_arm_ii\"><mujoco><compiler discardvisual=\"true\" "
-        "balanceinertia=\"false\" inertiafromgeom=\"false\"/></mujoco>",
+        f"balanceinertia=\"false\" inertiafromgeom=\"false\"{fuse}/></mujoco>",
     )
-    m = mujoco.MjModel.from_xml_string(text)
+
+
+def load_model(urdf_path):
+    """The URDF as MuJoCo compiles it: inertias as written, no geometry, no joint dynamics."""
+    m = mujoco.MjModel.from_xml_string(urdf_for_mujoco(urdf_path))
     m.opt.gravity[:] = (0.0, 0.0, -9.81)
     m.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
     # No joint limits, as on the forcelab side and in the reference.

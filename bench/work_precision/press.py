@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Work-precision, the arm press (issue 15, item 1): force after impact against cost.
 
-Usage: press.py OUT_DIR SWEEP_DIR [SWEEP_DIR ...]
+Usage: press.py OUT_DIR SWEEP_DIR [SWEEP_DIR ...] [--iterations ITERATIONS_SWEEP_DIR]
 
 Reads the `forcelab sweep`s of bench/work_precision/press.toml (sweep.json and each variant's
 log.csv; one sweep per round, the cost the best of the rounds), takes for every variant
@@ -14,7 +14,15 @@ log.csv; one sweep per round, the cost the best of the rounds), takes for every 
 The reference is the finest variant (the smallest step at the most substeps): a
 self-convergence reference, there being no independent one for a contact through a compliant
 sensor joint. Prints the table, writes press.json and press.png (held-force error against cost,
-log-log, one curve per substep count).
+log-log, one curve per substep count). With --iterations, also the table of the sweep
+bench/work_precision/press_iterations.toml (substeps x the solver's Gauss-Seidel iterations
+per substep): held force, its ripple (max - min over the hold) and cost, in press.json too.
+
+If OUT_DIR holds mujoco_press.json (written by mujoco_press.py, the same scene rebuilt in
+MuJoCo), its rows are printed after forcelab's and drawn on press.png as one dashed curve per
+MuJoCo integrator: each against MuJoCo's own reference (its finest RK4 run), as forcelab's are
+against forcelab's; the difference of the two references (the model difference, not an
+integration error) is printed.
 """
 import csv
 import json
@@ -25,18 +33,41 @@ from pathlib import Path
 HOLD_FROM_S = 2.0
 
 
-def held_force(log_csv):
-    """Mean true contact force over t >= HOLD_FROM_S, N."""
-    total, count = 0.0, 0
+def held_samples(log_csv):
+    """The true contact force at t >= HOLD_FROM_S, N, row by row."""
     with open(log_csv, newline="") as f:
         reader = csv.reader(f)
         header = next(reader)
         t_col, f_col = header.index("time_s"), header.index("true_contact_force_n")
-        for row in reader:
-            if float(row[t_col]) >= HOLD_FROM_S:
-                total += float(row[f_col])
-                count += 1
-    return total / count if count else math.nan
+        return [float(row[f_col]) for row in reader if float(row[t_col]) >= HOLD_FROM_S]
+
+
+def held_force(log_csv):
+    """Mean true contact force over t >= HOLD_FROM_S, N."""
+    samples = held_samples(log_csv)
+    return sum(samples) / len(samples) if samples else math.nan
+
+
+def iterations(sweep_dir):
+    """The rows of press_iterations.toml's sweep: substeps, solver iterations, held force, its
+    ripple over the hold, cost."""
+    sweep = json.loads((sweep_dir / "sweep.json").read_text())
+    subs, iters = (axis["values"] for axis in sweep["axes"])
+    out = []
+    for row in sweep["rows"]:
+        if row["status"] != "ok":
+            raise SystemExit(f"variant {row['id']} ended {row['status']}: {row['error']}")
+        s, (i, j) = row["summary"], row["positions"]
+        held = held_samples(sweep_dir / "runs" / row["id"] / "log.csv")
+        out.append({"id": row["id"], "substeps": subs[i], "solver_iterations": iters[j],
+                    "held_force_n": sum(held) / len(held), "ripple_n": max(held) - min(held),
+                    "wall_s_per_sim_s": s["wall_time_s"] / s["sim_time_s"]})
+    print(f"\nsolver iterations per substep ({sweep_dir}), default step:")
+    print(f"{'substeps':>8} {'iterations':>10} {'wall s/sim s':>12} {'held N':>9} {'ripple N':>9}")
+    for r in out:
+        print(f"{r['substeps']:8d} {r['solver_iterations']:10d} {r['wall_s_per_sim_s']:12.3f} "
+              f"{r['held_force_n']:9.4f} {r['ripple_n']:9.4f}")
+    return out
 
 
 def variants(sweep_dir):
@@ -62,7 +93,13 @@ def variants(sweep_dir):
 
 
 def main():
-    out_dir, sweep_dirs = Path(sys.argv[1]), [Path(a) for a in sys.argv[2:]]
+    args = sys.argv[2:]
+    iterations_dir = None
+    if "--iterations" in args:
+        k = args.index("--iterations")
+        iterations_dir = Path(args[k + 1])
+        args = args[:k] + args[k + 2:]
+    out_dir, sweep_dirs = Path(sys.argv[1]), [Path(a) for a in args]
     rows = variants(sweep_dirs[0])
     for again in sweep_dirs[1:]:
         # The physics is deterministic: the rounds differ in their wall times only.
@@ -87,12 +124,38 @@ def main():
         print(f"{r['dt_s'] * 1e6:8.2f} {r['substeps']:8d} {r['steps_per_s']:9.0f} "
               f"{r['wall_s_per_sim_s']:12.3f} {r['held_force_n']:9.4f} {r['held_err_n']:9.2e} "
               f"{r['peak_contact_force_n']:9.4f} {r['first_contact_time_s']:9.4f}")
-    (out_dir / "press.json").write_text(json.dumps({"reference_id": ref["id"], "rows": rows},
-                                                   indent=1) + "\n")
-    plot(rows, ref, out_dir / "press.png")
+    result = {"reference_id": ref["id"], "rows": rows}
+    if iterations_dir:
+        result["solver_iterations_rows"] = iterations(iterations_dir)
+    (out_dir / "press.json").write_text(json.dumps(result, indent=1) + "\n")
+    mujoco = load_mujoco(out_dir, ref)
+    plot(rows, ref, out_dir / "press.png", mujoco)
 
 
-def plot(rows, ref, path):
+def load_mujoco(out_dir, ref):
+    """mujoco_press.json of OUT_DIR if present (printed here), else None."""
+    path = out_dir / "mujoco_press.json"
+    if not path.exists():
+        return None
+    mj = json.loads(path.read_text())
+    mref = mj["reference"]
+    print(f"\nMuJoCo {mj['mujoco']} (mujoco_press.json): reference {mref['integrator']} at dt "
+          f"{mref['dt_s'] * 1e6:.2f} us, held {mref['held_force_n']:.4f} N; forcelab's "
+          f"{ref['held_force_n']:.4f} N; model difference "
+          f"{mref['held_force_n'] - ref['held_force_n']:+.4f} N")
+    print(f"{'integrator':>12} {'dt_us':>8} {'wall s/sim s':>12} {'held N':>9} {'held err':>9} "
+          f"{'peak N':>9} {'contact s':>9}")
+    for r in mj["rows"]:
+        if not r["stable"]:
+            print(f"{r['integrator']:>12} {r['dt_s'] * 1e6:8.2f} unstable")
+            continue
+        print(f"{r['integrator']:>12} {r['dt_s'] * 1e6:8.2f} {r['wall_s_per_sim_s']:12.3f} "
+              f"{r['held_force_n']:9.4f} {r['held_err_n']:9.2e} "
+              f"{r['peak_contact_force_n']:9.4f} {r['first_contact_time_s']:9.4f}")
+    return mj
+
+
+def plot(rows, ref, path, mujoco=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -103,11 +166,21 @@ def plot(rows, ref, path):
         pts = [r for r in pts if r["held_err_n"] > 0]
         ax.loglog([r["wall_s_per_sim_s"] for r in pts], [r["held_err_n"] for r in pts],
                   "o-", label=f"{n} substep{'s' if n > 1 else ''}")
+    title = "arm_press: force after impact, forcelab (dt 196 / 98 / 49 / 24.5 us)"
+    if mujoco:
+        mref = mujoco["reference"]
+        for name in dict.fromkeys(r["integrator"] for r in mujoco["rows"]):
+            pts = sorted((r for r in mujoco["rows"] if r["integrator"] == name and r["stable"]
+                          and r["held_err_n"] > 0), key=lambda r: -r["dt_s"])
+            ax.loglog([r["wall_s_per_sim_s"] for r in pts], [r["held_err_n"] for r in pts],
+                      "s--", label=f"MuJoCo {name} (against its finest RK4)")
+        title += (f"\nand MuJoCo; references: forcelab {ref['held_force_n']:.2f} N, "
+                  f"MuJoCo {mref['held_force_n']:.2f} N")
     ax.set_xlabel("wall time per simulated second (s), whole run, one core")
     ax.set_ylabel("held-force error against the finest run (N)")
-    ax.set_title("arm_press: force after impact, forcelab (dt 196 / 98 / 49 / 24.5 us)")
+    ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize=8, ncol=2 if mujoco else 1)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     print(f"wrote {path}")

@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Work-precision benchmark (issue 15, item 1): DD Arm II, 1 s free fall, forcelab vs MuJoCo;
 # then the arm press (force after impact), forcelab at 4 steps x 6 substep counts against its
-# finest run. One command: builds the forcelab side (release), creates the benchmark-only venv
-# with mujoco, numpy and matplotlib on first use, runs both cases, prints the tables and writes
-# out/work_precision/{forcelab.json,results.json,work_precision.png,press.json,press.png}
-# (the press sweep's variants under out/work_precision/press/). Not part of CI.
+# finest run, and MuJoCo on the same scene against its own finest run. One command: builds the
+# forcelab side (release), creates the benchmark-only venv with mujoco, numpy and matplotlib on
+# first use, runs both cases, prints the tables and writes
+# out/work_precision/{forcelab.json,results.json,work_precision.png,press.json,press.png,
+# mujoco_press.json} (the press sweep's variants under out/work_precision/press/; the press's
+# MuJoCo side by mujoco_press.py). Not part of CI.
 # Env: REPEATS (best of, default 3), PRESS_REPEATS (rounds of the press sweep, default 2),
-# CARGO_TARGET_DIR (default target/).
+# PRESS_CORE (the core mujoco_press.py is pinned to, default 1), CARGO_TARGET_DIR (default target/).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
@@ -31,4 +33,10 @@ for round in $(seq "${PRESS_REPEATS:-2}"); do
     "$target/release/forcelab" sweep "$here/press.toml" --jobs 1 --out "$out/press/round$round"
     press_dirs+=("$out/press/round$round")
 done
-"$venv/bin/python" "$here/press.py" "$out" "${press_dirs[@]}"
+# forcelab's third setting, the solver's iterations per substep (10 runs, one round).
+"$target/release/forcelab" sweep "$here/press_iterations.toml" --jobs 1 --out "$out/press/iterations"
+# The press in MuJoCo (mujoco_press.py: the same scene rebuilt, Euler / RK4 / implicitfast at 8
+# steps, about 10 minutes), pinned to one core; press.py overlays it on press.png.
+taskset -c "${PRESS_CORE:-$(($(nproc) > 1 ? 1 : 0))}" "$venv/bin/python" "$here/mujoco_press.py" \
+    "$root/scenes/demo/arm_press.toml" "$out" "$repeats" --contact-check
+"$venv/bin/python" "$here/press.py" "$out" "${press_dirs[@]}" --iterations "$out/press/iterations"
