@@ -48,18 +48,26 @@ def held_force(log_csv):
     return sum(samples) / len(samples) if samples else math.nan
 
 
-def iterations(sweep_dir):
-    """The rows of press_iterations.toml's sweep: substeps, solver iterations, held force, its
-    ripple over the hold, cost."""
+def sweep_variants(sweep_dir):
+    """(row, first axis's value, second axis's value) of a two-axis sweep whose variants all
+    ran; exits on one that did not."""
     sweep = json.loads((sweep_dir / "sweep.json").read_text())
-    subs, iters = (axis["values"] for axis in sweep["axes"])
-    out = []
+    first, second = (axis["values"] for axis in sweep["axes"])
     for row in sweep["rows"]:
         if row["status"] != "ok":
             raise SystemExit(f"variant {row['id']} ended {row['status']}: {row['error']}")
-        s, (i, j) = row["summary"], row["positions"]
+        i, j = row["positions"]
+        yield row, first[i], second[j]
+
+
+def iterations(sweep_dir):
+    """The rows of press_iterations.toml's sweep: substeps, solver iterations, held force, its
+    ripple over the hold, cost."""
+    out = []
+    for row, substeps, iters in sweep_variants(sweep_dir):
+        s = row["summary"]
         held = held_samples(sweep_dir / "runs" / row["id"] / "log.csv")
-        out.append({"id": row["id"], "substeps": subs[i], "solver_iterations": iters[j],
+        out.append({"id": row["id"], "substeps": substeps, "solver_iterations": iters,
                     "held_force_n": sum(held) / len(held), "ripple_n": max(held) - min(held),
                     "wall_s_per_sim_s": s["wall_time_s"] / s["sim_time_s"]})
     print(f"\nsolver iterations per substep ({sweep_dir}), default step:")
@@ -71,18 +79,13 @@ def iterations(sweep_dir):
 
 
 def variants(sweep_dir):
-    sweep = json.loads((sweep_dir / "sweep.json").read_text())
-    dts, subs = (axis["values"] for axis in sweep["axes"])
     out = []
-    for row in sweep["rows"]:
-        if row["status"] != "ok":
-            raise SystemExit(f"variant {row['id']} ended {row['status']}: {row['error']}")
+    for row, dt_s, substeps in sweep_variants(sweep_dir):
         s = row["summary"]
-        i, j = row["positions"]
         out.append({
             "id": row["id"],
-            "dt_s": dts[i],
-            "substeps": subs[j],
+            "dt_s": dt_s,
+            "substeps": substeps,
             "held_force_n": held_force(sweep_dir / "runs" / row["id"] / "log.csv"),
             "peak_contact_force_n": s["peak_contact_force_n"],
             "first_contact_time_s": s["first_contact_time_s"],

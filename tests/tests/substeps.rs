@@ -26,15 +26,19 @@ fn run(dir: &TempDir, substeps: Option<u32>) -> Vec<f64> {
         );
     }
     let name = format!("n{}", substeps.map_or("default".into(), |n| n.to_string()));
-    let scene = dir.write(&format!("{name}.toml"), &text);
+    let log = run_recorded(dir, &name, &text, ("substeps", substeps.unwrap_or(4)));
+    let q = log.index("true_qd_beam_joint_rad_s");
+    log.rows.iter().map(|r| r[q]).collect()
+}
+
+/// Runs scene `text` as `name`, checks that `manifest.json` records `key = value`; the log.
+fn run_recorded(dir: &TempDir, name: &str, text: &str, (key, value): (&str, u32)) -> Csv {
+    let scene = dir.write(&format!("{name}.toml"), text);
     let out = dir.join(&format!("out_{name}"));
     let (code, _, stderr) = forcelab_run(&scene, &out);
     assert_eq!(code, Some(0), "{stderr}");
-    let manifest = read_manifest(&out);
-    assert_eq!(manifest["substeps"], substeps.unwrap_or(4));
-    let log = Csv::log(&out);
-    let q = log.index("true_qd_beam_joint_rad_s");
-    log.rows.iter().map(|r| r[q]).collect()
+    assert_eq!(read_manifest(&out)[key], value, "manifest.json `{key}`");
+    Csv::log(&out)
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -88,13 +92,12 @@ fn press(dir: &TempDir, iterations: Option<u32>) -> (f64, Vec<f64>) {
         "press_i{}",
         iterations.map_or("default".into(), |n| n.to_string())
     );
-    let scene = dir.write(&format!("{name}.toml"), &text);
-    let out = dir.join(&format!("out_{name}"));
-    let (code, _, stderr) = forcelab_run(&scene, &out);
-    assert_eq!(code, Some(0), "{stderr}");
-    let manifest = read_manifest(&out);
-    assert_eq!(manifest["solver_iterations"], iterations.unwrap_or(1));
-    let log = Csv::log(&out);
+    let log = run_recorded(
+        dir,
+        &name,
+        &text,
+        ("solver_iterations", iterations.unwrap_or(1)),
+    );
     let (t, f) = (log.index("time_s"), log.index("true_contact_force_n"));
     let held: Vec<f64> = log
         .rows
