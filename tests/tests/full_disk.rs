@@ -1,6 +1,6 @@
 //! A run whose disk fills up (a 256 KiB tmpfs): the run ends with a non-zero exit status and an
-//! error naming `log.csv` and the reason, `log.csv` keeps only whole rows (it is cut back to its
-//! last flush, which frees room), and `summary.json` is written whole with `status = "error"`.
+//! error naming `log.csv` and the reason, `log.csv` keeps only whole rows (it is cut back to whole
+//! rows, 64 KiB short of what it held, which frees room), and `summary.json` is written whole with `status = "error"`.
 //! Needs root to mount the tmpfs, as CI has; elsewhere it says it was skipped.
 
 use forcelab_tests::{forcelab_run, read_summary, repo_path, Csv, TempDir};

@@ -8,8 +8,8 @@
 
 use crate::error::RunError;
 use crate::layout::{Layout, Row};
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -18,6 +18,10 @@ pub const FLUSH_INTERVAL_S: f64 = 0.25;
 
 /// Capacity of the file buffer, bytes (rows are smaller, so it flushes at row boundaries).
 const BUFFER_BYTES: usize = 1 << 16;
+
+/// Room that cutting a log back after a full disk frees for the files written after it
+/// (`summary.json`, about 1.5 KiB), bytes: the rows of the log's last 64 KiB are dropped.
+const CUT_BACK_RESERVE_BYTES: u64 = 1 << 16;
 
 /// A recorded channel: one CSV column.
 #[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
@@ -82,8 +86,8 @@ pub fn push_number(out: &mut Vec<u8>, v: f64) {
 }
 
 /// Streams rows of a fixed set of channels to a CSV file. After a write error (a full disk)
-/// the file is cut back to the rows of its last successful flush, so it never ends in a torn
-/// row, and later writes fail.
+/// the file is cut back to whole rows, [`CUT_BACK_RESERVE_BYTES`] short of those it held (so
+/// that the run's summary fits), so it never ends in a torn row, and later writes fail.
 pub struct CsvRecorder {
     /// The buffered file; `None` once a write failed.
     out: Option<BufWriter<File>>,
@@ -92,8 +96,12 @@ pub struct CsvRecorder {
     line: Vec<u8>,
     /// Bytes of whole lines handed to the buffer.
     written_bytes: u64,
-    /// Bytes of whole lines in the file at the last successful flush.
-    flushed_bytes: u64,
+    /// Bytes of whole lines known to be in the file: those handed to the buffer less those it
+    /// still holds, after the last write or flush that succeeded (the buffer writes only whole
+    /// lines, rows being shorter than it).
+    file_bytes: u64,
+    /// Bytes of the header line.
+    header_bytes: u64,
 }
 
 impl CsvRecorder {
@@ -101,16 +109,21 @@ impl CsvRecorder {
     pub fn create(path: &Path, channels: &[Channel]) -> std::io::Result<Self> {
         let header: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
         let mut recorder = Self {
-            out: Some(BufWriter::with_capacity(BUFFER_BYTES, File::create(path)?)),
+            out: Some(BufWriter::with_capacity(
+                BUFFER_BYTES,
+                create_read_write(path)?,
+            )),
             width: channels.len(),
             line: Vec::with_capacity(32 * channels.len()),
             written_bytes: 0,
-            flushed_bytes: 0,
+            file_bytes: 0,
+            header_bytes: 0,
         };
         recorder.line.extend_from_slice(header.join(",").as_bytes());
         recorder.line.push(b'\n');
         recorder.write_line()?;
         recorder.flush()?;
+        recorder.header_bytes = recorder.file_bytes;
         Ok(recorder)
     }
 
@@ -135,7 +148,7 @@ impl CsvRecorder {
         };
         match out.flush() {
             Ok(()) => {
-                self.flushed_bytes = self.written_bytes;
+                self.file_bytes = self.written_bytes;
                 Ok(())
             }
             Err(e) => Err(self.cut_back(e)),
@@ -150,6 +163,7 @@ impl CsvRecorder {
         match out.write_all(&self.line) {
             Ok(()) => {
                 self.written_bytes += self.line.len() as u64;
+                self.file_bytes = self.written_bytes - out.buffer().len() as u64;
                 Ok(())
             }
             Err(e) => Err(self.cut_back(e)),
@@ -157,16 +171,54 @@ impl CsvRecorder {
     }
 
     /// After write error `e`: drops what is buffered (without writing it), cuts the file back
-    /// to the whole lines of the last successful flush, and returns `e`.
+    /// to the end of the last whole line [`CUT_BACK_RESERVE_BYTES`] before the whole lines it
+    /// held after the last successful write or flush (the header at least), and returns `e`.
     fn cut_back(&mut self, e: std::io::Error) -> std::io::Error {
         if let Some(out) = self.out.take() {
-            let (file, _unwritten) = out.into_parts();
+            let (mut file, _unwritten) = out.into_parts();
+            let limit = self.file_bytes.saturating_sub(CUT_BACK_RESERVE_BYTES);
+            // Whole lines at worst: those held if the line ends cannot be read back.
+            let keep = if limit <= self.header_bytes {
+                self.header_bytes
+            } else {
+                line_end_before(&mut file, limit)
+                    .map_or(self.file_bytes, |end| end.max(self.header_bytes))
+            };
             // Best effort: `e` is the error to report; a failed cut leaves a torn last line,
             // which readers (and the supervisor) trim.
-            let _ = file.set_len(self.flushed_bytes);
+            let _ = file.set_len(keep);
         }
         e
     }
+}
+
+/// Creates (or truncates) `path` for writing, readable too: a cut-back reads line ends back.
+fn create_read_write(path: &Path) -> std::io::Result<File> {
+    OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(path)
+}
+
+/// The end of the last line that ends at or before byte `limit` of `file` (0 if none), read
+/// back from the file a block at a time.
+fn line_end_before(file: &mut File, limit: u64) -> std::io::Result<u64> {
+    const BLOCK: u64 = 4096;
+    let mut block = [0u8; BLOCK as usize];
+    let mut end = limit;
+    while end > 0 {
+        let start = end.saturating_sub(BLOCK);
+        let bytes = &mut block[..(end - start) as usize];
+        file.seek(SeekFrom::Start(start))?;
+        file.read_exact(bytes)?;
+        if let Some(i) = bytes.iter().rposition(|b| *b == b'\n') {
+            return Ok(start + i as u64 + 1);
+        }
+        end = start;
+    }
+    Ok(0)
 }
 
 /// The error of a write to a log closed after an earlier write error.
@@ -267,7 +319,33 @@ mod tests {
         let e = rec.cut_back(std::io::Error::other("disk full"));
         assert_eq!(e.to_string(), "disk full");
         assert!(rec.write_row(&[2.0]).is_err());
-        assert_eq!(std::fs::read_to_string(&path).expect("read"), "x\n1\n");
+        // Less than the reserve written: the header alone is kept.
+        assert_eq!(std::fs::read_to_string(&path).expect("read"), "x\n");
+        // A long log: cut to whole rows, at least the reserve short of what the file held,
+        // whether the rows were still in the buffer or already written by it.
+        let mut rec = CsvRecorder::create(&path, &[Channel::new("x", "")]).expect("create");
+        for i in 0..40_000 {
+            rec.write_row(&[f64::from(i) + 0.5]).expect("row");
+        }
+        let held = rec.file_bytes;
+        assert!(
+            held > CUT_BACK_RESERVE_BYTES * 2,
+            "the buffer wrote: {held}"
+        );
+        let _ = rec.cut_back(std::io::Error::other("disk full"));
+        let text = std::fs::read_to_string(&path).expect("read");
+        let kept = text.len() as u64;
+        assert!(
+            text.ends_with('\n') && text.starts_with("x\n0.5\n1.5\n"),
+            "{kept}"
+        );
+        assert!(
+            (held - CUT_BACK_RESERVE_BYTES - 10..=held - CUT_BACK_RESERVE_BYTES).contains(&kept)
+        );
+        let rows: Vec<&str> = text.lines().skip(1).collect();
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(*row, format!("{}", i as f64 + 0.5));
+        }
         let _ = std::fs::remove_dir_all(&dir);
     }
 
