@@ -90,3 +90,19 @@ pub struct SpringHardening {
     /// Stiffness k₂ beyond it, N/m (> 0).
     pub stiffness_n_m: f64,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS};
+    use rapier3d_f64::prelude::IntegrationParameters;
+
+    #[test]
+    fn the_defaults_are_rapier_s() {
+        let rapier = IntegrationParameters::default();
+        assert_eq!(DEFAULT_SUBSTEPS, rapier.num_solver_iterations);
+        assert_eq!(
+            DEFAULT_SOLVER_ITERATIONS,
+            rapier.num_internal_pgs_iterations
+        );
+    }
+}

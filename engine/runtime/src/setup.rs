@@ -384,6 +384,18 @@ mod tests {
     }
 
     #[test]
+    fn a_scene_without_timing_counts_gets_the_plant_s_defaults() {
+        // The scene crate and the plant each name the defaults (the scene does not depend on
+        // the plant): they must agree.
+        let prepared = prepare(&beam_scene(-1.0, "")).expect("loads");
+        assert_eq!(prepared.plant.substeps, forcelab_plant::DEFAULT_SUBSTEPS);
+        assert_eq!(
+            prepared.plant.solver_iterations,
+            forcelab_plant::DEFAULT_SOLVER_ITERATIONS
+        );
+    }
+
+    #[test]
     fn a_mimic_follower_is_not_one_of_the_controllers_joints() {
         let prepared = prepare(&gripper_scene("ok", 0.0, 0.01, "")).expect("loads");
         assert_eq!(
