@@ -1,7 +1,6 @@
 //! The admissible interval of a configuration value, with the words that describe it: the one
-//! range check of every device config's `validate()` (and of the scene reader's own keys).
-
-use crate::error::DeviceError;
+//! range check of every device config's `validate()` (and of the scene reader's own keys),
+//! through [`Bounds::check`] (in [`crate::error`], beside the error a value outside makes).
 
 /// The allowed interval of a number: a lower bound (inclusive or not) and an inclusive upper
 /// bound; NaN is never inside.
@@ -91,26 +90,6 @@ impl Bounds {
             "must be finite".to_string()
         } else {
             format!("must be {}", parts.join(" and "))
-        }
-    }
-
-    /// `value` if it lies inside, else [`DeviceError::InvalidParameter`] for `device`'s
-    /// `parameter` (the scene key of the same name).
-    pub fn check(
-        self,
-        device: &'static str,
-        parameter: &'static str,
-        value: f64,
-    ) -> Result<f64, DeviceError> {
-        if self.contains(value) {
-            Ok(value)
-        } else {
-            Err(DeviceError::InvalidParameter {
-                device,
-                parameter,
-                value,
-                reason: self.describe(),
-            })
         }
     }
 }

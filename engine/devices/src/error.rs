@@ -1,13 +1,14 @@
-//! The error type of every device constructor and fallible device call.
+//! The error type of every device constructor and fallible device call, and [`Bounds::check`],
+//! which turns a value outside its bounds into one.
 
-use crate::bounds::Bounds;
+use crate::bounds::{number_text, Bounds};
 use thiserror::Error;
 
 /// What went wrong in a device model; every message names the device, the value and the limit.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DeviceError {
     /// A configuration value is out of its admissible range.
-    #[error("{device}: {parameter} = {} is invalid: {reason}", crate::bounds::number_text(*.value))]
+    #[error("{device}: {parameter} = {} is invalid: {reason}", number_text(*.value))]
     InvalidParameter {
         /// The device or routine being configured.
         device: &'static str,
@@ -77,6 +78,28 @@ impl DeviceError {
             parameter,
             value,
             reason: reason.into(),
+        }
+    }
+}
+
+impl Bounds {
+    /// `value` if it lies inside, else [`DeviceError::InvalidParameter`] for `device`'s
+    /// `parameter` (the scene key of the same name).
+    pub fn check(
+        self,
+        device: &'static str,
+        parameter: &'static str,
+        value: f64,
+    ) -> Result<f64, DeviceError> {
+        if self.contains(value) {
+            Ok(value)
+        } else {
+            Err(DeviceError::InvalidParameter {
+                device,
+                parameter,
+                value,
+                reason: self.describe(),
+            })
         }
     }
 }

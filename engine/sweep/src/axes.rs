@@ -4,6 +4,9 @@ use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, BTreeSet};
 use std::ops::Range;
 
+/// The most variants one sweep may have.
+pub const MAX_VARIANTS: usize = 1_000_000;
+
 /// How the axes combine into variants.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Combine {
@@ -152,11 +155,8 @@ fn grid(axes: &[Axis]) -> Result<Vec<Vec<usize>>, (usize, String)> {
     for (i, axis) in axes.iter().enumerate() {
         count = count
             .checked_mul(axis.values.len())
-            .filter(|c| *c <= crate::file::MAX_VARIANTS)
-            .ok_or((
-                i,
-                format!("more than {} variants", crate::file::MAX_VARIANTS),
-            ))?;
+            .filter(|c| *c <= MAX_VARIANTS)
+            .ok_or((i, format!("more than {} variants", MAX_VARIANTS)))?;
     }
     let mut points = Vec::with_capacity(count);
     for n in 0..count {

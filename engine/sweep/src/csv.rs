@@ -1,26 +1,10 @@
 //! `sweep.csv`: one row per variant.
 
-use crate::axes::{Axis, Variant};
+use crate::axes::Axis;
+use crate::row::SweepRow;
 use crate::table::Table;
 use std::io;
 use std::path::Path;
-
-/// What one variant gave.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SweepRow {
-    /// The variant.
-    pub variant: Variant,
-    /// `ok`, `error`, `crashed`, `timeout`, `interrupted` (from its `summary.json`), or
-    /// `invalid` (its scene was refused; it did not run).
-    pub status: String,
-    /// What went wrong, in words; empty when nothing did.
-    pub error: String,
-    /// Wall-clock time of the variant's `forcelab run` process, s (`None` when it did not
-    /// run: its scene was refused).
-    pub run_wall_s: Option<f64>,
-    /// The variant's `summary.json` (an empty map when it has none).
-    pub summary: serde_json::Map<String, serde_json::Value>,
-}
 
 /// Writes `sweep.csv` to `path` (atomically: a temporary file, then a rename): the columns
 /// `id`, one per axis (its name, which ends in its unit), `status`, `error`, `run_wall_s`,

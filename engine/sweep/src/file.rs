@@ -1,17 +1,14 @@
 //! Reading a sweep file: the base scene, the axes and how they combine, every error located
 //! at its line before any variant runs.
 
-use crate::axes::{expand, Axis, Combine, Target, Variant};
+use crate::axes::{expand, Axis, Combine, Target, Variant, MAX_VARIANTS};
+use crate::base_scene::{get_key, set_key, Resolver};
 use crate::error::SweepError;
 use crate::plot::{read_plot, PlotSpec, RawPlot};
-use crate::resolve::{get_key, set_key, Resolver};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
-
-/// The most variants one sweep may have.
-pub const MAX_VARIANTS: usize = 1_000_000;
 
 /// A validated sweep: the base scene, its axes and the variants they make.
 #[derive(Debug, Clone)]

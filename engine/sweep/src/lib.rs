@@ -12,6 +12,7 @@
 #![forbid(unsafe_code)]
 
 mod axes;
+mod base_scene;
 mod csv;
 mod error;
 mod file;
@@ -21,16 +22,17 @@ mod plot;
 mod record;
 mod resolve;
 mod resume;
+mod row;
 mod shard;
 mod table;
 
 #[cfg(test)]
 mod tests;
 
-pub use axes::{format_value, Axis, Combine, Variant};
-pub use csv::{write_csv, SweepRow};
+pub use axes::{format_value, Axis, Combine, Variant, MAX_VARIANTS};
+pub use csv::write_csv;
 pub use error::SweepError;
-pub use file::{load_sweep, parse_sweep, Sweep, MAX_VARIANTS};
+pub use file::{load_sweep, parse_sweep, Sweep};
 pub use merge::{merge_records, record_files, MergeError};
 pub use parquet::write_parquet;
 pub use plot::{PlotKind, PlotSpec, MAX_PANELS};
@@ -39,5 +41,6 @@ pub use record::{
 };
 pub use resolve::scene_with;
 pub use resume::{is_complete, sha256_hex};
+pub use row::SweepRow;
 pub use shard::Shard;
 pub use table::{Cells, Column, Table, WALL_COLUMNS};

@@ -3,8 +3,8 @@
 //! of a facet axis.
 
 use crate::axes::{format_value, Axis};
-use crate::csv::SweepRow;
 use crate::error::SweepError;
+use crate::row::SweepRow;
 use crate::table::{summary_scalars, Scalars};
 use forcelab_plot::{GridFigure, GridPanel, PanelBody, XAxis};
 use serde::{Deserialize, Serialize};

@@ -3,10 +3,11 @@
 //! merge of shards needs, without the run directories.
 
 use crate::axes::{Axis, Combine, Target};
-use crate::csv::{write_atomic, write_table_csv, SweepRow};
+use crate::csv::{write_atomic, write_table_csv};
 use crate::file::Sweep;
 use crate::parquet::write_parquet;
 use crate::plot::PlotSpec;
+use crate::row::SweepRow;
 use crate::shard::Shard;
 use crate::table::Table;
 use crate::Variant;

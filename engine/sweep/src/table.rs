@@ -2,7 +2,7 @@
 //! `sweep.parquet` and `sweep.png` are made from.
 
 use crate::axes::{format_value, Axis};
-use crate::csv::SweepRow;
+use crate::row::SweepRow;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The columns that hold wall-clock times, which differ from run to run: left out of
