@@ -1,5 +1,8 @@
-//! The plant's own configuration: what the runtime derives from a validated scene.
+//! The plant's own configuration: what the runtime derives from a validated scene, and the
+//! checks the plant makes of it (lengths against the model, the step, the hardening).
 
+use crate::error::PlantError;
+use forcelab_model::RobotModel;
 use nalgebra::Vector3;
 
 /// Everything the plant needs besides the robot model.
@@ -89,6 +92,51 @@ pub struct SpringHardening {
     pub depth_m: f64,
     /// Stiffness k₂ beyond it, N/m (> 0).
     pub stiffness_n_m: f64,
+}
+
+/// Rejects configurations whose vectors do not match the model.
+pub(crate) fn check_config(model: &RobotModel, config: &PlantConfig) -> Result<(), PlantError> {
+    let lens = [
+        ("initial_q", config.initial_q.len()),
+        ("initial_qd", config.initial_qd.len()),
+    ];
+    for (what, got) in lens {
+        if got != model.dof {
+            return Err(PlantError::WrongLength {
+                what,
+                expected: model.dof,
+                got,
+            });
+        }
+    }
+    if !(config.dt_s > 0.0 && config.dt_s.is_finite()) {
+        return Err(PlantError::InvalidValue(format!(
+            "physics step must be positive, got {} s",
+            config.dt_s
+        )));
+    }
+    check_hardening(
+        config
+            .environment
+            .as_ref()
+            .and_then(|e| e.hardening.as_ref()),
+    )
+}
+
+/// Rejects a hardening whose depth or stiffness is not a positive finite number.
+pub(crate) fn check_hardening(hardening: Option<&SpringHardening>) -> Result<(), PlantError> {
+    let Some(h) = hardening else {
+        return Ok(());
+    };
+    let positive = |v: f64| v > 0.0 && v.is_finite();
+    if positive(h.depth_m) && positive(h.stiffness_n_m) {
+        Ok(())
+    } else {
+        Err(PlantError::InvalidValue(format!(
+            "environment hardening: depth ({} m) and stiffness ({} N/m) must be positive",
+            h.depth_m, h.stiffness_n_m
+        )))
+    }
 }
 
 #[cfg(test)]

@@ -6,10 +6,13 @@
 //! - [`sensor`]: the compliant 6-axis F/T joint and the wrench transmitted through it.
 //! - [`environment`]: the surface body on a compliant prismatic spring-damper joint (linear, or
 //!   hardening beyond a compression).
-//! - [`plant`]: the [`Plant`] itself: applying joint efforts exactly, stepping, reading state and
-//!   ground truth.
+//! - [`plant`]: the [`Plant`] itself, one file per concern: building the Rapier world from the
+//!   model, stepping (joint efforts applied exactly), changing the surface between steps,
+//!   reading state and ground truth.
 //!
 //! The plant knows nothing of scene files or controllers: it is configured by [`PlantConfig`].
+
+#![forbid(unsafe_code)]
 
 pub mod assembly;
 pub mod config;
