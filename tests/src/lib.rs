@@ -10,6 +10,8 @@
 //! The tests need the release build of the whole workspace (the plugins are `cdylib`s that no
 //! test depends on): `cargo build --release --workspace && cargo test --release --workspace`.
 
+#![forbid(unsafe_code)]
+
 pub mod fmu;
 
 use std::path::{Path, PathBuf};

@@ -6,6 +6,8 @@
 //!
 //! Build scripts report failures by exiting with a message, so these functions do too.
 
+#![forbid(unsafe_code)]
+
 use std::env;
 use std::path::{Path, PathBuf};
 use std::process::{exit, Command};

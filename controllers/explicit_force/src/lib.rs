@@ -35,6 +35,8 @@
 //! column `ctl_force_cmd_n`: the force commanded along the axis, by the force law or the
 //! impedance). Parameters: [`config::PARAMS`] and `controllers/README.md`.
 
+#![forbid(unsafe_code)]
+
 pub mod cartesian;
 pub mod config;
 pub mod core;

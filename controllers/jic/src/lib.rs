@@ -16,6 +16,8 @@
 //! Channels: `regime` (θ-group: 0 free, 1 contact), `force_filtered` (θ, N), `u_force` (N),
 //! `phi`, `alpha_hat` (N), `xi` (N·s), `x_hat` (m), `v_hat` (m/s).
 
+#![forbid(unsafe_code)]
+
 pub mod config;
 pub mod law;
 pub mod observer;

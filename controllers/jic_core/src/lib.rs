@@ -10,6 +10,8 @@
 //! - [`observer`]: observer gains L_f, L_c from the dual Riccati equation (O).
 //! - [`discrete`]: zero-order-hold discretisation for the 18 ms sampled controller (D).
 
+#![forbid(unsafe_code)]
+
 pub mod discrete;
 mod error;
 pub mod jlq;

@@ -7,6 +7,8 @@
 //! (rad) where the scene defines it, else the position measured at tick 0. Log channels:
 //! `q_err_<joint>` (rad).
 
+#![forbid(unsafe_code)]
+
 use forcelab_sdk::{
     export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext,
     DifferencingVelocity, Model, ParamSpec, Params, StepInput, StepOutput, StepStatus,

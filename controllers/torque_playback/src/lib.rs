@@ -9,6 +9,8 @@
 //! row the first row applies, after the last the last holds. Log channel: `table_row` (index of
 //! the row in use).
 
+#![forbid(unsafe_code)]
+
 mod table;
 
 use forcelab_sdk::{

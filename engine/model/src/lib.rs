@@ -7,6 +7,8 @@
 //! - [`wrench`]: [`Wrench`], the typed force and torque that crosses crates.
 //! - [`error`]: [`ModelError`], with file, line and element in every message.
 
+#![forbid(unsafe_code)]
+
 pub mod dynamics;
 pub mod error;
 pub mod kinematics;

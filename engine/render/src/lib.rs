@@ -10,6 +10,8 @@
 //! Backends: `WGPU_BACKEND` (e.g. `vulkan`, `gl`) if set, else Vulkan then GL, then the fallback
 //! adapter. Without a GPU, Mesa's lavapipe (`mesa-vulkan-drivers`) or llvmpipe (EGL) work.
 
+#![forbid(unsafe_code)]
+
 mod adapter;
 mod camera;
 mod clock;
