@@ -30,7 +30,7 @@ THE MODEL, item by item (source of each number in brackets)
 - Joint dynamics (`robot.joint_dynamics = true`): the URDF <dynamics damping friction> of j1..j6
   become MuJoCo `dof_damping` (viscous, N m s/rad) and `dof_frictionloss` (Coulomb, N m), times
   `[actuators] damping_scale` / `friction_scale` (default 1) exactly as forcelab applies them
-  [engine/plant/src/plant.rs `set_initial_state`: `damping = joint.damping * damping_scale`,
+  [engine/plant/src/plant/build.rs `set_initial_state`: `damping = joint.damping * damping_scale`,
   `frictions = joint.friction * friction_scale`; engine/scene/src/realism.rs]. With
   `joint_dynamics = false` both are zero. Armature 0 (the URDF folds the rotors into the links).
 - The 6-axis sensor joint `robot.sensor.joint = "tool_mount"`: forcelab turns that fixed joint
@@ -79,7 +79,7 @@ THE MODEL, item by item (source of each number in brackets)
   n = min(velocity_window_j, number of earlier samples), 0 at the first tick. g(q): the
   gravity torques of the controller's nominal model, the whole URDF as one rigid arm (the tool
   beyond the sensor included, the sensor joint fixed; no `[model_error]`) by RNEA
-  [engine/runtime/src/host/model_services.rs, nominal.rs; engine/model/src/dynamics.rs
+  [engine/host/src/model_services.rs, nominal.rs; engine/model/src/dynamics.rs
   `gravity_torques`]; here MuJoCo's RNEA on `mujoco_side.load_model` (the free-fall model,
   whose q'' matches forcelab-model's to 5e-12 rad/s^2). References: the scene's
   `[references.q_<joint>]` profiles (ramp: `from` up to `start_s`, linear, `to` from `end_s`
@@ -98,7 +98,7 @@ MEASURED (as press.py defines them)
   previous step [run.rs `record`]). MuJoCo's contact force is `mj_contactForce`'s normal
   component of the tool-block contacts of the step (forcelab: the contact impulse / dt).
 - peak contact force, first-contact time: per physics step (forcelab's TruthTracker
-  [engine/runtime/src/truth.rs]), the time at the end of the first step with a positive force.
+  [engine/metrics/src/truth.rs]), the time at the end of the first step with a positive force.
 - cost: wall time per simulated second of the whole loop (the Python controller at 300 Hz and
   `mj_step(m, d, nstep=steps_per_tick)`), best of REPEATS, one thread (run.sh pins it to a
   core). The per-step measurements come from a second, identical run stepped one step at a time
@@ -181,7 +181,7 @@ SENSOR_DEFAULTS = {
 PRESETS = {"aluminium": (5e6, 100.0, 0.1), "rubber_pad": (5e4, 50.0, 0.05),
            "soft_spring": (7.5, 0.05, 0.005)}
 DEFAULT_ENV_FRICTION = 0.3  # engine/scene/src/sections.rs `read_environment`
-SURFACE_INERTIA_KG_M2 = 1e-6  # engine/plant/src/plant.rs `insert_environment`
+SURFACE_INERTIA_KG_M2 = 1e-6  # engine/plant/src/plant/build.rs `insert_environment`
 MAX_JOINT_SPEED_RAD_S = 50.0  # engine/scene/src/model.rs, `safety` default
 # MuJoCo's stiffest constraint: time constant 2 dt (its minimum), critical damping, d = 0.9999.
 STIFF = {"timeconst_dt": 2.0, "dmin": 0.9999}

@@ -1,11 +1,11 @@
 //! The controller a run drives, a C-ABI plugin or an FMU, behind one interface: nothing
 //! downstream (the run loop, the devices, the recorder, the metrics) knows which it is.
 
-use super::fmu::FmuInstance;
-use super::instance::{PluginChannel, PluginInstance, StepOutcome};
-use super::model_services::ServiceUse;
-use super::HostError;
-use crate::sensing::Measurement;
+use crate::error::HostError;
+use crate::fmu::FmuInstance;
+use crate::instance::{PluginChannel, PluginInstance, StepOutcome};
+use crate::measurement::Measurement;
+use crate::model_services::ServiceUse;
 
 /// A live controller: a plugin instance or an FMU instance.
 pub struct ControllerInstance {

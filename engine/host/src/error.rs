@@ -1,21 +1,7 @@
-//! The controller host: loads a plugin library (checking its ABI) or an FMI 3.0 FMU, and
-//! drives one instance.
-//!
-//! This module is the plugin boundary: the only place in the engine with `unsafe` code.
+//! What can go wrong at the plugin boundary ([`HostError`]), and the names of the ABI's status
+//! codes.
 
-pub mod controller;
-pub mod fmu;
-pub mod instance;
-pub mod library;
-pub mod model_services;
-mod storage;
-
-pub use controller::ControllerInstance;
-pub use fmu::{FmuError, FmuInstance, FmuSetup};
-pub use instance::{InstanceSetup, PluginInstance, StepOutcome};
-pub use library::{PluginLibrary, PluginSearch};
-pub use model_services::ServiceUse;
-
+use crate::fmu::FmuError;
 use std::path::PathBuf;
 use thiserror::Error;
 

@@ -1,10 +1,10 @@
 //! One C-ABI plugin instance: create, step and destroy through the checked descriptor.
 
-use super::library::PluginLibrary;
-use super::model_services::ModelServices;
-use super::storage::CreateStorage;
-use super::{status_name, HostError};
-use crate::sensing::Measurement;
+use crate::error::{status_name, HostError};
+use crate::library::PluginLibrary;
+use crate::measurement::Measurement;
+use crate::model_services::ModelServices;
+use crate::storage::CreateStorage;
 use forcelab_model::RobotModel;
 use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
@@ -159,7 +159,7 @@ impl PluginInstance {
     }
 
     /// The model-service routines the plugin used since the last call (and clears them).
-    pub fn take_service_charges(&self) -> crate::host::model_services::ServiceUse {
+    pub fn take_service_charges(&self) -> crate::model_services::ServiceUse {
         self._services.take_use()
     }
 

@@ -1,6 +1,6 @@
 //! Finding and opening a plugin library, and checking its descriptor before anything else.
 
-use super::HostError;
+use crate::error::HostError;
 use forcelab_sdk::abi::{
     FlDescriptor, FlDescriptorFn, FlParamDecl, ABI_MAJOR, ABI_MINOR, DESCRIPTOR_SYMBOL,
 };

@@ -1,8 +1,7 @@
 //! What the plugin said during a run: the ticks it answered Warning or Discard, and its first
 //! messages, for `summary.json`.
 
-use crate::host::StepOutcome;
-use crate::outputs::Summary;
+use crate::instance::StepOutcome;
 
 /// Most plugin messages kept for `summary.json` (the counts go on).
 pub const MAX_MESSAGES: usize = 20;
@@ -10,11 +9,16 @@ pub const MAX_MESSAGES: usize = 20;
 /// Counts the plugin's Warning and Discard answers and keeps its first messages.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ControllerNotes {
-    warnings: u64,
-    discards: u64,
-    messages: Vec<String>,
-    first_warning: Option<String>,
-    first_discard: Option<String>,
+    /// Steps answered with Warning (`summary.json`'s `controller_warnings`).
+    pub warnings: u64,
+    /// Steps answered with Discard (`controller_discards`).
+    pub discards: u64,
+    /// The first [`MAX_MESSAGES`] messages, `"tick K: ..."` (`controller_messages`).
+    pub messages: Vec<String>,
+    /// The first Warning's message (`controller_first_warning`).
+    pub first_warning: Option<String>,
+    /// The first Discard's message (`controller_first_discard`).
+    pub first_discard: Option<String>,
 }
 
 impl ControllerNotes {
@@ -34,20 +38,6 @@ impl ControllerNotes {
             self.messages.push(line);
         }
     }
-
-    /// Writes `controller_warnings`, `controller_discards`, the first message of each and
-    /// `controller_messages`.
-    pub fn finish(&self, summary: &mut Summary) {
-        summary.controller_warnings = self.warnings;
-        summary.controller_discards = self.discards;
-        summary
-            .controller_first_warning
-            .clone_from(&self.first_warning);
-        summary
-            .controller_first_discard
-            .clone_from(&self.first_discard);
-        summary.controller_messages.clone_from(&self.messages);
-    }
 }
 
 #[cfg(test)]
@@ -62,12 +52,10 @@ mod tests {
             notes.note(tick, StepOutcome::Warning(format!("w{tick}")));
         }
         notes.note(31, StepOutcome::Discard("held".into()));
-        let mut s = Summary::default();
-        notes.finish(&mut s);
-        assert_eq!((s.controller_warnings, s.controller_discards), (30, 1));
-        assert_eq!(s.controller_messages.len(), MAX_MESSAGES);
-        assert_eq!(s.controller_messages[0], "tick 1: w1");
-        assert_eq!(s.controller_first_warning.as_deref(), Some("tick 1: w1"));
-        assert_eq!(s.controller_first_discard.as_deref(), Some("tick 31: held"));
+        assert_eq!((notes.warnings, notes.discards), (30, 1));
+        assert_eq!(notes.messages.len(), MAX_MESSAGES);
+        assert_eq!(notes.messages[0], "tick 1: w1");
+        assert_eq!(notes.first_warning.as_deref(), Some("tick 1: w1"));
+        assert_eq!(notes.first_discard.as_deref(), Some("tick 31: held"));
     }
 }

@@ -3,8 +3,10 @@
 //! velocity windows. Written into `manifest.json` (`plugin`) and printed by
 //! `forcelab plugin info`.
 
+use crate::controller::ControllerInstance;
 use crate::declared_params::to_sdk;
-use crate::host::{ControllerInstance, HostError, PluginLibrary};
+use crate::error::HostError;
+use crate::library::PluginLibrary;
 use forcelab_scene::ParamValue;
 use forcelab_sdk::{ChannelRole, DeclView, ParamKind};
 use serde::Serialize;

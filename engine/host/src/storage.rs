@@ -2,7 +2,7 @@
 //! point into them. Built once per run; the pointers stay valid because nothing here is
 //! mutated after construction and the storage is boxed by the instance.
 
-use super::HostError;
+use crate::error::HostError;
 use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
 use forcelab_sdk::{CommandKind, RobotInfo};

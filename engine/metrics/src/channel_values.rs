@@ -3,9 +3,9 @@
 //! `ctl_fe_n` is NaN (its first non-finite value)"), so a plugin that logs garbage says so
 //! instead of leaving holes in the plots. The channel values are still logged as they are.
 
-use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::layout::{Column, Layout};
-use crate::outputs::Summary;
+use crate::metric::{Metric, MetricSetup, RowView, RunEnd};
+use crate::summary::Summary;
 
 /// Watches every plugin channel for its first non-finite value.
 #[derive(Debug, Clone)]
@@ -74,9 +74,9 @@ impl Metric for ChannelValues {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::host::instance::PluginChannel;
     use crate::layout::test_support::two_joint_layout;
     use crate::layout::Row;
+    use forcelab_host::PluginChannel;
     use forcelab_sdk::CommandKind;
 
     #[test]

@@ -3,8 +3,8 @@
 //! by the run's [`crate::truth::TruthTracker`] (which also gives the log its
 //! `true_in_contact` column); this metric reports them.
 
-use super::{Metric, MetricSetup, RunEnd};
-use crate::outputs::Summary;
+use crate::metric::{Metric, MetricSetup, RunEnd};
+use crate::summary::Summary;
 
 /// Reports the truth tracker's contact figures.
 #[derive(Debug, Clone, Copy, Default)]

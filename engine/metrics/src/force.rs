@@ -26,32 +26,15 @@
 //!
 //! [`ForceTracking`] is the [`Metric`]: it runs when the scene has a `force_n` reference.
 
-use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::layout::Column;
-use crate::outputs::Summary;
+use crate::metric::{Metric, MetricSetup, RowView, RunEnd};
+use crate::summary::{ForceMetrics, Summary};
 
 /// Fraction of the run at its end over which the steady state is taken.
 pub const FINAL_FRACTION: f64 = 0.2;
 
 /// Settling band, relative to the step size.
 pub const SETTLE_BAND: f64 = 0.05;
-
-/// The force-tracking figures (see the module docs for each).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct ForceMetrics {
-    /// 10 → 90 % rise time of the last reference step, s.
-    pub rise_time_s: Option<f64>,
-    /// Overshoot beyond the last step's target, relative to the step size.
-    pub overshoot_rel: Option<f64>,
-    /// Mean (r − f)/r over the last 20 % of the run.
-    pub steady_state_error_rel: Option<f64>,
-    /// RMS of r − f from first contact on, N.
-    pub rms_force_error_n: Option<f64>,
-    /// Time from the last step until the force stays within ±5 % of the step, s.
-    pub settle_time_s: Option<f64>,
-    /// Mean measured force over the last 20 % of the run, N.
-    pub final_force_n: Option<f64>,
-}
 
 /// A reference step: from `from` to `to` at tick `tick`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,8 +1,8 @@
 //! The columns of `log.csv`: named groups of columns ([`Columns`]), and the [`Row`] they are
 //! written into, one group at a time.
 
-use crate::host::instance::PluginChannel;
-use crate::recorder::{unit_suffix, Channel};
+use crate::channel::{unit_suffix, Channel};
+use forcelab_host::PluginChannel;
 use forcelab_model::{JointKind, RobotModel};
 use forcelab_sdk::CommandKind;
 

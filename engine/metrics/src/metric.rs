@@ -1,27 +1,11 @@
-//! The figures of `summary.json` computed from the run: one [`Metric`] per file, each fed the
-//! row of every control tick through a [`RowView`] (named values, no column offsets) and asked
-//! for its figures once at the end ([`Metric::finish`]).
-//!
-//! - [`channel_values`]: the first non-finite value of each plugin log channel, as a message.
-//! - [`contact`]: peak contact force, contact losses, first contact (ground truth at
-//!   physics-step resolution, from [`crate::truth::TruthTracker`]).
-//! - [`force`]: force-tracking figures (rise, overshoot, settling, steady state, final error).
-//! - [`regime`]: the controller's regime switch after first contact (Chiu & Lee).
-//! - [`velocity_lag`]: lag of the measured velocity and the contact oscillation (Volpe &
-//!   Khosla).
-//!
-//! A new metric is one file here and one line in [`standard_metrics`].
+//! What a metric is ([`Metric`]) and what it sees: the run it is set up for ([`MetricSetup`]),
+//! the row of every control tick ([`RowView`]: named values, no column offsets) and what is
+//! known at the end ([`RunEnd`]).
 
-pub mod channel_values;
-pub mod contact;
-pub mod force;
-pub mod regime;
-pub mod velocity_lag;
-
-use crate::host::instance::PluginChannel;
 use crate::layout::{Column, Columns, Layout, Row};
-use crate::outputs::Summary;
+use crate::summary::Summary;
 use crate::truth::{ToolAxis, TruthTracker};
+use forcelab_host::PluginChannel;
 use forcelab_model::RobotModel;
 use forcelab_scene::Scene;
 
@@ -68,21 +52,6 @@ impl MetricSetup<'_> {
     pub fn period_s(&self) -> f64 {
         self.scene.timing.control_period_s
     }
-}
-
-/// The metrics every run computes: the only place a metric is registered (one line each).
-/// Each returns `None` when the run lacks what it needs (its keys then stay null).
-pub fn standard_metrics(setup: &MetricSetup<'_>) -> Vec<Box<dyn Metric>> {
-    [
-        contact::ContactFigures::for_run(setup),
-        channel_values::ChannelValues::for_run(setup),
-        force::ForceTracking::for_run(setup),
-        regime::RegimeMetric::for_run(setup),
-        velocity_lag::VelocityLagMetric::for_run(setup),
-    ]
-    .into_iter()
-    .flatten()
-    .collect()
 }
 
 /// The row of the tick just filled, with named access to its values and the truth that goes

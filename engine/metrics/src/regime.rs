@@ -17,9 +17,9 @@
 //! Tracked incrementally, one comparison per tick ([`RegimeSwitch::tick`]), with no storage;
 //! [`RegimeMetric`] is the [`Metric`], run when the plugin has a regime channel.
 
-use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::layout::Column;
-use crate::outputs::Summary;
+use crate::metric::{Metric, MetricSetup, RowView, RunEnd};
+use crate::summary::{RegimeFigures, Summary};
 
 /// A regime value at or above this is the contact regime.
 pub const CONTACT_THRESHOLD: f64 = 0.5;
@@ -27,15 +27,6 @@ pub const CONTACT_THRESHOLD: f64 = 0.5;
 /// Slack of the tick-time ≥ contact-time comparison, s (tick and step times are computed as
 /// different products of integers and periods).
 const TIME_SLACK_S: f64 = 1e-12;
-
-/// The two figures (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
-pub struct RegimeFigures {
-    /// Time of the first tick at or after first contact in the contact regime, s.
-    pub regime_switch_time_s: Option<f64>,
-    /// `regime_switch_time_s − first_contact_time_s`, s.
-    pub intermediate_period_s: Option<f64>,
-}
 
 /// Follows the regime channel tick by tick and keeps the first switch after first contact.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -1,7 +1,6 @@
 //! Ground-truth tracking at physics-step resolution: contact state changes, bounces and peaks;
 //! and the axis of the true tool velocity. Nothing here reaches a controller.
 
-use crate::setup::Prepared;
 use forcelab_plant::{ContactTruth, Plant};
 use nalgebra::Vector3;
 
@@ -62,9 +61,10 @@ pub struct ToolAxis {
 }
 
 impl ToolAxis {
-    /// The axis of a run, if it has a tool link and an environment with a usable normal.
-    pub fn new(prepared: &Prepared, plant: &Plant) -> Option<Self> {
-        let link = prepared.robot.tool_link?;
+    /// The axis of a run, if it has a tool link (`tool_link`, the robot's link index) and an
+    /// environment with a usable normal.
+    pub fn new(tool_link: Option<usize>, plant: &Plant) -> Option<Self> {
+        let link = tool_link?;
         let inward = -plant.environment()?.surface_normal.try_normalize(1e-12)?;
         Some(Self { link, inward })
     }

@@ -32,9 +32,9 @@
 //! [`VelocityLagMetric`] is the [`Metric`]: it runs when the plugin declares a channel of role
 //! `FL_ROLE_AXIS_VELOCITY` and the run has a tool link and an environment.
 
-use super::{Metric, MetricSetup, RowView, RunEnd};
 use crate::layout::Column;
-use crate::outputs::Summary;
+use crate::metric::{Metric, MetricSetup, RowView, RunEnd};
+use crate::summary::Summary;
 use forcelab_model::{Dynamics, RobotModel};
 use forcelab_scene::Scene;
 use nalgebra::{DMatrix, Vector3};

@@ -4,43 +4,11 @@
 //! evaluated at the scene's control rate and summarised.
 
 use crate::error::RunError;
-use crate::host::ServiceUse;
 use forcelab_devices::processor::{
     Budget, ProcessorConfig, ProcessorModel, ProcessorSet, TickCharges, M68020_OVERHEAD_US,
 };
-use serde::Serialize;
-
-/// One processor in the summary.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct ProcessorUse {
-    /// Processor name.
-    pub name: String,
-    /// Mean busy fraction of the control period.
-    pub mean_utilisation: f64,
-    /// Largest busy fraction over the ticks.
-    pub max_utilisation: f64,
-}
-
-/// `summary.json` → `processor`.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct ProcessorReport {
-    /// The processor set.
-    pub model: String,
-    /// Whether the F/T interrupt load was counted.
-    pub force_sensing: bool,
-    /// The routines charged at the last tick.
-    pub routines: Vec<String>,
-    /// The calibrated per-tick work of the 68020 main loop (not given by the paper), µs.
-    pub main_loop_overhead_us_calibrated: f64,
-    /// Per processor.
-    pub processors: Vec<ProcessorUse>,
-    /// Ticks at which a processor was saturated.
-    pub saturated_ticks: u64,
-    /// No tick saturated a processor.
-    pub feasible: bool,
-    /// Highest control rate at which the heaviest tick still fits, Hz.
-    pub max_feasible_rate_hz: f64,
-}
+use forcelab_host::ServiceUse;
+use forcelab_metrics::{ProcessorReport, ProcessorUse};
 
 /// The routine the host's `sgtoft` conversion is charged as.
 const SGTOFT: &str = "sgtoft";

@@ -1,7 +1,7 @@
 //! Errors of a run, from scene loading to the last tick.
 
-use crate::host::HostError;
-use crate::outputs::RunStatus;
+use forcelab_host::HostError;
+use forcelab_metrics::RunStatus;
 use std::path::PathBuf;
 use thiserror::Error;
 

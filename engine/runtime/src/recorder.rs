@@ -7,7 +7,7 @@
 //! readable up to its last flush (with at most the last row torn, which the supervisor trims).
 
 use crate::error::RunError;
-use crate::layout::{Layout, Row};
+use forcelab_metrics::{Channel, Layout, Row};
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -22,49 +22,6 @@ const BUFFER_BYTES: usize = 1 << 16;
 /// Room that cutting a log back after a full disk frees for the files written after it
 /// (`summary.json`, about 1.5 KiB), bytes: the rows of the log's last 64 KiB are dropped.
 const CUT_BACK_RESERVE_BYTES: u64 = 1 << 16;
-
-/// A recorded channel: one CSV column.
-#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
-pub struct Channel {
-    /// Column name; by convention it ends in its unit (`_m`, `_rad`, `_n`, `_nm`, `_s`...).
-    pub name: String,
-    /// Unit in SI notation (`"N"`, `"rad/s"`, `""` for dimensionless).
-    pub unit: String,
-}
-
-impl Channel {
-    /// A channel called `name` in `unit`.
-    pub fn new(name: impl Into<String>, unit: impl Into<String>) -> Self {
-        Self {
-            name: name.into(),
-            unit: unit.into(),
-        }
-    }
-}
-
-/// Column-name suffix for a unit, following the project's naming convention.
-pub fn unit_suffix(unit: &str) -> String {
-    match unit {
-        "" => String::new(),
-        "N" => "_n".into(),
-        "N*m" | "N·m" | "Nm" => "_nm".into(),
-        "rad/s" => "_rad_s".into(),
-        "m/s" => "_m_s".into(),
-        other => {
-            let clean: String = other
-                .chars()
-                .map(|c| {
-                    if c.is_ascii_alphanumeric() {
-                        c.to_ascii_lowercase()
-                    } else {
-                        '_'
-                    }
-                })
-                .collect();
-            format!("_{clean}")
-        }
-    }
-}
 
 /// Smallest magnitude written without an exponent (as ECMAScript's `Number::toString`).
 const PLAIN_MIN: f64 = 1e-6;
@@ -272,14 +229,6 @@ impl RunLog {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn suffixes_follow_the_naming_convention() {
-        assert_eq!(unit_suffix("N"), "_n");
-        assert_eq!(unit_suffix("rad/s"), "_rad_s");
-        assert_eq!(unit_suffix(""), "");
-        assert_eq!(unit_suffix("kg"), "_kg");
-    }
 
     #[test]
     fn writes_header_and_rows() {

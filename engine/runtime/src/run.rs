@@ -7,28 +7,28 @@
 //!
 //! [`Simulation`] is only the scheduler: each job is a part with one interface (sensing,
 //! controller, actuation, processor budget, references and events, the log row, ground truth,
-//! the [`crate::metrics`], the controller's notes).
+//! the metrics of `forcelab-metrics`, the controller's notes).
 
 use crate::actuation::Actuation;
 use crate::budget::ProcessorAccount;
 use crate::error::RunError;
 use crate::events::EventCursor;
-use crate::host::{
-    ControllerInstance, FmuInstance, FmuSetup, InstanceSetup, PluginInstance, PluginLibrary,
-    PluginSearch,
-};
-use crate::layout::Layout;
-use crate::metrics::{standard_metrics, Metric, MetricSetup, RowView, RunEnd};
-use crate::notes::ControllerNotes;
-use crate::outputs::{
-    remove_stale_outputs, sha256_bytes, sha256_file, write_json, Manifest, RunStatus, Summary,
-};
+use crate::outputs::{remove_stale_outputs, sha256_bytes, sha256_file, write_json, Manifest};
 use crate::preflight::{build_devices, build_plant, Devices};
 use crate::recorder::RunLog;
 use crate::references::References;
-use crate::sensing::{Measurement, Sensing};
+use crate::sensing::Sensing;
 use crate::setup::{prepare, Prepared};
-use crate::truth::{ToolAxis, TruthTracker};
+use forcelab_host::ControllerNotes;
+use forcelab_host::Measurement;
+use forcelab_host::{
+    ControllerInstance, FmuInstance, FmuSetup, InstanceSetup, PluginInstance, PluginLibrary,
+    PluginSearch,
+};
+use forcelab_metrics::{
+    standard_metrics, Layout, Metric, MetricSetup, RowView, RunEnd, RunStatus, Summary, ToolAxis,
+    TruthTracker,
+};
 use forcelab_model::Wrench;
 use forcelab_plant::Plant;
 use forcelab_scene::Scene;
@@ -172,7 +172,7 @@ struct Simulation<'a> {
     tool: Option<ToolAxis>,
     metrics: Vec<Box<dyn Metric>>,
     notes: ControllerNotes,
-    step_times: crate::step_times::StepTimes,
+    step_times: forcelab_host::StepTimes,
     ticks: u64,
     wall_time_s: f64,
     stopped_early: bool,
@@ -229,7 +229,7 @@ impl<'a> Simulation<'a> {
         };
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
-        let tool = ToolAxis::new(&prepared, &plant);
+        let tool = ToolAxis::new(prepared.robot.tool_link, &plant);
         let metrics = standard_metrics(&MetricSetup {
             scene,
             model: &prepared.model,
@@ -245,7 +245,7 @@ impl<'a> Simulation<'a> {
             events: EventCursor::default(),
             truth: TruthTracker::default(),
             notes: ControllerNotes::default(),
-            step_times: crate::step_times::StepTimes::with_capacity(
+            step_times: forcelab_host::StepTimes::with_capacity(
                 usize::try_from(tick_count(scene)).unwrap_or(0),
             ),
             ticks: 0,
@@ -506,9 +506,13 @@ impl<'a> Simulation<'a> {
             stopped_early: self.stopped_early,
             model_warnings: self.prepared.warnings.clone(),
             warnings: self.manifest.warnings.clone(),
+            controller_warnings: self.notes.warnings,
+            controller_discards: self.notes.discards,
+            controller_first_warning: self.notes.first_warning.clone(),
+            controller_first_discard: self.notes.first_discard.clone(),
+            controller_messages: self.notes.messages.clone(),
             ..Summary::default()
         };
-        self.notes.finish(summary);
         let end = RunEnd { truth: &self.truth };
         for metric in &self.metrics {
             metric.finish(&end, summary);
@@ -568,7 +572,7 @@ struct PluginIdentity {
     path: PathBuf,
     name: String,
     version: String,
-    report: crate::PluginReport,
+    report: forcelab_host::PluginReport,
 }
 
 /// Every `[output] plot_channels` entry must be a column of `log.csv`.
@@ -623,7 +627,7 @@ fn open_controller(
             stop_time_s: scene.duration_s,
         })?;
         let (name, version) = fmu.name_and_version();
-        let descriptor = crate::PluginDescriptorReport {
+        let descriptor = forcelab_host::PluginDescriptorReport {
             path: path.clone(),
             name,
             version,
@@ -635,8 +639,8 @@ fn open_controller(
         (descriptor, params, ControllerInstance::from(fmu))
     } else {
         let library = PluginLibrary::open(&path)?;
-        let descriptor = crate::PluginDescriptorReport::of(&library);
-        let params = crate::declared_params::checked_params(
+        let descriptor = forcelab_host::PluginDescriptorReport::of(&library);
+        let params = forcelab_host::declared_params::checked_params(
             scene,
             library.declared_params(),
             &descriptor.name,
@@ -655,7 +659,7 @@ fn open_controller(
         )?;
         (descriptor, params, ControllerInstance::from(plugin))
     };
-    let report = crate::PluginReport::of(descriptor, &params, &instance);
+    let report = forcelab_host::PluginReport::of(descriptor, &params, &instance);
     let (name, version) = (
         report.descriptor.name.clone(),
         report.descriptor.version.clone(),

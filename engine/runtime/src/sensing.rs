@@ -11,6 +11,7 @@ use forcelab_devices::force_torque::{
 };
 use forcelab_devices::resolver::Resolver;
 use forcelab_devices::strain_gauge::{StrainGauge, StrainGaugeConfig};
+use forcelab_host::Measurement;
 use forcelab_model::{Dynamics, RobotModel, Wrench};
 use forcelab_plant::Plant;
 use forcelab_scene::Scene;
@@ -36,30 +37,6 @@ struct GaugeChain {
     electronics: StrainGauge,
     /// The wrench component the bridge reads (0, 1, 2: the sensor frame's x, y, z force).
     axis: usize,
-}
-
-/// One tick's measurements: what the controller gets (all measured, none of it ground truth),
-/// from the sensors to the plugin host ([`crate::host::ControllerInstance::step`]) and the
-/// log's measured columns.
-#[derive(Debug, Clone, Copy)]
-pub struct Measurement<'a> {
-    /// Tick counter.
-    pub tick: u64,
-    /// Tick time, s.
-    pub time_s: f64,
-    /// Measured joint positions.
-    pub q: &'a [f64],
-    /// Measured (converted) wrench in the sensor frame (or `tool_frame`), `None` without a
-    /// sensor or before its first sample.
-    pub wrench: Option<Wrench>,
-    /// Age of the sample behind `wrench`, s.
-    pub wrench_age_s: f64,
-    /// Raw gauges of that sample, when modelled.
-    pub gauges: Option<[f64; 8]>,
-    /// The host's velocity estimate (eq. 27), when enabled.
-    pub qd_est: Option<&'a [f64]>,
-    /// Reference channel values at the tick.
-    pub references: &'a [f64],
 }
 
 /// The sensing chain of a run.

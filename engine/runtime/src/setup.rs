@@ -78,7 +78,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     };
     let robot = describe(&model, tool_link, sensor_link, command_kind);
     let nominal = crate::nominal::nominal_model(scene, &model)?;
-    scene_warnings.extend(crate::preflight::stiffness_warnings(
+    scene_warnings.extend(crate::stiffness::stiffness_warnings(
         scene,
         &model,
         &plant.initial_q,

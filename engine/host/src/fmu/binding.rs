@@ -13,7 +13,7 @@ pub type ValueReference = u32;
 pub type Status = c_int;
 
 // forcelab's status codes are FMI's (forcelab_controller.h), so the host's names serve both.
-pub use crate::host::status_name;
+pub use crate::error::status_name;
 pub use forcelab_sdk::abi::{
     FL_DISCARD as DISCARD, FL_ERROR as ERROR, FL_FATAL as FATAL, FL_OK as OK, FL_WARNING as WARNING,
 };

@@ -3,7 +3,7 @@
 
 use super::model_description::{Causality, ModelDescription, Variable};
 use super::FmuError;
-use crate::host::instance::PluginChannel;
+use crate::instance::PluginChannel;
 use forcelab_scene::{CommandKind, ParamValue, Scene};
 use std::collections::BTreeMap;
 use std::path::Path;
