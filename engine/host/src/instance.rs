@@ -55,9 +55,6 @@ pub struct PluginInstance {
     channels: Vec<PluginChannel>,
     routines: Vec<String>,
     velocity_windows: Vec<f64>,
-    commands: Vec<f64>,
-    held: Vec<f64>,
-    channel_values: Vec<f64>,
     fatal: bool,
     plugin: String,
     // Kept alive for the plugin: the model table, its context and the create storage. The
@@ -124,12 +121,9 @@ impl PluginInstance {
         };
         let created = Self {
             instance,
-            channel_values: vec![0.0; channels.len()],
             channels,
             routines,
             velocity_windows,
-            commands: vec![0.0; n],
-            held: vec![0.0; n],
             fatal: false,
             plugin,
             _model_table: model_table,
@@ -163,20 +157,15 @@ impl PluginInstance {
         self._services.take_use()
     }
 
-    /// The commands of the last step (held ones after a Discard).
-    pub fn commands(&self) -> &[f64] {
-        &self.commands
-    }
-
-    /// The channel values of the last step.
-    pub fn channel_values(&self) -> &[f64] {
-        &self.channel_values
-    }
-
-    /// Runs one control tick on its measurements.
-    pub fn step(&mut self, input: &Measurement<'_>) -> Result<StepOutcome, HostError> {
+    /// Runs one control tick on its measurements: the plugin writes `commands` (one per
+    /// joint) and `channels` (one per declared channel).
+    pub fn step(
+        &mut self,
+        input: &Measurement<'_>,
+        commands: &mut [f64],
+        channels: &mut [f64],
+    ) -> Result<StepOutcome, HostError> {
         let (tick, time_s) = (input.tick, input.time_s);
-        self.held.copy_from_slice(&self.commands);
         let inputs = FlInputs {
             struct_size: std::mem::size_of::<FlInputs>() as u32,
             wrench_valid: u32::from(input.wrench.is_some()),
@@ -194,10 +183,10 @@ impl PluginInstance {
             gauges: input.gauges.unwrap_or([0.0; 8]),
         };
         let mut outputs = FlOutputs {
-            commands: self.commands.as_mut_ptr(),
-            n_commands: self.commands.len(),
-            channels: self.channel_values.as_mut_ptr(),
-            n_channels: self.channel_values.len(),
+            commands: commands.as_mut_ptr(),
+            n_commands: commands.len(),
+            channels: channels.as_mut_ptr(),
+            n_channels: channels.len(),
         };
         let step = self.library.descriptor().step;
         // SAFETY: inputs point at live host buffers of the stated lengths for this call;
@@ -206,10 +195,7 @@ impl PluginInstance {
         match status {
             FL_OK => Ok(StepOutcome::Ok),
             FL_WARNING => Ok(StepOutcome::Warning(self.message())),
-            FL_DISCARD => {
-                self.commands.copy_from_slice(&self.held);
-                Ok(StepOutcome::Discard(self.message()))
-            }
+            FL_DISCARD => Ok(StepOutcome::Discard(self.message())),
             other => Err(self.failure(other, "step", tick, time_s)),
         }
     }

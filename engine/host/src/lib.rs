@@ -28,7 +28,7 @@ pub mod plugin_report;
 pub mod step_times;
 mod storage;
 
-pub use controller::ControllerInstance;
+pub use controller::{ControllerBackend, ControllerInstance};
 pub use error::{status_name, HostError};
 pub use fmu::{FmuError, FmuInstance, FmuSetup};
 pub use instance::{InstanceSetup, PluginChannel, PluginInstance, StepOutcome};

@@ -68,6 +68,15 @@ pub enum RunError {
         /// Which limit, and by how much.
         what: String,
     },
+    /// A program set a reference channel the scene does not have
+    /// ([`crate::Simulation::set_reference`]).
+    #[error("the scene has no reference channel `{name}` (its references: {known})")]
+    UnknownReference {
+        /// The name asked for.
+        name: String,
+        /// The scene's reference names, comma-separated (`none` without any).
+        known: String,
+    },
     /// A signal stopped the run at the end of a tick.
     #[error("interrupted by {signal} after {ticks} control ticks (t = {time_s:.6} s simulated)")]
     Interrupted {
@@ -97,5 +106,32 @@ impl RunError {
             path: path.to_path_buf(),
             error,
         }
+    }
+}
+
+/// The first error of a run; an error that came after it (flushing the log, writing the
+/// summary) is reported with it, not dropped.
+pub(crate) fn first_error(
+    first: Result<(), RunError>,
+    later: Result<(), RunError>,
+) -> Result<(), RunError> {
+    match first {
+        Ok(()) => later,
+        Err(first) => Err(with_later(first, later)),
+    }
+}
+
+/// `first`, with the error met after it (if any) in its message.
+pub(crate) fn with_later(first: RunError, later: Result<(), RunError>) -> RunError {
+    match later {
+        Ok(()) => first,
+        Err(RunError::Io { path, error }) => RunError::Io {
+            path,
+            error: std::io::Error::new(error.kind(), format!("{error} (after: {first})")),
+        },
+        Err(later) => RunError::Io {
+            path: PathBuf::new(),
+            error: std::io::Error::other(format!("{first}; then: {later}")),
+        },
     }
 }

@@ -11,16 +11,24 @@
 //! - `sensing`, `actuation`, `budget`: the implementation details between plant and
 //!   controller (sensor models, latency and amplifiers, processor budget).
 //! - `references`, `events`: the reference channels and the scene's timed events.
-//! - `run`: the multi-rate loop (physics steps, control ticks), a scheduler over the parts.
+//! - `controller_setup`: the scene's plugin or FMU opened and created, or a program's own
+//!   controller ([`GivenController`]).
+//! - `simulation`: [`Simulation`], the multi-rate loop (physics steps, control ticks) as a
+//!   library: open, advance, read, set, finish; a scheduler over the parts.
+//! - `observer`, `options`: what a caller sees while a run goes, and gives it.
+//! - `run`: [`run_scene`] (a whole run) and [`check_scene`].
 //! - `recorder`: the rows of `log.csv` and the CSV writer.
 //! - `outputs`: `manifest.json`, and writing JSON files whole.
 //! - `error`: [`RunError`].
 
 mod actuation;
 mod budget;
+mod controller_setup;
 mod error;
 mod events;
 mod nominal;
+mod observer;
+mod options;
 mod outputs;
 mod preflight;
 mod recorder;
@@ -28,20 +36,22 @@ mod references;
 mod run;
 mod sensing;
 mod setup;
+mod simulation;
 mod stiffness;
 
 pub use error::RunError;
 pub use forcelab_host::{
-    inspect_plugin, ChannelReport, DeclaredParam, HostError, PluginDescriptorReport, PluginReport,
-    PluginSearch, StepTimeFigures,
+    inspect_plugin, ChannelReport, ControllerBackend, DeclaredParam, HostError, Measurement,
+    PluginChannel, PluginDescriptorReport, PluginReport, PluginSearch, StepOutcome,
+    StepTimeFigures,
 };
 pub use forcelab_metrics::{
     Channel, ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
 };
+pub use observer::{Interruption, Quiet, RunObserver, StepView};
+pub use options::{output_dir, GivenController, RunOptions, RunReport};
 pub use outputs::{write_json, Manifest};
-pub use run::{
-    check_scene, output_dir, run_scene, Interruption, Quiet, RunObserver, RunOptions, RunReport,
-    SceneCheck, StepView,
-};
+pub use run::{check_scene, run_scene, SceneCheck};
 pub use setup::{prepare, Prepared};
+pub use simulation::Simulation;
 pub use stiffness::MIN_STEPS_PER_PERIOD;

@@ -40,11 +40,8 @@ pub struct FmuInstance {
     input_vrs: Vec<u32>,
     input_values: Vec<f64>,
     command_vrs: Vec<u32>,
-    commands: Vec<f64>,
-    held: Vec<f64>,
     channels: Vec<PluginChannel>,
     channel_vrs: Vec<u32>,
-    channel_values: Vec<f64>,
     control_period_s: f64,
     /// In step mode (initialisation done), so `fmi3Terminate` is allowed.
     stepping: bool,
@@ -188,7 +185,6 @@ impl FmuInstance {
         // instance before unloading it), and `sink` is boxed and kept beside the instance.
         let instance =
             unsafe { instantiate(&api, &description, unpacked.dir(), logging_on, &sink) }?;
-        let n = setup.joints.len();
         let (sources, input_vrs): (Vec<_>, Vec<_>) = mapping.inputs.into_iter().unzip();
         let (channels, channel_vrs): (Vec<_>, Vec<_>) = mapping.channels.into_iter().unzip();
         let mut created = Self {
@@ -200,9 +196,6 @@ impl FmuInstance {
             sources,
             input_vrs,
             command_vrs: mapping.commands,
-            commands: vec![0.0; n],
-            held: vec![0.0; n],
-            channel_values: vec![0.0; channels.len()],
             channels,
             channel_vrs,
             control_period_s: setup.control_period_s,
@@ -271,28 +264,23 @@ impl FmuInstance {
         &self.channels
     }
 
-    /// The commands of the last step (held ones after a Discard).
-    pub fn commands(&self) -> &[f64] {
-        &self.commands
-    }
-
-    /// The logged outputs' values after the last step.
-    pub fn channel_values(&self) -> &[f64] {
-        &self.channel_values
-    }
-
     /// One control tick: inputs set, `fmi3DoStep` from the tick's time over the control
-    /// period, commands and logged outputs read.
-    pub fn step(&mut self, input: &Measurement<'_>) -> Result<StepOutcome, HostError> {
+    /// period, commands (one per joint) and logged outputs (one per channel) read into the
+    /// caller's buffers.
+    pub fn step(
+        &mut self,
+        input: &Measurement<'_>,
+        commands: &mut [f64],
+        channels: &mut [f64],
+    ) -> Result<StepOutcome, HostError> {
         let (tick, time_s) = (input.tick, input.time_s);
-        self.held.copy_from_slice(&self.commands);
         self.fill_inputs(input);
         // Messages of earlier ticks that answered OK are not this tick's.
         self.sink.clear();
         let worst = if self.failed {
             Err(("fmi3DoStep", "Error (earlier)"))
         } else {
-            self.exchange(time_s)
+            self.exchange(time_s, commands, channels)
         };
         let worst = worst.map_err(|(call, status)| HostError::CallFailed {
             plugin: self.name.clone(),
@@ -305,16 +293,18 @@ impl FmuInstance {
         Ok(match worst {
             binding::OK => StepOutcome::Ok,
             binding::WARNING => StepOutcome::Warning(self.sink.take()),
-            _ => {
-                self.commands.copy_from_slice(&self.held);
-                StepOutcome::Discard(self.sink.take())
-            }
+            _ => StepOutcome::Discard(self.sink.take()),
         })
     }
 
     /// Set, step, get: the worst status of the calls (Discard from `fmi3DoStep` reads no
     /// outputs), or the call that failed and its status.
-    fn exchange(&mut self, time_s: f64) -> Result<binding::Status, (&'static str, &'static str)> {
+    fn exchange(
+        &mut self,
+        time_s: f64,
+        commands: &mut [f64],
+        channels: &mut [f64],
+    ) -> Result<binding::Status, (&'static str, &'static str)> {
         let mut worst = binding::OK;
         if !self.input_vrs.is_empty() {
             // SAFETY: the instance is live in step mode and the library loaded (both owned by
@@ -343,7 +333,7 @@ impl FmuInstance {
         // SAFETY: as above; one command per reference.
         let status = unsafe {
             self.api
-                .get_float64(self.instance, &self.command_vrs, &mut self.commands)
+                .get_float64(self.instance, &self.command_vrs, commands)
         };
         self.check(status, &mut worst)
             .map_err(|s| ("fmi3GetFloat64", s))?;
@@ -351,7 +341,7 @@ impl FmuInstance {
             // SAFETY: as above; one channel value per reference.
             let status = unsafe {
                 self.api
-                    .get_float64(self.instance, &self.channel_vrs, &mut self.channel_values)
+                    .get_float64(self.instance, &self.channel_vrs, channels)
             };
             self.check(status, &mut worst)
                 .map_err(|s| ("fmi3GetFloat64", s))?;
