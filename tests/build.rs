@@ -3,7 +3,7 @@
 //! (`tests/fixtures/no_symbol.c`) and one that exports it under its C++-mangled name
 //! (`tests/fixtures/cpp_mangled.c`), and a C plugin declaring forbidden log channels
 //! (`tests/fixtures/bad_channel.c`), and the C joint PD as built against ABI 1.0 and 1.1 with
-//! those versions' frozen headers (`tests/fixtures/abi_1_0/`, `abi_1_1/`). Their paths reach
+//! those versions' frozen headers (`tests/fixtures/abi_1_0/`, `abi_1_1/`, `abi_1_2/`). Their paths reach
 //! the tests as `FORCELAB_TEST_WRONG_ABI_SO`, `FORCELAB_TEST_NO_SYMBOL_SO`,
 //! `FORCELAB_TEST_CPP_MANGLED_SO`, `FORCELAB_TEST_BAD_CHANNEL_SO`, `FORCELAB_TEST_ABI_1_0_SO` and
 //! `FORCELAB_TEST_ABI_1_1_SO`.
@@ -24,6 +24,7 @@ fn main() {
         ("bad_channel", "FORCELAB_TEST_BAD_CHANNEL_SO"),
         ("abi_1_0/c_joint_pd", "FORCELAB_TEST_ABI_1_0_SO"),
         ("abi_1_1/c_joint_pd", "FORCELAB_TEST_ABI_1_1_SO"),
+        ("abi_1_2/c_joint_pd", "FORCELAB_TEST_ABI_1_2_SO"),
     ] {
         let source = manifest_dir.join("fixtures").join(format!("{stem}.c"));
         let lib = stem.replace('/', "_");

@@ -1,5 +1,5 @@
 /*
- * forcelab_controller.h - the forcelab controller plugin ABI, version 1.2.
+ * forcelab_controller.h - the forcelab controller plugin ABI, version 1.3.
  *
  * controllers/ABI.md is the full contract (lifecycle, versioning, status ladder, what the host
  * guarantees); this header states it field by field.
@@ -12,6 +12,8 @@
  *   against the scene before create), fl_instance_info.channel_roles and velocity_windows (what a
  *   channel means, so the host's metrics never depend on channel names), and the kinds
  *   FL_PARAM_PER_JOINT and FL_PARAM_NUMBER_OR_ARRAY for declarations.
+ * - 1.3 appended fl_descriptor.set_param (a declared parameter changed between two ticks, by a
+ *   program driving the run through forcelab_runtime::Simulation::set_param).
  *
  * A controller plugin is a shared library that exports one symbol (declared at the end of
  * this header; define it with FL_EXPORT):
@@ -75,7 +77,7 @@ extern "C" {
 #endif
 
 #define FL_ABI_MAJOR 1u
-#define FL_ABI_MINOR 2u
+#define FL_ABI_MINOR 3u
 #define FL_DESCRIPTOR_SYMBOL "forcelab_controller_descriptor"
 
 typedef int32_t fl_status;
@@ -303,6 +305,12 @@ typedef struct fl_descriptor {
        static array and sets n_params = 0, so any scene parameter is an error). */
     const fl_param_decl *params;
     size_t n_params;
+    /* ABI 1.3: changes one declared parameter between two ticks (never during a step). The host
+       has checked the value against the declaration (kind, range, per-joint length). Return
+       FL_OK to take it; FL_ERROR with a message to refuse it (the instance stays as it was and
+       the run goes on); FL_FATAL if the instance is unusable. NULL: no parameter can change
+       during a run. */
+    fl_status (*set_param)(void *instance, const fl_param *param);
 } fl_descriptor;
 
 typedef const fl_descriptor *(*fl_descriptor_fn)(void);
@@ -348,7 +356,7 @@ FL_STATIC_ASSERT(sizeof(fl_param_decl) == 80, "fl_param_decl layout");
 FL_STATIC_ASSERT(sizeof(fl_instance_info) == 56, "fl_instance_info layout");
 FL_STATIC_ASSERT(sizeof(fl_inputs) == 192, "fl_inputs layout");
 FL_STATIC_ASSERT(sizeof(fl_outputs) == 32, "fl_outputs layout");
-FL_STATIC_ASSERT(sizeof(fl_descriptor) == 80, "fl_descriptor layout");
+FL_STATIC_ASSERT(sizeof(fl_descriptor) == 88, "fl_descriptor layout");
 #endif
 
 #ifdef __cplusplus

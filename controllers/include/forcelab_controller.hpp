@@ -407,6 +407,7 @@ template <class T> const fl_descriptor *descriptor(const char *name, const char 
         &detail::Glue<T>::message,
         detail::ParamTable<T>::data(),
         detail::ParamTable<T>::size(),
+        nullptr, // set_param (ABI 1.3): no parameter changes during a run
     };
     return &table;
 }

@@ -1,7 +1,7 @@
 //! Controller ABI versions and declarations, end to end with the real binary:
-//! - the C joint PD as built against ABI 1.0 and 1.1 (frozen sources and headers in
-//!   `tests/fixtures/abi_1_0`, `abi_1_1`) still loads on today's host and gives the same
-//!   `log.csv`, byte for byte, as today's 1.2 build of the same law;
+//! - the C joint PD as built against ABI 1.0, 1.1 and 1.2 (frozen sources and headers in
+//!   `tests/fixtures/abi_1_0`, `abi_1_1`, `abi_1_2`) still loads on today's host and gives the
+//!   same `log.csv`, byte for byte, as today's 1.3 build of the same law;
 //! - a 1.2 C plugin's declared parameters are enforced before create (typo, wrong kind, out of
 //!   range: a scene error at the key's line) and their defaults applied;
 //! - `forcelab plugin info` and `forcelab plugin check` report what a plugin declares and how it
@@ -12,6 +12,7 @@ use forcelab_tests::{beam_scene, forcelab, forcelab_run, read_manifest, read_sum
 /// The frozen plugins' libraries, built by tests/build.rs.
 const ABI_1_0: &str = env!("FORCELAB_TEST_ABI_1_0_SO");
 const ABI_1_1: &str = env!("FORCELAB_TEST_ABI_1_1_SO");
+const ABI_1_2: &str = env!("FORCELAB_TEST_ABI_1_2_SO");
 
 /// A beam-rig hold with a kick under the C joint PD at `plugin` (a path or a name).
 fn hold_scene(plugin: &str, params: &str) -> String {
@@ -36,30 +37,31 @@ fn run(dir: &TempDir, name: &str, text: &str) -> (Option<i32>, String, std::path
 }
 
 #[test]
-fn plugins_built_against_abi_1_0_and_1_1_run_as_today_s_build_does() {
+fn plugins_built_against_abi_1_0_1_1_and_1_2_run_as_today_s_build_does() {
     let dir = TempDir::new("abi_versions");
     let params = "kp = 20.0\nkd = 1.0";
-    let (code, stderr, today) = run(&dir, "v1_2", &hold_scene("c_joint_pd", params));
+    let (code, stderr, today) = run(&dir, "v1_3", &hold_scene("c_joint_pd", params));
     assert_eq!(code, Some(0), "{stderr}");
     let expected = std::fs::read(today.join("log.csv")).expect("log.csv");
-    for (version, lib) in [("1.0", ABI_1_0), ("1.1", ABI_1_1)] {
+    for (version, lib) in [("1.0", ABI_1_0), ("1.1", ABI_1_1), ("1.2", ABI_1_2)] {
         let name = format!("v{}", version.replace('.', "_"));
         let (code, stderr, out) = run(&dir, &name, &hold_scene(lib, params));
         assert_eq!(code, Some(0), "ABI {version}: {stderr}");
         let m = read_manifest(&out);
         assert_eq!(m["plugin"]["abi"], version, "{m}");
-        assert!(m["plugin"]["params"].is_null(), "1.0/1.1 declare nothing");
+        // 1.0 and 1.1 declare nothing; 1.2 declares its table.
+        assert_eq!(m["plugin"]["params"].is_null(), version != "1.2", "{m}");
         let log = std::fs::read(out.join("log.csv")).expect("log.csv");
         assert!(
             log == expected,
-            "ABI {version}: log.csv differs from the 1.2 build's"
+            "ABI {version}: log.csv differs from the 1.3 build's"
         );
     }
     // The hold itself: the kick is undone.
     let summary = read_summary(&today);
     assert_eq!(summary["status"], "ok");
     let m = read_manifest(&today);
-    assert_eq!(m["plugin"]["abi"], "1.2");
+    assert_eq!(m["plugin"]["abi"], "1.3");
     assert_eq!(m["plugin"]["params_used"]["kp"], 20.0);
 }
 
@@ -115,7 +117,7 @@ fn plugin_info_prints_declarations_channels_and_roles() {
         String::from_utf8_lossy(&out.stderr)
     );
     for words in [
-        "c_joint_pd 0.1.0  (controller ABI 1.2",
+        "c_joint_pd 0.1.0  (controller ABI 1.3",
         "kp [N*m/rad]  number (default 200.0, >= 0)",
         "joint stiffness",
         "q_err_0 [rad]",

@@ -142,3 +142,116 @@ fn an_error_mid_run_ends_the_run_with_its_rows_and_summary() {
     assert_eq!(log.rows.len(), 20);
     assert!(log.rows.iter().all(|r| r.len() == log.header.len()));
 }
+
+/// Mean of column `name` over the rows with `from_s <= time_s < to_s`.
+fn mean_between(log: &Csv, name: &str, from_s: f64, to_s: f64) -> f64 {
+    let (t, v) = (log.col("time_s"), log.col(name));
+    let picked: Vec<f64> = t
+        .iter()
+        .zip(&v)
+        .filter(|(t, _)| (from_s..to_s).contains(*t))
+        .map(|(_, v)| *v)
+        .collect();
+    picked.iter().sum::<f64>() / picked.len() as f64
+}
+
+#[test]
+fn a_declared_parameter_set_between_ticks_changes_the_law_from_that_tick() {
+    use forcelab_runtime::HostError;
+    use forcelab_sdk::ParamValue;
+    let dir = TempDir::new("simulation-api-param");
+    let scene = repo_path("scenes/volpe/integral_force.toml");
+    // Fig. 13's integral control holds 10 N; at 1.0 s the program doubles K_fi.
+    let mut base = open(&scene, &dir.join("base"));
+    while base.step().expect("no error") {}
+    let base_report = base.finish().expect("outputs");
+    assert!(base_report.summary.param_changes.is_empty());
+
+    let mut sim = open(&scene, &dir.join("tuned"));
+    assert!(sim.run_until(1.0).expect("no error"));
+    let tick = sim.ticks();
+    sim.set_param("kfi_1_s", ParamValue::Number(45.0))
+        .expect("a gain may change");
+    // Refusals change nothing and the run goes on.
+    let refused = |r: Result<(), RunError>| match r {
+        Err(RunError::Host(HostError::ParamRefused { reason, .. })) => reason,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    let why = refused(sim.set_param("kfi_1s", ParamValue::Number(1.0)));
+    assert!(why.contains("did you mean `kfi_1_s`"), "{why}");
+    let why = refused(sim.set_param("kfi_1_s", ParamValue::Number(-1.0)));
+    assert!(why.contains(">= 0"), "{why}");
+    let why = refused(sim.set_param("mode", ParamValue::Text("proportional".into())));
+    assert!(why.contains("fixed at create"), "{why}");
+    while sim.step().expect("no error") {}
+    let report = sim.finish().expect("outputs");
+    assert_eq!(report.summary.status, "ok");
+    let changes = &report.summary.param_changes;
+    assert_eq!(changes.len(), 1, "{changes:?}");
+    assert_eq!(
+        (changes[0].tick, changes[0].name.as_str()),
+        (tick, "kfi_1_s")
+    );
+    let summary = forcelab_tests::read_summary(&dir.join("tuned"));
+    assert_eq!(summary["param_changes"][0]["value"], 45.0);
+    assert_eq!(summary["param_changes"][0]["tick"], tick);
+
+    let (base_log, tuned_log) = (
+        Csv::read(&dir.join("base/log.csv")),
+        Csv::read(&dir.join("tuned/log.csv")),
+    );
+    // The header and the ticks before the change are the untouched run's, byte for byte.
+    let text = |d: &str| std::fs::read_to_string(dir.join(d).join("log.csv")).expect("log");
+    let (base_text, tuned_text) = (text("base"), text("tuned"));
+    let lines_before = 1 + tick as usize;
+    let same = base_text
+        .lines()
+        .zip(tuned_text.lines())
+        .take_while(|(a, b)| a == b)
+        .count();
+    assert_eq!(
+        same, lines_before,
+        "the first differing line is the change's tick"
+    );
+    // After the 10 N -> 20 N step at 1.3 s, twice K_fi reaches 20 N sooner.
+    let (base_n, tuned_n) = (
+        mean_between(&base_log, "force_measured_n", 1.3, 1.4),
+        mean_between(&tuned_log, "force_measured_n", 1.3, 1.4),
+    );
+    assert!(
+        tuned_n > base_n + 0.5,
+        "K_fi 22.5 -> 45 1/s: mean force over 1.3-1.4 s {base_n:.2} N -> {tuned_n:.2} N"
+    );
+    let final_n = mean_between(&tuned_log, "force_measured_n", 2.3, 2.5);
+    assert!((final_n - 20.0).abs() < 1.0, "held {final_n:.2} N");
+}
+
+#[test]
+fn a_plugin_without_set_param_refuses_parameter_changes() {
+    use forcelab_runtime::HostError;
+    use forcelab_sdk::ParamValue;
+    let dir = TempDir::new("simulation-api-no-set-param");
+    // arm_press on the C joint PD (ABI 1.3, its descriptor's set_param NULL).
+    let text = std::fs::read_to_string(repo_path("scenes/demo/arm_press.toml")).expect("scene");
+    let head = text.split("[controller]").next().expect("head");
+    let urdf = repo_path("robots/dd_arm_ii/dd_arm_ii.urdf");
+    let head = head.replace(
+        "../../robots/dd_arm_ii/dd_arm_ii.urdf",
+        &urdf.to_string_lossy(),
+    );
+    let scene = dir.write(
+        "c_hold.toml",
+        &format!(
+            "{head}[controller]\nplugin = \"c_joint_pd\"\n\n[controller.params]\nkp = 300.0\n"
+        ),
+    );
+    let mut sim = open(&scene, &dir.join("run"));
+    assert!(sim.step().expect("no error"));
+    match sim.set_param("kp", ParamValue::Number(10.0)) {
+        Err(RunError::Host(HostError::ParamRefused { reason, .. })) => {
+            assert!(reason.contains("has no set_param"), "{reason}")
+        }
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    assert!(sim.step().expect("the run goes on"));
+}

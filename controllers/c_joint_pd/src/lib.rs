@@ -1,5 +1,7 @@
 //! c_joint_pd: builds the plain-C example controller `c_joint_pd.c` into `libc_joint_pd.so`,
-//! next to the Rust plugins in the cargo profile directory (see `build.rs`).
+//! next to the Rust plugins in the cargo profile directory (see `build.rs`). The source is
+//! what `forcelab new-controller c_joint_pd --lang c` writes with its own law between the
+//! `<law>` markers (`tests/tests/new_controller.rs` checks the rest against the template).
 //!
 //! Its tests drive the built C plugin through its descriptor. (The header is checked against
 //! the Rust mirror by `controllers/sdk/abi_check`.)
@@ -159,9 +161,11 @@ mod plugin_tests {
         // SAFETY: a live instance, destroyed once.
         unsafe { (d.destroy)(instance) };
 
+        // The host checks names against PARAMS and passes every default, so create only
+        // finds a parameter missing when called without the host.
         assert_eq!(
-            create(&d, &[(c"kpp", 1.0)], Some(&MODEL)).err().as_deref(),
-            Some("unknown parameter `kpp` for controller c_joint_pd (known: kp, kd)")
+            create(&d, &[(c"kp", 1.0)], Some(&MODEL)).err().as_deref(),
+            Some("kp and kd: expected a number each")
         );
         let err = create(&d, &[], None).err().unwrap_or_default();
         assert!(err.contains("needs the host's model services"), "{err}");

@@ -1,8 +1,10 @@
 //! Build-script helper for C and C++ controller plugins: compiles a C file against
 //! `controllers/include/forcelab_controller.h` (or a C++ file against
 //! `forcelab_controller.hpp`) into a shared library, with the flags every forcelab plugin is
-//! held to (`-std=c99 -O2 -fPIC -shared -Wall -Wextra -Werror`; C++17 and hidden visibility
-//! for C++).
+//! held to, the flags of the Makefile `forcelab new-controller` writes ([`C_PLUGIN_FLAGS`],
+//! [`CXX_FLAGS`]: `-O2 -fPIC -shared -fvisibility=hidden -Wall -Wextra -Werror -pedantic`, C99
+//! or C++17). The test fixtures, some written against the ABI 1.0 header that has no
+//! `FL_EXPORT`, are built with [`FLAGS`] (default visibility, no `-pedantic`).
 //!
 //! Build scripts report failures by exiting with a message, so these functions do too.
 
@@ -12,12 +14,27 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::{exit, Command};
 
-/// Compiler flags of every C plugin.
+/// Compiler flags of the C test fixtures ([`compile_shared`]): every symbol exported.
 pub const FLAGS: [&str; 7] = [
     "-std=c99", "-O2", "-fPIC", "-shared", "-Wall", "-Wextra", "-Werror",
 ];
 
-/// Compiler flags of every C++ plugin: only the `FL_EXPORT` descriptor symbol is exported.
+/// Compiler flags of every C plugin ([`compile_c_plugin`]), as in the Makefile of
+/// `forcelab new-controller --lang c`: only the `FL_EXPORT` descriptor symbol is exported.
+pub const C_PLUGIN_FLAGS: [&str; 9] = [
+    "-std=c99",
+    "-O2",
+    "-fPIC",
+    "-shared",
+    "-fvisibility=hidden",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+    "-pedantic",
+];
+
+/// Compiler flags of every C++ plugin, as in the Makefile of `forcelab new-controller --lang
+/// cpp`: only the `FL_EXPORT` descriptor symbol is exported.
 pub const CXX_FLAGS: [&str; 9] = [
     "-std=c++17",
     "-O2",
@@ -68,6 +85,15 @@ pub fn library_name(stem: &str) -> String {
 pub fn compile_shared(who: &str, source: &Path, output: &Path) {
     let compiler = cc::Build::new().get_compiler();
     run(who, compiler.to_command().args(FLAGS), source, output);
+}
+
+/// Compiles the C plugin `source` into the shared library `output` with [`C_PLUGIN_FLAGS`] and
+/// `-I include_dir`, and tells cargo to rebuild when `source` changes.
+pub fn compile_c_plugin(who: &str, source: &Path, include_dir: &Path, output: &Path) {
+    let compiler = cc::Build::new().get_compiler();
+    let mut command = compiler.to_command();
+    command.args(C_PLUGIN_FLAGS).arg("-I").arg(include_dir);
+    run(who, &mut command, source, output);
 }
 
 /// Compiles the C++ `source` into the shared library `output` with [`CXX_FLAGS`] and

@@ -1,6 +1,6 @@
 //! The scene parameters of `explicit_force`, read and checked at create.
 
-use forcelab_sdk::{ControllerError, ParamSpec, Params};
+use forcelab_sdk::{ControllerError, ParamSpec, ParamValue, Params};
 use nalgebra::Vector3;
 use task_space::settings::VELOCITY_WINDOW;
 
@@ -267,6 +267,49 @@ fn switch(p: &mut Params) -> Result<SwitchConfig, ControllerError> {
 }
 
 impl Config {
+    /// The field behind a parameter that may change during a run (the gains and the reference
+    /// force, which the law reads every tick); `None` for one fixed at create (the mode, the
+    /// axis, the filter, the switch, the windows: they shape what create built).
+    fn tunable(&mut self, name: &str) -> Option<&mut f64> {
+        let g = &mut self.gains;
+        let p = &mut self.position;
+        Some(match name {
+            "kfp" => &mut g.kfp,
+            "kfi_1_s" => &mut g.kfi_1_s,
+            "kfd_s" => &mut g.kfd_s,
+            "kv_n_s_m" => &mut g.kv_n_s_m,
+            "impact_gain" => &mut g.impact.gain,
+            "force_n" => &mut self.force_n,
+            "kp_pos_n_m" => &mut p.kp_n_m,
+            "kd_pos_n_s_m" => &mut p.kd_n_s_m,
+            "kp_rot_nm_rad" => &mut p.kp_nm_rad,
+            "kd_rot_nm_s_rad" => &mut p.kd_nm_s_rad,
+            _ => return None,
+        })
+    }
+
+    /// Sets parameter `name` to `value` during a run (ABI 1.3 `set_param`; the host has
+    /// checked it against [`PARAMS`]); only the gains and `force_n` may change.
+    pub fn set(&mut self, name: &str, value: &ParamValue) -> Result<(), ControllerError> {
+        let Some(field) = self.tunable(name) else {
+            return Err(ControllerError::new(format!(
+                "parameter `{name}` is fixed at create; during a run only the gains \
+                 (kfp, kfi_1_s, kfd_s, kv_n_s_m, impact_gain, kp_pos_n_m, kd_pos_n_s_m, \
+                 kp_rot_nm_rad, kd_rot_nm_s_rad) and force_n may change"
+            )));
+        };
+        match value {
+            ParamValue::Number(v) => {
+                *field = *v;
+                Ok(())
+            }
+            other => Err(ControllerError::new(format!(
+                "parameter `{name}`: expected a number, found {}",
+                other.describe()
+            ))),
+        }
+    }
+
     /// Reads every parameter (not calling [`Params::finish`]) for a robot of `n` joints.
     pub fn read(p: &mut Params, n: usize) -> Result<Self, ControllerError> {
         let mode = Mode::parse(&p.get_text("mode")?)?;

@@ -6,7 +6,9 @@
 //! while in position control, where its setpoint moves towards the surface at
 //! `approach_velocity_m_s`.
 
-use forcelab_sdk::{ControllerError, DifferencingVelocity, StepInput, StepOutput, StepStatus};
+use forcelab_sdk::{
+    ControllerError, DifferencingVelocity, ParamValue, StepInput, StepOutput, StepStatus,
+};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
 use crate::cartesian::{impedance_wrench, joint_torques, twist, Pose, Services};
@@ -68,6 +70,8 @@ struct Sensed {
 #[derive(Debug, Clone)]
 pub struct Core {
     cfg: Config,
+    /// The configuration create read, which reset restores (set_param changes `cfg`).
+    created: Config,
     period_s: f64,
     links: Links,
     refs: References,
@@ -117,6 +121,7 @@ impl Core {
             travel: None,
             t_force_s: 0.0,
             force_world_n: Vector3::zeros(),
+            created: cfg.clone(),
             cfg,
             period_s,
             links,
@@ -305,8 +310,22 @@ impl Core {
         Ok(StepStatus::Ok)
     }
 
+    /// Changes a gain or the reference force between ticks ([`Config::set`]); a change of
+    /// `kfi_1_s` is bumpless ([`ForceLaw::change_integral_gain`]), as a controller's gain
+    /// change on line is, so the command does not jump by `ΔK_fi·∫e dt`.
+    pub fn set_param(&mut self, name: &str, value: &ParamValue) -> Result<(), ControllerError> {
+        let old_ki = self.cfg.gains.kfi_1_s;
+        self.cfg.set(name, value)?;
+        if name == "kfi_1_s" {
+            self.law
+                .change_integral_gain(old_ki, self.cfg.gains.kfi_1_s);
+        }
+        Ok(())
+    }
+
     /// Back to the just-created state.
     pub fn reset(&mut self) {
+        self.cfg.clone_from(&self.created);
         self.law.reset();
         self.switch.reset();
         self.velocity.reset();

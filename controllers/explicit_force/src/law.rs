@@ -273,6 +273,18 @@ impl ForceLaw {
             - kv * xdot_m_s
     }
 
+    /// A bumpless change of the integral gain from `old_ki` to `new_ki` (1/s): the integral is
+    /// rescaled so that the integral term `K_fi·∫e dt` is the same at the change (from
+    /// `old_ki = 0` it starts at zero, the term having been zero; to `new_ki = 0` it is kept
+    /// for a later change back).
+    pub fn change_integral_gain(&mut self, old_ki: f64, new_ki: f64) {
+        if old_ki == 0.0 {
+            self.integral_n_s = 0.0;
+        } else if new_ki != 0.0 {
+            self.integral_n_s *= old_ki / new_ki;
+        }
+    }
+
     /// Starts force control afresh: the integral back to zero (filters keep running).
     pub fn restart(&mut self) {
         self.integral_n_s = 0.0;
@@ -390,6 +402,25 @@ mod tests {
         let m = law.measure(10.0, 10.0);
         assert!(close(law.command(&g, &m, 10.0, 0.0, 0.0), 0.0));
         assert!(close(m.fdot_n_s, 1000.0));
+    }
+
+    #[test]
+    fn an_integral_gain_change_is_bumpless() {
+        let mut k = gains();
+        let mut law = ForceLaw::new(Filtering::None, 10.0, T);
+        let g = Mode::Integral.gains(&k, false, 0.0);
+        let m = law.measure(10.0, 0.0);
+        let before = law.command(&g, &m, 10.0, 0.0, 0.0);
+        // Doubling K_fi halves the integral: the next tick with zero error commands the same.
+        law.change_integral_gain(k.kfi_1_s, 2.0 * k.kfi_1_s);
+        k.kfi_1_s *= 2.0;
+        let g = Mode::Integral.gains(&k, false, 0.0);
+        let m = law.measure(10.0, 10.0);
+        assert!(close(law.command(&g, &m, 10.0, 0.0, 0.0), before));
+        // From zero the integral starts afresh.
+        law.change_integral_gain(0.0, 5.0);
+        let m = law.measure(10.0, 10.0);
+        assert!(close(law.command(&g, &m, 10.0, 0.0, 0.0), 0.0));
     }
 
     #[test]

@@ -46,7 +46,7 @@ pub mod switch;
 
 use forcelab_sdk::{
     export_controller, Channel, ChannelRole, Controller, ControllerError, CreateContext, Model,
-    ParamSpec, StepInput, StepOutput, StepStatus,
+    ParamSpec, ParamValue, StepInput, StepOutput, StepStatus,
 };
 use task_space::setup::{model_services, requirement, tool_link};
 const PLUGIN: &str = "explicit_force";
@@ -123,6 +123,10 @@ impl Controller for ExplicitForce {
     fn reset(&mut self) -> Result<(), ControllerError> {
         self.core.reset();
         Ok(())
+    }
+
+    fn set_param(&mut self, name: &str, value: &ParamValue) -> Result<(), ControllerError> {
+        self.core.set_param(name, value)
     }
 }
 

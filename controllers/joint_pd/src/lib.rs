@@ -1,18 +1,29 @@
-//! joint_pd: joint PD with gravity compensation (Volpe & Khosla eq. 23 without the integral
-//! term), `τ = K_p (q_ref − q) − K_d q̇_est + g(q)`, with `q̇_est` by n-cycle differencing
-//! (eq. 27).
+//! joint_pd: a forcelab controller plugin on the `forcelab new-controller` template.
+//!
+// <law>
+//! Joint PD with gravity compensation (Volpe & Khosla eq. 23 without the integral term),
+//! `τ = K_p (q_ref − q) − K_d q̇_est + g(q)`, with `q̇_est` by n-cycle differencing (eq. 27).
 //!
 //! Parameters: [`PARAMS`] (`kp_nm_rad`, `kd_nm_s_rad`, `gravity_compensation`,
 //! `velocity_window`, with their units, defaults and ranges). Reference: channel `q_<joint>`
 //! (rad) where the scene defines it, else the position measured at tick 0. Log channels:
 //! `q_err_<joint>` (rad).
+// </law>
+//!
+//! The control law is the code between the `<law>` and `</law>` comments. The rest is the
+//! template's frame, the same in every Rust plugin `forcelab new-controller` writes and in
+//! forcelab's example plugin `controllers/joint_pd`, which is this template with a law of its
+//! own. `PARAMS` is checked by the host against the scene before create: create reads values
+//! without defaults or range checks of its own.
 
 #![forbid(unsafe_code)]
 
 use forcelab_sdk::{
-    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext,
-    DifferencingVelocity, Model, ParamSpec, Params, StepInput, StepOutput, StepStatus,
+    export_controller, Channel, CommandKind, Controller, ControllerError, CreateContext, ParamSpec,
+    StepInput, StepOutput, StepStatus,
 };
+// <law>
+use forcelab_sdk::{DifferencingVelocity, Model, Params};
 
 /// The parameters `joint_pd` accepts (ABI 1.2 declarations): the host checks the scene against
 /// them and fills in the defaults.
@@ -83,6 +94,7 @@ fn gravity_model(ctx: &mut CreateContext<'_>) -> Result<Option<Model>, Controlle
         )
     })
 }
+// </law>
 
 impl Controller for JointPd {
     const PARAMS: Option<&'static [ParamSpec]> = Some(PARAMS);
@@ -93,6 +105,7 @@ impl Controller for JointPd {
                 "joint_pd commands joint torques, but the scene's actuators take joint rates",
             ));
         }
+        // <law>
         let joints = ctx.robot().joint_names.clone();
         let n = joints.len();
         let kp_nm_rad = ctx.params().get_joints("kp_nm_rad", n)?;
@@ -117,13 +130,16 @@ impl Controller for JointPd {
             holding: false,
             gravity_nm: vec![0.0; n],
         })
+        // </law>
     }
 
     fn channels(&self) -> Vec<Channel> {
+        // <law>
         self.channel_names
             .iter()
             .map(|name| Channel::new(name.clone(), "rad"))
             .collect()
+        // </law>
     }
 
     fn step(
@@ -131,6 +147,7 @@ impl Controller for JointPd {
         input: &StepInput<'_>,
         output: &mut StepOutput<'_>,
     ) -> Result<StepStatus, ControllerError> {
+        // <law>
         let q = input.q();
         if !self.holding {
             self.hold.copy_from_slice(q);
@@ -150,17 +167,22 @@ impl Controller for JointPd {
             output.channels()[j] = error_rad;
         }
         Ok(StepStatus::Ok)
+        // </law>
     }
 
     fn reset(&mut self) -> Result<(), ControllerError> {
+        // <law>
         self.holding = false;
         self.velocity.reset();
         Ok(())
+        // </law>
     }
 }
 
 export_controller!(JointPd);
 
+// <law>
+/// Unit tests without a host: create and step called directly.
 #[cfg(test)]
 mod tests {
     use forcelab_sdk::{ParamValue, RobotInfo};
@@ -251,3 +273,4 @@ mod tests {
         .contains("`kd_nm_s_rad`: expected a value >= 0, found -1"));
     }
 }
+// </law>

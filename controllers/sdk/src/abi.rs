@@ -1,4 +1,4 @@
-//! The C ABI, version 1.2: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
+//! The C ABI, version 1.3: `#[repr(C)]` mirrors of `controllers/include/forcelab_controller.h`.
 //!
 //! These types are the single Rust source of truth for the boundary; the host and the SDK both
 //! use them. A test in the C example plugin checks sizes and field offsets against the header.
@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_void};
 /// ABI major version: a host and a plugin must agree on it exactly.
 pub const ABI_MAJOR: u16 = 1;
 /// ABI minor version: a host accepts plugins built against this minor or an older one.
-pub const ABI_MINOR: u16 = 2;
+pub const ABI_MINOR: u16 = 3;
 /// Name of the one symbol a plugin exports.
 pub const DESCRIPTOR_SYMBOL: &str = "forcelab_controller_descriptor";
 
@@ -366,6 +366,8 @@ pub type FlResetFn = unsafe extern "C" fn(*mut c_void) -> FlStatus;
 pub type FlDestroyFn = unsafe extern "C" fn(*mut c_void);
 /// `message` entry point.
 pub type FlMessageFn = unsafe extern "C" fn(*mut c_void) -> *const c_char;
+/// `set_param` entry point (ABI 1.3): one declared parameter changed between two ticks.
+pub type FlSetParamFn = unsafe extern "C" fn(*mut c_void, *const FlParam) -> FlStatus;
 
 /// The plugin's entry table.
 #[repr(C)]
@@ -395,6 +397,9 @@ pub struct FlDescriptor {
     pub params: *const FlParamDecl,
     /// ABI 1.2: number of declared parameters.
     pub n_params: usize,
+    /// ABI 1.3: changes one declared parameter between two ticks (already checked by the host
+    /// against its declaration), or null when no parameter can change during a run.
+    pub set_param: Option<FlSetParamFn>,
 }
 
 /// Signature of the exported `forcelab_controller_descriptor` symbol.

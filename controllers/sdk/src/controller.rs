@@ -47,6 +47,16 @@ pub trait Controller: Sized {
 
     /// Back to the just-created state.
     fn reset(&mut self) -> Result<(), ControllerError>;
+
+    /// Changes declared parameter `name` to `value` between two ticks (ABI 1.3); the host has
+    /// checked `value` against the declaration. An error leaves the controller as it was and
+    /// the run goes on. The default refuses every parameter.
+    fn set_param(&mut self, name: &str, value: &crate::ParamValue) -> Result<(), ControllerError> {
+        let _ = value;
+        Err(ControllerError::new(format!(
+            "parameter `{name}` cannot be changed during a run"
+        )))
+    }
 }
 
 /// Outcome of a successful [`Controller::step`].
@@ -113,8 +123,10 @@ impl fmt::Display for ControllerError {
 
 impl std::error::Error for ControllerError {}
 
-/// A log channel: one CSV column, written every tick through [`StepOutput::channels`].
-#[derive(Debug, Clone, PartialEq)]
+/// A log channel: one CSV column, written every tick through [`StepOutput::channels`]. The
+/// one channel type of forcelab: the host reads a plugin's declarations into it, and the
+/// engine's own `log.csv` columns are channels too (role [`ChannelRole::None`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Channel {
     /// Column name, `[A-Za-z0-9_]+` (checked by the glue at create).
     pub name: String,
@@ -126,7 +138,7 @@ pub struct Channel {
 
 /// What a log channel means to the host's metrics (ABI 1.2 `FL_ROLE_*`): the metrics find
 /// their inputs by role, never by name.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ChannelRole {
     /// Just logged.
     #[default]

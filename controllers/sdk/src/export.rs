@@ -13,7 +13,7 @@ use std::mem::size_of;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::abi::{
-    FlChannel, FlCreateArgs, FlDescriptor, FlInputs, FlInstanceInfo, FlOutputs, FlStatus,
+    FlChannel, FlCreateArgs, FlDescriptor, FlInputs, FlInstanceInfo, FlOutputs, FlParam, FlStatus,
     ABI_MAJOR, ABI_MINOR, FL_DISCARD, FL_ERROR, FL_FATAL, FL_OK, FL_WARNING,
 };
 use crate::host;
@@ -81,6 +81,7 @@ pub const fn descriptor<P: Plugin>() -> Descriptor {
             Some(specs) => specs.len(),
             None => 0,
         },
+        set_param: Some(set_param::<P::Controller>),
     })
 }
 
@@ -310,6 +311,23 @@ impl<C: Controller> Instance<C> {
         }
     }
 
+    /// # Safety
+    /// `param` is the host's `fl_param`, its pointers valid for the call.
+    unsafe fn set_param(&mut self, param: *const FlParam) -> FlStatus {
+        if let Some(status) = self.refuse("set_param") {
+            return status;
+        }
+        // SAFETY: the caller's promise, forwarded.
+        let result = catch_unwind(AssertUnwindSafe(|| unsafe {
+            let (name, value) = host::param_ref(param)?;
+            self.controller.set_param(&name, &value)
+        }));
+        match result {
+            Ok(result) => self.report(result.map(|()| StepStatus::Ok)),
+            Err(payload) => self.poison(format!("panic in set_param: {}", panic_text(&*payload))),
+        }
+    }
+
     fn reset(&mut self) -> FlStatus {
         if let Some(status) = self.refuse("reset") {
             return status;
@@ -463,6 +481,16 @@ unsafe extern "C" fn reset<C: Controller>(instance: *mut c_void) -> FlStatus {
     guard(FL_ERROR, || {
         // SAFETY: the host's handle under the ABI contract.
         unsafe { instance_mut::<C>(instance).map_or(FL_ERROR, Instance::reset) }
+    })
+}
+
+unsafe extern "C" fn set_param<C: Controller>(
+    instance: *mut c_void,
+    param: *const FlParam,
+) -> FlStatus {
+    guard(FL_ERROR, || {
+        // SAFETY: the host's handle and parameter under the ABI contract.
+        unsafe { instance_mut::<C>(instance).map_or(FL_ERROR, |i| i.set_param(param)) }
     })
 }
 

@@ -186,6 +186,17 @@ unsafe fn robot(ptr: *const FlRobot) -> Result<RobotInfo, ControllerError> {
     })
 }
 
+/// The parameter behind the host's pointer (`set_param`, ABI 1.3).
+///
+/// # Safety
+/// A non-null `p` is a host `fl_param` whose pointers are valid for the call.
+pub(crate) unsafe fn param_ref(p: *const FlParam) -> Result<(String, ParamValue), ControllerError> {
+    // SAFETY: the caller's promise; null is refused.
+    let p = unsafe { p.as_ref() }.ok_or_else(|| error("set_param: null parameter".to_string()))?;
+    // SAFETY: the caller's promise, forwarded.
+    unsafe { param(p) }
+}
+
 /// One parameter.
 ///
 /// # Safety

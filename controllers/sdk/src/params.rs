@@ -10,7 +10,8 @@ pub enum ParamValue {
     Number(f64),
     /// A boolean.
     Bool(bool),
-    /// A string (keys ending in `_path` are already resolved by the host).
+    /// A string (for keys ending in `_path`, resolved against the scene directory by the scene
+    /// reader).
     Text(String),
     /// An array of numbers.
     Numbers(Vec<f64>),

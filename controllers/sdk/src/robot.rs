@@ -1,7 +1,8 @@
 //! What a controller knows about the robot.
 
-/// What the commands of a controller mean (set by the scene's actuator model).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What the commands of a controller mean (the scene's `controller.command`: `"torque"` or
+/// `"rate"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum CommandKind {
     /// Joint torques, N·m (revolute) or N (prismatic).
     JointTorque,

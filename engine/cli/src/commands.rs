@@ -1,6 +1,5 @@
 //! The `run` and `check` subcommands.
 
-use crate::plot_cmd::plot_run;
 use crate::progress::{Both, Progress};
 use crate::video::{VideoOverrides, VideoRecorder, VideoReport, VideoTarget};
 use anyhow::{bail, Context, Result};
@@ -46,13 +45,8 @@ pub fn run(
     };
     let dir = output_dir(scene, &options);
     let recorder = target.map(|t| VideoRecorder::new(scene, video.overrides.apply(scene), t));
+    // The run draws plot.png at its end, of a failed run's partial log too.
     let (result, video) = run_filmed(scene, &options, quiet, recorder, watch);
-    // A failed run keeps its partial log: plot that too.
-    if dir.join("log.csv").is_file() {
-        if let Err(e) = plot_run(&dir) {
-            eprintln!("warning: no plot.png: {e:#}");
-        }
-    }
     let report = result.with_context(|| {
         format!(
             "run of {} failed; what was written so far is in {}",

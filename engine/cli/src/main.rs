@@ -1,5 +1,6 @@
 //! `forcelab`: run, check and inspect force-control co-simulation scenes.
 
+#![forbid(unsafe_code)]
 // The clap doc comments are the `--help` text, where `<scene name>` is plain text.
 #![allow(rustdoc::invalid_html_tags)]
 

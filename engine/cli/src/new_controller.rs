@@ -8,6 +8,13 @@
 //! crate on this checkout's SDK, a C or C++ project the headers, a Makefile and a
 //! CMakeLists.txt. The texts are the files under `engine/cli/templates/new_controller/`, the
 //! headers, the URDF and the C++ example plugin, compiled into the binary.
+//!
+//! The bundled example plugins are what this command writes plus a law of their own: the Rust
+//! and C templates mark their control law with `<law>` … `</law>` comments, and
+//! `controllers/joint_pd/src/lib.rs` and `controllers/c_joint_pd/c_joint_pd.c` are the
+//! templates rendered with their names, each law region replaced (the C++ project's source is
+//! `controllers/cpp_joint_pd/cpp_joint_pd.cpp` itself, renamed). `tests/tests/new_controller.rs`
+//! regenerates each with the example's name and compares every line outside the law regions.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -261,13 +268,24 @@ fn toml_string(text: &str) -> String {
 }
 
 /// The language's parts: source file, plugin path in the scene, build text of the README,
-/// and its own files (relative path, text).
+/// what the README says of the law's markers and of extra parameters, and its own files
+/// (relative path, text).
 struct LangParts {
     source: String,
     plugin: String,
     build: String,
+    law_markers: String,
     extra_params: &'static str,
     files: Vec<(PathBuf, String)>,
+}
+
+/// What the README says of the `<law>` markers of a template whose bundled example is
+/// `example` (a path in the checkout).
+fn law_markers(checkout: &Path, example: &str) -> String {
+    format!(
+        " and the other regions between\n  `<law>` and `</law>` comments (the lines outside them are the template's frame, shared\n  with forcelab's example plugin {})",
+        checkout.join(example).display()
+    )
 }
 
 fn library_file(name: &str) -> String {
@@ -290,6 +308,7 @@ fn rust_parts(name: &str, checkout: &Path) -> LangParts {
         source: "src/lib.rs".to_owned(),
         plugin: format!("target/release/{}", library_file(name)),
         build: render(RUST_BUILD, &vars),
+        law_markers: law_markers(checkout, "controllers/joint_pd/src/lib.rs"),
         extra_params: "",
         files: vec![
             ("Cargo.toml".into(), render(RUST_CARGO, &vars)),
@@ -299,7 +318,7 @@ fn rust_parts(name: &str, checkout: &Path) -> LangParts {
 }
 
 /// A C or C++ project: the source, the headers, a Makefile and a CMakeLists.txt.
-fn native_parts(name: &str, lang: Lang) -> LangParts {
+fn native_parts(name: &str, lang: Lang, checkout: &Path) -> LangParts {
     let cpp = lang == Lang::Cpp;
     let source = format!("{name}.{}", if cpp { "cpp" } else { "c" });
     let link_libm = format!("\ntarget_link_libraries({name} PRIVATE m)");
@@ -343,6 +362,11 @@ fn native_parts(name: &str, lang: Lang) -> LangParts {
     LangParts {
         plugin: format!("build/{}", library_file(name)),
         build: render(NATIVE_BUILD, &vars),
+        law_markers: if cpp {
+            String::new()
+        } else {
+            law_markers(checkout, "controllers/c_joint_pd/c_joint_pd.c")
+        },
         extra_params: if cpp {
             ", `fail_at_tick` (a test hook: step throws a `std::runtime_error` at that tick, which ends the run with its `what()`)"
         } else {
@@ -357,7 +381,7 @@ fn native_parts(name: &str, lang: Lang) -> LangParts {
 fn project_files(name: &str, lang: Lang, dir: &Path, checkout: &Path) -> Vec<(PathBuf, String)> {
     let parts = match lang {
         Lang::Rust => rust_parts(name, checkout),
-        Lang::C | Lang::Cpp => native_parts(name, lang),
+        Lang::C | Lang::Cpp => native_parts(name, lang, checkout),
     };
     let (lang_name, lang_arg) = lang.names();
     let checkout_text = checkout.display().to_string();
@@ -369,6 +393,7 @@ fn project_files(name: &str, lang: Lang, dir: &Path, checkout: &Path) -> Vec<(Pa
         ("plugin", &parts.plugin),
         ("source", &parts.source),
         ("build", &parts.build),
+        ("law_markers", &parts.law_markers),
         ("extra_params", parts.extra_params),
         ("checkout", &checkout_text),
         ("scene_path", &scene_path),

@@ -1,113 +1,28 @@
-//! `forcelab plot LOG.csv [--channels a,b,c] [--out plot.png|.svg]`, and the plot written after every run.
+//! `forcelab plot LOG.csv [--channels a,b,c] [--out plot.png|.svg]` (the figure itself is
+//! `forcelab_runtime::plot_log`'s, the one a run draws).
 
 use anyhow::{bail, Result};
-use forcelab_plot::{channels_figure, paper_figure, Log, NotDrawn, PlotOptions, PluginPanels};
+use forcelab_runtime::plot_log;
 use std::path::{Path, PathBuf};
 
 /// Plots `log` (the paper-style figure, or `channels`, one panel per unit) and prints where it
 /// went, after a warning for each drawn column with NaN, empty or infinite cells.
 pub fn plot(log: &Path, channels: Option<Vec<String>>, out: Option<PathBuf>) -> Result<()> {
-    let (written, not_drawn) = render(log, channels, out)?;
+    let channels = channels.map(|list| {
+        list.iter()
+            .map(|c| c.trim().to_string())
+            .filter(|c| !c.is_empty())
+            .collect::<Vec<_>>()
+    });
+    if channels.as_ref().is_some_and(Vec::is_empty) {
+        bail!("--channels is empty: name columns of {}", log.display());
+    }
+    let (written, not_drawn) = plot_log(log, channels, out)?;
     for column in not_drawn {
         eprintln!("warning: {}: {column}", log.display());
     }
     say!("wrote {}", written.display());
     Ok(())
-}
-
-/// Writes `plot.png` (the paper-style figure) for a finished run directory (gaps in the run's
-/// own columns, such as a force before the sensor's first sample, are not warned about).
-pub fn plot_run(out_dir: &Path) -> Result<()> {
-    render(&out_dir.join("log.csv"), None, None).map(drop)
-}
-
-/// The plugin panels a run asked for: `manifest.json`'s `plot_channels` (the scene's
-/// `[output] plot_channels`), else the default.
-fn plugin_panels(manifest: Option<&serde_json::Value>) -> PluginPanels {
-    let list = manifest
-        .and_then(|m| m.get("plot_channels"))
-        .and_then(serde_json::Value::as_array);
-    match list {
-        Some(items) => PluginPanels::Columns(
-            items
-                .iter()
-                .filter_map(|v| v.as_str().map(str::to_string))
-                .collect(),
-        ),
-        None => PluginPanels::Default,
-    }
-}
-
-/// Draws the figure; returns where it went and the columns with cells left out. Every
-/// [`forcelab_plot::PlotError`] names its file, so no context is added.
-fn render(
-    log_path: &Path,
-    channels: Option<Vec<String>>,
-    out: Option<PathBuf>,
-) -> Result<(PathBuf, Vec<NotDrawn>)> {
-    let log = Log::read(log_path)?;
-    let dir = log_path.parent().unwrap_or(Path::new("."));
-    let default_name = if channels.is_some() {
-        "channels.png"
-    } else {
-        "plot.png"
-    };
-    let out = out.unwrap_or_else(|| dir.join(default_name));
-    let manifest = read_manifest(dir);
-    let opts = PlotOptions {
-        title: Some(run_title(log_path, manifest.as_ref())),
-        plugin_panels: plugin_panels(manifest.as_ref()),
-        min_panel_height_px: Some(220),
-        ..PlotOptions::default()
-    };
-    let not_drawn = match channels {
-        Some(list) => {
-            let list: Vec<String> = list
-                .iter()
-                .map(|c| c.trim().to_string())
-                .filter(|c| !c.is_empty())
-                .collect();
-            if list.is_empty() {
-                bail!(
-                    "--channels is empty: name columns of {}",
-                    log_path.display()
-                );
-            }
-            channels_figure(&log, &list, &out, &opts)?
-        }
-        None => paper_figure(&log, &out, &opts)?,
-    };
-    Ok((out, not_drawn))
-}
-
-/// The run's manifest.json beside the log; a missing or unreadable one gives `None` (only the
-/// title and the plugin panels depend on it).
-fn read_manifest(dir: &Path) -> Option<serde_json::Value> {
-    forcelab_files::read_text(&dir.join("manifest.json"), forcelab_files::Cap::MANIFEST)
-        .ok()
-        .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
-}
-
-/// `scene — plugin` from the run's manifest, else the run directory's name.
-fn run_title(log_path: &Path, manifest: Option<&serde_json::Value>) -> String {
-    let dir = log_path.parent().unwrap_or(Path::new("."));
-    let field = |key: &str| manifest.and_then(|m| m.get(key)?.as_str().map(str::to_string));
-    let scene = field("scene_path").map(|p| {
-        Path::new(&p)
-            .file_stem()
-            .map_or(p.clone(), |s| s.to_string_lossy().into_owned())
-    });
-    let fallback = || {
-        dir.file_name().map_or_else(
-            || log_path.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        )
-    };
-    match (scene, field("plugin_name")) {
-        (Some(scene), Some(plugin)) => format!("{scene} — {plugin}"),
-        (Some(scene), None) => scene,
-        _ => fallback(),
-    }
 }
 
 #[cfg(test)]
@@ -120,24 +35,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let rows = "time_s,q_j1_rad,force_measured_n,true_in_contact\n0,0,0,0\n0.001,0.1,2,1\n0.002,0.2,3,1\n";
         std::fs::write(dir.join("log.csv"), rows).unwrap();
-        std::fs::write(
-            dir.join("manifest.json"),
-            r#"{"scene_path":"scenes/demo/beam_tap.toml","plugin_name":"joint_pd"}"#,
-        )
-        .unwrap();
         dir
-    }
-
-    #[test]
-    fn plot_run_writes_plot_png_titled_from_the_manifest() {
-        let dir = run_dir("run");
-        plot_run(&dir).unwrap();
-        assert!(dir.join("plot.png").exists());
-        assert_eq!(
-            run_title(&dir.join("log.csv"), read_manifest(&dir).as_ref()),
-            "beam_tap — joint_pd"
-        );
-        std::fs::remove_dir_all(dir).unwrap();
     }
 
     #[test]

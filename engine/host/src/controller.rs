@@ -6,18 +6,19 @@
 
 use crate::error::HostError;
 use crate::fmu::FmuInstance;
-use crate::instance::{PluginChannel, PluginInstance, StepOutcome};
+use crate::instance::{PluginInstance, StepOutcome};
 use crate::measurement::Measurement;
 use crate::model_services::ServiceUse;
 use crate::notes::ControllerNotes;
 use crate::step_times::StepTimes;
+use forcelab_sdk::{Channel, ParamValue};
 use std::time::Instant;
 
 /// A controller backend: what a plugin, an FMU or a program's own controller implements. The
 /// shared bookkeeping around it is [`ControllerInstance`]'s.
 pub trait ControllerBackend {
     /// The log channels it declares (in column order), with their roles.
-    fn channels(&self) -> &[PluginChannel];
+    fn channels(&self) -> &[Channel];
     /// The cost-table routines it declares it runs every tick (none by default).
     fn routines(&self) -> &[String] {
         &[]
@@ -39,10 +40,27 @@ pub trait ControllerBackend {
         commands: &mut [f64],
         channels: &mut [f64],
     ) -> Result<StepOutcome, HostError>;
+    /// Changes declared parameter `name` to `value` between two ticks, before tick `tick`
+    /// (simulated time `time_s`). A refusal ([`HostError::ParamRefused`]) leaves the
+    /// controller as it was; the default refuses every parameter.
+    fn set_param(
+        &mut self,
+        name: &str,
+        value: &ParamValue,
+        tick: u64,
+        time_s: f64,
+    ) -> Result<(), HostError> {
+        let _ = (value, tick, time_s);
+        Err(HostError::ParamRefused {
+            controller: "(this backend)".into(),
+            name: name.to_string(),
+            reason: "this controller takes no parameter changes during a run".into(),
+        })
+    }
 }
 
 impl ControllerBackend for PluginInstance {
-    fn channels(&self) -> &[PluginChannel] {
+    fn channels(&self) -> &[Channel] {
         PluginInstance::channels(self)
     }
     fn routines(&self) -> &[String] {
@@ -62,10 +80,19 @@ impl ControllerBackend for PluginInstance {
     ) -> Result<StepOutcome, HostError> {
         PluginInstance::step(self, input, commands, channels)
     }
+    fn set_param(
+        &mut self,
+        name: &str,
+        value: &ParamValue,
+        tick: u64,
+        time_s: f64,
+    ) -> Result<(), HostError> {
+        PluginInstance::set_param(self, name, value, tick, time_s)
+    }
 }
 
 impl ControllerBackend for FmuInstance {
-    fn channels(&self) -> &[PluginChannel] {
+    fn channels(&self) -> &[Channel] {
         FmuInstance::channels(self)
     }
     fn step(
@@ -110,7 +137,7 @@ impl ControllerInstance {
     }
 
     /// The log channels it declared (an FMU's: its logged outputs).
-    pub fn channels(&self) -> &[PluginChannel] {
+    pub fn channels(&self) -> &[Channel] {
         self.backend.channels()
     }
 
@@ -155,6 +182,18 @@ impl ControllerInstance {
         }
         self.notes.note(input.tick, outcome);
         Ok(())
+    }
+
+    /// Changes declared parameter `name` to `value` before tick `tick` (at `time_s`); see
+    /// [`ControllerBackend::set_param`].
+    pub fn set_param(
+        &mut self,
+        name: &str,
+        value: &ParamValue,
+        tick: u64,
+        time_s: f64,
+    ) -> Result<(), HostError> {
+        self.backend.set_param(name, value, tick, time_s)
     }
 
     /// Wall time of the last step call, s.

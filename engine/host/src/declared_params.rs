@@ -5,8 +5,8 @@
 //! or a missing required parameter is a scene error at the parameter's line; the plugin is
 //! never created. A plugin that declares nothing (ABI 1.0/1.1) gets the scene's table as is.
 
-use forcelab_scene::{ParamValue, Scene, SceneError};
-use forcelab_sdk::{DeclView, ParamKind};
+use forcelab_scene::{Scene, SceneError};
+use forcelab_sdk::{DeclView, ParamKind, ParamValue};
 use std::collections::BTreeMap;
 
 /// The parameters to hand the plugin: the scene's, checked, plus the declared defaults.
@@ -42,10 +42,30 @@ pub fn checked_params(
             ));
         }
         if let Some(value) = decl.default_value() {
-            params.insert(decl.name.clone(), from_sdk(value));
+            params.insert(decl.name.clone(), value);
         }
     }
     Ok(params)
+}
+
+/// A change of parameter `name` to `value` during a run, checked as the scene's value was
+/// (a declared name, its kind and range, a per-joint array's length); the reason it is refused.
+pub fn check_change(
+    declared: Option<&[DeclView]>,
+    name: &str,
+    value: &ParamValue,
+    plugin: &str,
+    n_joints: usize,
+) -> Result<(), String> {
+    let Some(declared) = declared else {
+        return Err(format!(
+            "{plugin} declares no parameters (ABI 1.2 `params`), so none can be checked and changed"
+        ));
+    };
+    let Some(decl) = declared.iter().find(|d| d.name == name) else {
+        return Err(unknown(name, plugin, declared));
+    };
+    check_value(decl, value, n_joints)
 }
 
 /// "unknown parameter `kpp` for joint_pd (did you mean `kp_nm_rad`?; declared: ...)".
@@ -95,32 +115,13 @@ fn unit_text(decl: &DeclView) -> String {
 
 /// The kind and range check, plus a per-joint array's length.
 fn check_value(decl: &DeclView, value: &ParamValue, n_joints: usize) -> Result<(), String> {
-    decl.check(&to_sdk(value))?;
+    decl.check(value)?;
     match (decl.kind, value) {
         (Some(ParamKind::PerJoint), ParamValue::Numbers(v)) if v.len() != n_joints => Err(format!(
             "expected a number or an array of {n_joints} numbers (one per joint), found an array of {}",
             v.len()
         )),
         _ => Ok(()),
-    }
-}
-
-/// A scene parameter value as the SDK's (the same four shapes).
-pub(crate) fn to_sdk(value: &ParamValue) -> forcelab_sdk::ParamValue {
-    match value {
-        ParamValue::Number(x) => forcelab_sdk::ParamValue::Number(*x),
-        ParamValue::Bool(b) => forcelab_sdk::ParamValue::Bool(*b),
-        ParamValue::Text(s) => forcelab_sdk::ParamValue::Text(s.clone()),
-        ParamValue::Numbers(v) => forcelab_sdk::ParamValue::Numbers(v.clone()),
-    }
-}
-
-fn from_sdk(value: forcelab_sdk::ParamValue) -> ParamValue {
-    match value {
-        forcelab_sdk::ParamValue::Number(x) => ParamValue::Number(x),
-        forcelab_sdk::ParamValue::Bool(b) => ParamValue::Bool(b),
-        forcelab_sdk::ParamValue::Text(s) => ParamValue::Text(s),
-        forcelab_sdk::ParamValue::Numbers(v) => ParamValue::Numbers(v),
     }
 }
 

@@ -108,6 +108,17 @@ pub enum HostError {
     /// An FMU could not be unpacked, read, mapped or loaded.
     #[error(transparent)]
     Fmu(#[from] FmuError),
+    /// A parameter change between ticks was refused: not declared, not fitting its
+    /// declaration, not changeable, or refused by the controller. The controller is as it was.
+    #[error("parameter `{name}` of controller `{controller}` not changed: {reason}")]
+    ParamRefused {
+        /// Plugin name.
+        controller: String,
+        /// The parameter.
+        name: String,
+        /// Why.
+        reason: String,
+    },
     /// A call returned Error or Fatal.
     #[error("controller `{plugin}` returned {status} in {call} at tick {tick} (t = {time_s:.6} s): {message}")]
     CallFailed {

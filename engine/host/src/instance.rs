@@ -1,13 +1,14 @@
 //! One C-ABI plugin instance: create, step and destroy through the checked descriptor.
 
+use crate::declared_params::check_change;
 use crate::error::{status_name, HostError};
 use crate::library::PluginLibrary;
 use crate::measurement::Measurement;
 use crate::model_services::ModelServices;
-use crate::storage::CreateStorage;
+use crate::storage::{CreateStorage, OneParam};
 use forcelab_model::RobotModel;
-use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
+use forcelab_sdk::{Channel, ChannelRole, ParamValue};
 use std::collections::BTreeMap;
 use std::ffi::{c_char, c_void, CStr};
 
@@ -27,17 +28,6 @@ pub struct InstanceSetup<'a> {
     pub seed: u64,
 }
 
-/// A declared log channel of the plugin.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct PluginChannel {
-    /// Channel name.
-    pub name: String,
-    /// Unit.
-    pub unit: String,
-    /// Role (`FL_ROLE_*`, ABI 1.2; `FL_ROLE_NONE` for older plugins).
-    pub role: u32,
-}
-
 /// How a successful step went.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
@@ -52,11 +42,12 @@ pub enum StepOutcome {
 /// A live plugin instance. Dropping it destroys the instance (unless it reported Fatal).
 pub struct PluginInstance {
     instance: *mut c_void,
-    channels: Vec<PluginChannel>,
+    channels: Vec<Channel>,
     routines: Vec<String>,
     velocity_windows: Vec<f64>,
     fatal: bool,
     plugin: String,
+    n_joints: usize,
     // Kept alive for the plugin: the model table, its context and the create storage. The
     // library is declared last so its code is unmapped after the instance is destroyed.
     _model_table: Box<FlModel>,
@@ -111,7 +102,7 @@ impl PluginInstance {
         }
         // SAFETY: on success the plugin hands back n_channels declarations and n_routines
         // names that stay valid until destroy.
-        let (channels, routines) = unsafe { (read_channels(&info), read_routines(&info)) };
+        let (declared, routines) = unsafe { (read_channels(&info), read_routines(&info)) };
         let n = setup.robot.joint_names.len();
         let velocity_windows = if info.velocity_windows.is_null() {
             Vec::new()
@@ -119,25 +110,26 @@ impl PluginInstance {
             // SAFETY: a non-null table holds n_joints values owned by the instance (ABI 1.2).
             unsafe { std::slice::from_raw_parts(info.velocity_windows, n) }.to_vec()
         };
-        let created = Self {
+        let mut created = Self {
             instance,
-            channels,
+            channels: Vec::new(),
             routines,
             velocity_windows,
             fatal: false,
             plugin,
+            n_joints: n,
             _model_table: model_table,
             _services: services,
             _storage: storage,
             library,
         };
         // A refused declaration destroys the instance (Drop) before the error is returned.
-        check_channels(&created.plugin, &created.channels)?;
+        created.channels = checked_channels(&created.plugin, declared)?;
         Ok(created)
     }
 
-    /// The channels the plugin declared.
-    pub fn channels(&self) -> &[PluginChannel] {
+    /// The channels the plugin declared, with their roles.
+    pub fn channels(&self) -> &[Channel] {
         &self.channels
     }
 
@@ -197,6 +189,43 @@ impl PluginInstance {
             FL_WARNING => Ok(StepOutcome::Warning(self.message())),
             FL_DISCARD => Ok(StepOutcome::Discard(self.message())),
             other => Err(self.failure(other, "step", tick, time_s)),
+        }
+    }
+
+    /// Changes declared parameter `name` to `value` before tick `tick` (ABI 1.3 `set_param`),
+    /// once it passes the checks the scene's value passed. A plugin's Error (or Warning, or
+    /// Discard) refuses it; Fatal ends the instance.
+    pub fn set_param(
+        &mut self,
+        name: &str,
+        value: &ParamValue,
+        tick: u64,
+        time_s: f64,
+    ) -> Result<(), HostError> {
+        let refused = |plugin: &str, reason: String| HostError::ParamRefused {
+            controller: plugin.to_string(),
+            name: name.to_string(),
+            reason,
+        };
+        let descriptor = self.library.descriptor();
+        let Some(set) = descriptor.set_param else {
+            let reason = format!(
+                "its library (ABI {}.{}) has no set_param, so no parameter can change during a run",
+                descriptor.abi_major, descriptor.abi_minor
+            );
+            return Err(refused(&self.plugin, reason));
+        };
+        let declared = self.library.declared_params();
+        check_change(declared, name, value, &self.plugin, self.n_joints)
+            .map_err(|reason| refused(&self.plugin, reason))?;
+        let param = OneParam::new(name, value)?;
+        // SAFETY: instance came from create and is not Fatal (no call runs after Fatal: a
+        // Fatal step ends the run); param points at storage that lives for the call.
+        let status = unsafe { set(self.instance, param.as_ptr()) };
+        match status {
+            FL_OK => Ok(()),
+            FL_FATAL => Err(self.failure(status, "set_param", tick, time_s)),
+            _ => Err(refused(&self.plugin, self.message())),
         }
     }
 
@@ -281,50 +310,68 @@ unsafe fn read_routines(info: &FlInstanceInfo) -> Vec<String> {
     names.iter().map(|p| unsafe { text(*p) }).collect()
 }
 
-/// The header's rules for declared channels: a name of `[A-Za-z0-9_]+`, a unit of printable
-/// ASCII without `,` or `"` (`N`, `m/s`, `N*s`; the column suffix is made from it), no name
-/// twice (each becomes the `log.csv` column `ctl_<name>_<unit>`).
-fn check_channels(plugin: &str, channels: &[PluginChannel]) -> Result<(), HostError> {
+/// The plugin's declarations (each with its role code) as checked channels, each with its
+/// role; the first declaration that breaks a rule of [`channel_role`] is an error.
+fn checked_channels(
+    plugin: &str,
+    declared: Vec<(Channel, u32)>,
+) -> Result<Vec<Channel>, HostError> {
+    let mut channels = Vec::with_capacity(declared.len());
+    for (index, (channel, code)) in declared.into_iter().enumerate() {
+        match channel_role(&channel, code, &channels) {
+            Ok(role) => channels.push(channel.with_role(role)),
+            Err(reason) => {
+                return Err(HostError::BadChannel {
+                    plugin: plugin.to_string(),
+                    index,
+                    name: channel.name,
+                    unit: channel.unit,
+                    reason,
+                })
+            }
+        }
+    }
+    Ok(channels)
+}
+
+/// The role of `channel`, declared with role `code` after the channels `before`, or why the
+/// header's rules refuse it: a name of `[A-Za-z0-9_]+`, a unit of printable ASCII without `,`
+/// or `"` (`N`, `m/s`, `N*s`; the column suffix is made from it), no name twice (each becomes
+/// the `log.csv` column `ctl_<name>_<unit>`), a known role code, no role but `none` twice.
+fn channel_role(channel: &Channel, code: u32, before: &[Channel]) -> Result<ChannelRole, String> {
     let word = |s: &str| s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     let unit_ok = |s: &str| {
         s.chars()
             .all(|c| c.is_ascii_graphic() && c != ',' && c != '"')
     };
-    let mut seen = std::collections::BTreeSet::new();
-    for (index, c) in channels.iter().enumerate() {
-        let reason = if c.name.is_empty() {
-            Some("an empty name".to_string())
-        } else if !word(&c.name) {
-            Some("a name with a character outside [A-Za-z0-9_]".into())
-        } else if !unit_ok(&c.unit) {
-            Some("a unit with a space, comma, quote or a character outside printable ASCII".into())
-        } else if !seen.insert(c.name.as_str()) {
-            Some("a name declared twice".into())
-        } else if c.role >= FL_ROLE_COUNT {
-            Some(format!("an unknown role code {}", c.role))
-        } else if c.role != FL_ROLE_NONE && channels[..index].iter().any(|o| o.role == c.role) {
-            Some(format!("role {} given to a second channel", c.role))
-        } else {
-            None
-        };
-        if let Some(reason) = reason {
-            return Err(HostError::BadChannel {
-                plugin: plugin.to_string(),
-                index,
-                name: c.name.clone(),
-                unit: c.unit.clone(),
-                reason,
-            });
-        }
+    if channel.name.is_empty() {
+        return Err("an empty name".into());
     }
-    Ok(())
+    if !word(&channel.name) {
+        return Err("a name with a character outside [A-Za-z0-9_]".into());
+    }
+    if !unit_ok(&channel.unit) {
+        return Err(
+            "a unit with a space, comma, quote or a character outside printable ASCII".into(),
+        );
+    }
+    if before.iter().any(|o| o.name == channel.name) {
+        return Err("a name declared twice".into());
+    }
+    let role =
+        ChannelRole::from_code(code).ok_or_else(|| format!("an unknown role code {code}"))?;
+    if role != ChannelRole::None && before.iter().any(|o| o.role == role) {
+        return Err(format!("role {code} given to a second channel"));
+    }
+    Ok(role)
 }
 
-/// Copies the plugin's channel declarations.
+/// Copies the plugin's channel declarations, each with its role code (unchecked: see
+/// [`checked_channels`]).
 ///
 /// # Safety
 /// `info.channels` must point at `info.n_channels` declarations with NUL-terminated strings.
-unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
+unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<(Channel, u32)> {
     if info.channels.is_null() {
         return Vec::new();
     }
@@ -339,12 +386,13 @@ unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
     decls
         .iter()
         .enumerate()
-        .map(|(i, d)| PluginChannel {
+        .map(|(i, d)| {
             // SAFETY: caller contract: NUL-terminated strings owned by the instance.
-            name: unsafe { text(d.name) },
+            let name = unsafe { text(d.name) };
             // SAFETY: as above.
-            unit: unsafe { text(d.unit) },
-            role: roles.get(i).copied().unwrap_or(FL_ROLE_NONE),
+            let unit = unsafe { text(d.unit) };
+            let code = roles.get(i).copied().unwrap_or(FL_ROLE_NONE);
+            (Channel::new(name, unit), code)
         })
         .collect()
 }
@@ -353,13 +401,9 @@ unsafe fn read_channels(info: &FlInstanceInfo) -> Vec<PluginChannel> {
 mod tests {
     use super::*;
 
-    fn channels(list: &[(&str, &str)]) -> Vec<PluginChannel> {
+    fn channels(list: &[(&str, &str)]) -> Vec<(Channel, u32)> {
         list.iter()
-            .map(|(name, unit)| PluginChannel {
-                name: (*name).into(),
-                unit: (*unit).into(),
-                role: FL_ROLE_NONE,
-            })
+            .map(|(name, unit)| (Channel::new(*name, *unit), FL_ROLE_NONE))
             .collect()
     }
 
@@ -371,7 +415,7 @@ mod tests {
             ("xi", "N*s"),
             ("regime", ""),
         ]);
-        assert!(check_channels("p", &ok).is_ok());
+        assert!(checked_channels("p", ok).is_ok());
         for (list, index, words) in [
             (
                 vec![("a", "N"), ("bad-name", "rad")],
@@ -382,7 +426,7 @@ mod tests {
             (vec![("a", "N"), ("a", "m")], 1, "declared twice"),
             (vec![("a", "N, m")], 0, "a unit with a space, comma"),
         ] {
-            let e = check_channels("p", &channels(&list)).unwrap_err();
+            let e = checked_channels("p", channels(&list)).unwrap_err();
             assert!(
                 matches!(&e, HostError::BadChannel { index: i, .. } if *i == index),
                 "{e}"
@@ -393,6 +437,47 @@ mod tests {
                     .starts_with("controller `p` declares log channel"),
                 "{e}"
             );
+        }
+    }
+
+    #[test]
+    fn declared_roles_are_known_and_given_once() {
+        let with_codes = |codes: &[u32]| -> Vec<(Channel, u32)> {
+            let names = ["a", "b", "c"];
+            names
+                .iter()
+                .zip(codes)
+                .map(|(n, c)| (Channel::new(*n, "N"), *c))
+                .collect()
+        };
+        let checked = checked_channels(
+            "p",
+            with_codes(&[FL_ROLE_REGIME, FL_ROLE_NONE, FL_ROLE_NONE]),
+        )
+        .expect("one role each, none twice");
+        let roles: Vec<ChannelRole> = checked.iter().map(|c| c.role).collect();
+        assert_eq!(
+            roles,
+            [ChannelRole::Regime, ChannelRole::None, ChannelRole::None]
+        );
+        for (codes, index, words) in [
+            (
+                vec![FL_ROLE_NONE, FL_ROLE_COUNT],
+                1,
+                "an unknown role code 5",
+            ),
+            (
+                vec![FL_ROLE_REGIME, FL_ROLE_REGIME],
+                1,
+                "role 1 given to a second channel",
+            ),
+        ] {
+            let e = checked_channels("p", with_codes(&codes)).unwrap_err();
+            assert!(
+                matches!(&e, HostError::BadChannel { index: i, .. } if *i == index),
+                "{e}"
+            );
+            assert!(e.to_string().contains(words), "{e}");
         }
     }
 }

@@ -31,12 +31,12 @@ mod storage;
 pub use controller::{ControllerBackend, ControllerInstance};
 pub use error::{status_name, HostError};
 pub use fmu::{FmuError, FmuInstance, FmuSetup};
-pub use instance::{InstanceSetup, PluginChannel, PluginInstance, StepOutcome};
+pub use instance::{InstanceSetup, PluginInstance, StepOutcome};
 pub use library::{PluginLibrary, PluginSearch};
 pub use measurement::Measurement;
 pub use model_services::ServiceUse;
 pub use notes::ControllerNotes;
 pub use plugin_report::{
-    inspect_plugin, ChannelReport, DeclaredParam, PluginDescriptorReport, PluginReport,
+    inspect_plugin, json_of, DeclaredParam, PluginDescriptorReport, PluginReport,
 };
 pub use step_times::{StepTimeFigures, StepTimes};

@@ -211,6 +211,9 @@ struct RawDescriptor12 {
 /// Size of an ABI 1.0 descriptor (1.1 did not change it).
 const DESCRIPTOR_1_0_SIZE: usize = std::mem::offset_of!(FlDescriptor, params);
 
+/// Size of an ABI 1.2 descriptor.
+const DESCRIPTOR_1_2_SIZE: usize = std::mem::offset_of!(FlDescriptor, set_param);
+
 /// Reads and checks the declared parameter table (ABI 1.2), a copy owned by the host.
 fn read_declarations(path: &Path, d: &FlDescriptor) -> Result<Option<Vec<DeclView>>, HostError> {
     if d.params.is_null() {
@@ -301,7 +304,8 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
     // SAFETY: the checks above guarantee an ABI 1.x descriptor at least as large as 1.0's;
     // RawDescriptor has the layout of its 1.0 fields, all nullable.
     let d = unsafe { raw.cast::<RawDescriptor>().read_unaligned() };
-    let covers_1_2 = minor >= 2 && size as usize >= std::mem::size_of::<FlDescriptor>();
+    let covers_1_2 = minor >= 2 && size as usize >= DESCRIPTOR_1_2_SIZE;
+    let covers_1_3 = minor >= 3 && size as usize >= std::mem::size_of::<FlDescriptor>();
     let ext = if covers_1_2 {
         // SAFETY: struct_size covers the 1.2 fields, which follow the 1.0 ones.
         unsafe {
@@ -315,6 +319,18 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
             params: std::ptr::null(),
             n_params: 0,
         }
+    };
+    let set_param = if covers_1_3 {
+        // SAFETY: struct_size covers the 1.3 field, a nullable function pointer after the 1.2
+        // fields; Option<fn> has the layout of a nullable pointer.
+        unsafe {
+            raw.cast::<u8>()
+                .add(DESCRIPTOR_1_2_SIZE)
+                .cast::<Option<forcelab_sdk::abi::FlSetParamFn>>()
+                .read_unaligned()
+        }
+    } else {
+        None
     };
     if let Some(i) = d.entries.iter().position(|p| p.is_null()) {
         return Err(HostError::BadDescriptor {
@@ -350,6 +366,7 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
             ),
             params: ext.params,
             n_params: ext.n_params,
+            set_param,
         }
     })
 }
@@ -364,6 +381,10 @@ mod tests {
         assert_eq!(size_of::<RawDescriptor>(), DESCRIPTOR_1_0_SIZE);
         assert_eq!(
             DESCRIPTOR_1_0_SIZE + size_of::<RawDescriptor12>(),
+            DESCRIPTOR_1_2_SIZE
+        );
+        assert_eq!(
+            DESCRIPTOR_1_2_SIZE + size_of::<usize>(),
             size_of::<FlDescriptor>()
         );
         assert_eq!(

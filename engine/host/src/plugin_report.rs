@@ -4,11 +4,9 @@
 //! `forcelab plugin info`.
 
 use crate::controller::ControllerInstance;
-use crate::declared_params::to_sdk;
 use crate::error::HostError;
 use crate::library::PluginLibrary;
-use forcelab_scene::ParamValue;
-use forcelab_sdk::{ChannelRole, DeclView, ParamKind};
+use forcelab_sdk::{Channel, ChannelRole, DeclView, ParamKind, ParamValue};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -39,7 +37,7 @@ impl DeclaredParam {
             kind: d.kind.map_or("unknown", kind_name).to_string(),
             unit: d.unit.clone(),
             required: d.required,
-            default: d.default_value().map(|v| json_of_sdk(&v)),
+            default: d.default_value().map(|v| json_of(&v)),
             range: d.range_text(),
             doc: d.doc.clone(),
         }
@@ -58,13 +56,13 @@ pub fn kind_name(kind: ParamKind) -> &'static str {
     }
 }
 
-fn json_of_sdk(v: &forcelab_sdk::ParamValue) -> serde_json::Value {
-    use forcelab_sdk::ParamValue as V;
+/// A parameter value as JSON (`manifest.json`, `summary.json`, `forcelab plugin info`).
+pub fn json_of(v: &ParamValue) -> serde_json::Value {
     match v {
-        V::Number(x) => serde_json::json!(x),
-        V::Bool(b) => serde_json::json!(b),
-        V::Text(s) => serde_json::json!(s),
-        V::Numbers(v) => serde_json::json!(v),
+        ParamValue::Number(x) => serde_json::json!(x),
+        ParamValue::Bool(b) => serde_json::json!(b),
+        ParamValue::Text(s) => serde_json::json!(s),
+        ParamValue::Numbers(v) => serde_json::json!(v),
     }
 }
 
@@ -110,27 +108,34 @@ pub fn inspect_plugin(path: &Path) -> Result<PluginDescriptorReport, HostError> 
     PluginLibrary::open(path).map(|lib| PluginDescriptorReport::of(&lib))
 }
 
-/// A declared log channel with its role.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct ChannelReport {
-    /// The plugin's name for it.
-    pub name: String,
-    /// Unit.
-    pub unit: String,
-    /// `none`, `regime`, `axis_force`, `filtered_force`, `axis_velocity`.
-    pub role: String,
+/// The word of a channel role in `manifest.json` and `forcelab plugin info`.
+pub fn role_name(role: ChannelRole) -> &'static str {
+    match role {
+        ChannelRole::None => "none",
+        ChannelRole::Regime => "regime",
+        ChannelRole::AxisForce => "axis_force",
+        ChannelRole::FilteredForce => "filtered_force",
+        ChannelRole::AxisVelocity => "axis_velocity",
+    }
 }
 
-/// The role word of an `FL_ROLE_*` code.
-pub fn role_name(code: u32) -> &'static str {
-    match ChannelRole::from_code(code) {
-        Some(ChannelRole::None) => "none",
-        Some(ChannelRole::Regime) => "regime",
-        Some(ChannelRole::AxisForce) => "axis_force",
-        Some(ChannelRole::FilteredForce) => "filtered_force",
-        Some(ChannelRole::AxisVelocity) => "axis_velocity",
-        None => "unknown",
+/// Writes channels as `{name, unit, role}` objects, the role in words ([`role_name`]).
+fn channels_in_words<S: serde::Serializer>(
+    channels: &[Channel],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    /// One channel as written.
+    #[derive(Serialize)]
+    struct InWords<'a> {
+        name: &'a str,
+        unit: &'a str,
+        role: &'static str,
     }
+    serializer.collect_seq(channels.iter().map(|c| InWords {
+        name: &c.name,
+        unit: &c.unit,
+        role: role_name(c.role),
+    }))
 }
 
 /// `manifest.json`'s `plugin`: the descriptor and what the created instance declared.
@@ -141,8 +146,10 @@ pub struct PluginReport {
     pub descriptor: PluginDescriptorReport,
     /// The parameters handed to create: the scene's, plus the declared defaults.
     pub params_used: BTreeMap<String, serde_json::Value>,
-    /// The declared log channels, in column order.
-    pub channels: Vec<ChannelReport>,
+    /// The declared log channels, in column order, with their roles (written as `{name, unit,
+    /// role}`, the role in words).
+    #[serde(serialize_with = "channels_in_words")]
+    pub channels: Vec<Channel>,
     /// The processor model's routines it runs every tick (ABI 1.1).
     pub routines: Vec<String>,
     /// The eq. 27 windows behind its axis-velocity channel (ABI 1.2; empty if not given).
@@ -160,17 +167,9 @@ impl PluginReport {
             descriptor,
             params_used: params
                 .iter()
-                .map(|(k, v)| (k.clone(), json_of_sdk(&to_sdk(v))))
+                .map(|(k, v)| (k.clone(), json_of(v)))
                 .collect(),
-            channels: instance
-                .channels()
-                .iter()
-                .map(|c| ChannelReport {
-                    name: c.name.clone(),
-                    unit: c.unit.clone(),
-                    role: role_name(c.role).to_string(),
-                })
-                .collect(),
+            channels: instance.channels().to_vec(),
             routines: instance.routines().to_vec(),
             velocity_windows: instance.velocity_windows().to_vec(),
         }

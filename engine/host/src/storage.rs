@@ -3,9 +3,8 @@
 //! mutated after construction and the storage is boxed by the instance.
 
 use crate::error::HostError;
-use forcelab_scene::ParamValue;
 use forcelab_sdk::abi::*;
-use forcelab_sdk::{CommandKind, RobotInfo};
+use forcelab_sdk::{CommandKind, ParamValue, RobotInfo};
 use std::collections::BTreeMap;
 use std::ffi::{c_char, CString};
 
@@ -107,6 +106,32 @@ impl CreateStorage {
     /// The reference names and their count.
     pub fn reference_names(&self) -> (*const *const c_char, usize) {
         (self.reference_names.as_ptr(), self.reference_names.len())
+    }
+}
+
+/// One parameter in its C form, for `set_param` (ABI 1.3): the `fl_param` and what it points to.
+pub struct OneParam {
+    params: Vec<FlParam>,
+    _strings: Vec<CString>,
+    _arrays: Vec<Vec<f64>>,
+}
+
+impl OneParam {
+    /// `name` = `value` as the plugin reads it.
+    pub fn new(name: &str, value: &ParamValue) -> Result<Self, HostError> {
+        let mut strings = Vec::new();
+        let one = BTreeMap::from([(name.to_string(), value.clone())]);
+        let (params, arrays) = build_params(&one, &mut strings)?;
+        Ok(Self {
+            params,
+            _strings: strings,
+            _arrays: arrays,
+        })
+    }
+
+    /// The `fl_param`, valid while `self` lives.
+    pub fn as_ptr(&self) -> *const FlParam {
+        self.params.as_ptr()
     }
 }
 

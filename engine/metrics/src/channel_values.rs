@@ -76,16 +76,11 @@ mod tests {
     use super::*;
     use crate::layout::test_support::two_joint_layout;
     use crate::layout::Row;
-    use forcelab_host::PluginChannel;
-    use forcelab_sdk::CommandKind;
+    use forcelab_sdk::{Channel, CommandKind};
 
     #[test]
     fn the_first_non_finite_value_of_each_channel_is_reported_once() {
-        let channel = |name: &str| PluginChannel {
-            name: name.into(),
-            unit: "N".into(),
-            role: 0,
-        };
+        let channel = |name: &str| Channel::new(name, "N");
         let layout = two_joint_layout(&[], &[channel("a"), channel("b")], CommandKind::JointTorque);
         let mut metric = ChannelValues::new(&layout, 0.01);
         let mut row = Row::new(&layout);

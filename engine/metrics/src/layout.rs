@@ -1,10 +1,9 @@
 //! The columns of `log.csv`: named groups of columns ([`Columns`]), and the [`Row`] they are
 //! written into, one group at a time.
 
-use crate::channel::{unit_suffix, Channel};
-use forcelab_host::PluginChannel;
 use forcelab_model::{JointKind, RobotModel};
-use forcelab_sdk::CommandKind;
+use forcelab_sdk::{Channel, CommandKind};
+use forcelab_units::unit_suffix;
 
 /// One column of a row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -113,7 +112,7 @@ impl Layout {
     pub fn new(
         model: &RobotModel,
         references: &[String],
-        plugin: &[PluginChannel],
+        plugin: &[Channel],
         command: CommandKind,
     ) -> Self {
         let joints: Vec<(&str, bool)> = model
@@ -288,7 +287,7 @@ pub(crate) mod test_support {
     /// The layout of the two-joint robot with `references` and the plugin channels `plugin`.
     pub(crate) fn two_joint_layout(
         references: &[String],
-        plugin: &[PluginChannel],
+        plugin: &[Channel],
         command: CommandKind,
     ) -> Layout {
         let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
@@ -340,11 +339,7 @@ mod tests {
 
     #[test]
     fn groups_are_named_and_rows_are_written_by_group() {
-        let plugin = [PluginChannel {
-            name: "MezXVel".into(),
-            unit: "m/s".into(),
-            role: 0,
-        }];
+        let plugin = [Channel::new("MezXVel", "m/s")];
         let l = two_joint_layout(&["force_n".into()], &plugin, CommandKind::JointTorque);
         let names: Vec<&str> = l.channels.iter().map(|c| c.name.as_str()).collect();
         assert_eq!(

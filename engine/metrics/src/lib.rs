@@ -1,10 +1,10 @@
 //! The figures of `summary.json`, computed from the rows of a run: one [`Metric`] per file,
 //! each fed the row of every control tick through a [`RowView`] and asked for its keys once at
 //! the end. This crate also owns what the runtime and the metrics share: the row of a tick
-//! (`layout`), its columns ([`Channel`]), ground truth at physics-step resolution (`truth`)
-//! and the summary's schema (`summary`).
+//! (`layout`), its columns (each a [`Channel`], the SDK's type), ground truth at physics-step
+//! resolution (`truth`) and the summary's schema (`summary`).
 //!
-//! - `channel`, `layout`: the columns of `log.csv` and the [`Row`] of a tick.
+//! - `layout`: the columns of `log.csv` and the [`Row`] of a tick.
 //! - `truth`: contact state changes, bounces and peaks; the tool's true velocity axis.
 //! - `metric`: the [`Metric`] trait, [`MetricSetup`], [`RowView`], [`RunEnd`].
 //! - one file per metric: `channel_values` (the first non-finite plugin value), `contact`
@@ -17,7 +17,6 @@
 
 #![forbid(unsafe_code)]
 
-pub mod channel;
 pub mod channel_values;
 pub mod contact;
 pub mod force;
@@ -29,9 +28,13 @@ pub mod summary;
 pub mod truth;
 pub mod velocity_lag;
 
-pub use channel::{unit_suffix, Channel};
+/// A column of `log.csv` with its unit: the SDK's channel type (role `None` for the engine's own
+/// columns).
+pub use forcelab_sdk::Channel;
 pub use layout::{Column, Columns, Group, Layout, Row, TruthColumns};
 pub use metric::{Metric, MetricSetup, RowView, RunEnd};
 pub use standard::standard_metrics;
-pub use summary::{ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary};
+pub use summary::{
+    ForceMetrics, ParamChange, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
+};
 pub use truth::{ToolAxis, TruthTracker};

@@ -5,9 +5,9 @@
 use crate::layout::{Column, Columns, Layout, Row};
 use crate::summary::Summary;
 use crate::truth::{ToolAxis, TruthTracker};
-use forcelab_host::PluginChannel;
 use forcelab_model::RobotModel;
 use forcelab_scene::Scene;
+use forcelab_sdk::{Channel, ChannelRole};
 
 /// A figure (or a few) of `summary.json`, computed from the rows of a run.
 pub trait Metric {
@@ -26,7 +26,7 @@ pub struct MetricSetup<'a> {
     /// The columns of `log.csv`.
     pub layout: &'a Layout,
     /// The channels the plugin declared, in column order, with their roles.
-    pub plugin_channels: &'a [PluginChannel],
+    pub plugin_channels: &'a [Channel],
     /// The eq. 27 windows (one per joint) behind the plugin's axis-velocity channel
     /// (`fl_instance_info.velocity_windows`), empty when the plugin did not say.
     pub velocity_windows: &'a [f64],
@@ -42,8 +42,8 @@ impl MetricSetup<'_> {
         self.layout.reference(name)
     }
 
-    /// The column of the plugin channel declared with `role` (`FL_ROLE_*`), if any.
-    pub fn plugin_column_with_role(&self, role: u32) -> Option<Column> {
+    /// The column of the plugin channel declared with `role`, if any.
+    pub fn plugin_column_with_role(&self, role: ChannelRole) -> Option<Column> {
         let index = self.plugin_channels.iter().position(|c| c.role == role)?;
         self.layout.columns.plugin.column(index)
     }

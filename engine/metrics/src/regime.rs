@@ -71,7 +71,7 @@ impl RegimeMetric {
     /// The metric, for a plugin with a channel of role `FL_ROLE_REGIME`.
     pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
         Some(Box::new(Self {
-            channel: setup.plugin_column_with_role(forcelab_sdk::abi::FL_ROLE_REGIME)?,
+            channel: setup.plugin_column_with_role(forcelab_sdk::ChannelRole::Regime)?,
             switch: RegimeSwitch::default(),
         }))
     }

@@ -146,6 +146,23 @@ pub struct Summary {
     /// `engine/runtime/SCHEMA.md`.
     #[serde(flatten)]
     pub regime: RegimeFigures,
+    /// The declared parameters a program changed between ticks
+    /// (`Simulation::set_param`), in order; absent when none was.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub param_changes: Vec<ParamChange>,
+}
+
+/// One parameter change between ticks, as `summary.json` lists it.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct ParamChange {
+    /// The first tick that ran with the new value.
+    pub tick: u64,
+    /// That tick's time, s.
+    pub time_s: f64,
+    /// The declared parameter.
+    pub name: String,
+    /// Its new value (a number, boolean, string or array of numbers).
+    pub value: serde_json::Value,
 }
 
 /// The force-tracking figures (computed by [`crate::force`], whose docs define each).

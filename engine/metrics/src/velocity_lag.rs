@@ -331,7 +331,7 @@ impl VelocityLagMetric {
     /// `FL_ROLE_AXIS_VELOCITY`.
     pub fn for_run(setup: &MetricSetup<'_>) -> Option<Box<dyn Metric>> {
         let tool = setup.tool?;
-        let measured = setup.plugin_column_with_role(forcelab_sdk::abi::FL_ROLE_AXIS_VELOCITY)?;
+        let measured = setup.plugin_column_with_role(forcelab_sdk::ChannelRole::AxisVelocity)?;
         Some(Box::new(Self {
             measured,
             inward: tool.inward,

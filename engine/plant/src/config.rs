@@ -41,14 +41,16 @@ pub struct PlantConfig {
     pub environment: Option<EnvironmentConfig>,
 }
 
-/// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`).
+/// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`: the
+/// scene reader's default is this constant).
 pub const DEFAULT_SUBSTEPS: usize = 4;
 
 /// Rapier's default solver iterations per substep, forcelab's default too
-/// (`timing.solver_iterations`).
+/// (`timing.solver_iterations`: the scene reader's default is this constant).
 pub const DEFAULT_SOLVER_ITERATIONS: usize = 1;
 
-/// A URDF fixed joint turned into a compliant 6-axis spring-damper: the strain-gauge section.
+/// A URDF fixed joint turned into a compliant 6-axis spring-damper: the strain-gauge section
+/// (the scene's `[robot.sensor]`, read straight into this type).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SensorJointConfig {
     /// Name of the URDF fixed joint.
@@ -57,6 +59,15 @@ pub struct SensorJointConfig {
     pub stiffness: [f64; 6],
     /// Damping along x, y, z (N·s/m), then about x, y, z (N·m·s/rad).
     pub damping: [f64; 6],
+}
+
+impl SensorJointConfig {
+    /// Default stiffness (Lord 15/50 / ATI Gamma stand-in): along x y z N/m, then about x y z
+    /// N·m/rad (`robot.sensor.stiffness_n_m`, `stiffness_nm_rad`).
+    pub const DEFAULT_STIFFNESS: [f64; 6] = [1.8e7, 9.1e6, 9.1e6, 1.6e4, 1.1e4, 1.1e4];
+    /// Default damping: along x y z N·s/m, then about x y z N·m·s/rad
+    /// (`robot.sensor.damping_n_s_m`, `damping_nm_s_rad`).
+    pub const DEFAULT_DAMPING: [f64; 6] = [130.0, 90.0, 90.0, 0.05, 0.075, 0.075];
 }
 
 /// The environment: a block whose surface body rides on a compliant prismatic joint along the
@@ -85,7 +96,9 @@ pub struct EnvironmentConfig {
 
 /// A spring that hardens: with compression x (m, from the rest position under the surface's
 /// weight) the spring pushes back with k₁·x up to x = `depth_m`, and k₁·x_h + k₂·(x − x_h) beyond
-/// (k₁ the environment's stiffness, k₂ = `stiffness_n_m`; continuous at x_h).
+/// (k₁ the environment's stiffness, k₂ = `stiffness_n_m`; continuous at x_h). The scene's
+/// `hardening_depth_m` and `hardened_stiffness_n_m` (and the `bubble_sheet` preset's) are read
+/// straight into this type.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpringHardening {
     /// Compression x_h at which the spring hardens, m (> 0).

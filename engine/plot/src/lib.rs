@@ -9,7 +9,8 @@
 //! * [`grid_figure`]: a family of runs, panels in a grid, each a heat map over two categories or
 //!   lines against one axis ([`GridFigure`]; `forcelab sweep`'s `sweep.png`).
 //!
-//! Units come from the column-name suffix (`_n` N, `_nm` N·m, `_rad` rad, `_rad_s` rad/s, `_m` m, …);
+//! Units come from the column-name suffix (`_n` N, `_nm` N·m, `_rad` rad, `_rad_s` rad/s, `_m` m, …;
+//! `forcelab_units`' table, the one the engine names its columns by);
 //! a unitless reference `ref_X` takes the unit of its measured column `X_<unit>`. Output is PNG or
 //! SVG by the output file's extension, drawn with plotters and a bundled DejaVu Sans font (no system
 //! fonts or libraries). `NaN`, empty and infinite cells are gaps in the lines, and each drawing call

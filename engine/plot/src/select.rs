@@ -2,8 +2,9 @@
 
 use crate::figure::{Figure, Panel, Series, Shading};
 use crate::log::TIME;
-use crate::units::{axis_label, partner, quantity, unit_of};
+use crate::units::{axis_label, partner, unit_of};
 use crate::{Log, PlotError};
+use forcelab_units::quantity;
 use plotters::style::{Color, RGBAColor, RGBColor, BLACK};
 use std::borrow::Cow;
 

@@ -77,6 +77,12 @@ pub enum RunError {
         /// The scene's reference names, comma-separated (`none` without any).
         known: String,
     },
+    /// A change asked of a run that is at its end (or stopped at an error).
+    #[error("cannot {what}: the run is at its end")]
+    Finished {
+        /// What was asked.
+        what: String,
+    },
     /// A signal stopped the run at the end of a tick.
     #[error("interrupted by {signal} after {ticks} control ticks (t = {time_s:.6} s simulated)")]
     Interrupted {

@@ -3,7 +3,6 @@
 
 use crate::error::RunError;
 use crate::references::References;
-use crate::setup::spring_hardening;
 use forcelab_plant::Plant;
 use forcelab_scene::{Event, EventAction, Scene};
 
@@ -72,7 +71,7 @@ fn apply(
             };
             if let Some(h) = new_hardening {
                 plant
-                    .set_surface_hardening(h.map(spring_hardening))
+                    .set_surface_hardening(h)
                     .map_err(|error| RunError::Plant {
                         file: scene.path.clone(),
                         error,

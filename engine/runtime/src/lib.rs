@@ -19,7 +19,10 @@
 //! - `run`: [`run_scene`] (a whole run) and [`check_scene`].
 //! - `recorder`: the rows of `log.csv` and the CSV writer.
 //! - `outputs`: `manifest.json`, and writing JSON files whole.
+//! - `run_plot`: `plot.png` of a run, from its `log.csv` and `manifest.json`.
 //! - `error`: [`RunError`].
+
+#![forbid(unsafe_code)]
 
 mod actuation;
 mod budget;
@@ -34,6 +37,7 @@ mod preflight;
 mod recorder;
 mod references;
 mod run;
+mod run_plot;
 mod sensing;
 mod setup;
 mod simulation;
@@ -41,9 +45,8 @@ mod stiffness;
 
 pub use error::RunError;
 pub use forcelab_host::{
-    inspect_plugin, ChannelReport, ControllerBackend, DeclaredParam, HostError, Measurement,
-    PluginChannel, PluginDescriptorReport, PluginReport, PluginSearch, StepOutcome,
-    StepTimeFigures,
+    inspect_plugin, ControllerBackend, DeclaredParam, HostError, Measurement,
+    PluginDescriptorReport, PluginReport, PluginSearch, StepOutcome, StepTimeFigures,
 };
 pub use forcelab_metrics::{
     Channel, ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
@@ -52,6 +55,7 @@ pub use observer::{Interruption, Quiet, RunObserver, StepView};
 pub use options::{output_dir, GivenController, RunOptions, RunReport};
 pub use outputs::{write_json, Manifest};
 pub use run::{check_scene, run_scene, SceneCheck};
+pub use run_plot::{plot_log, plot_run};
 pub use setup::{prepare, Prepared};
 pub use simulation::Simulation;
 pub use stiffness::MIN_STEPS_PER_PERIOD;

@@ -36,8 +36,9 @@ pub trait RunObserver {
     /// Called once the run has started, before tick 0: the plugin's instance is created,
     /// `manifest.json` is written and `log.csv` has its header.
     fn started(&mut self, _manifest: &Manifest) {}
-    /// A warning about the run, before it starts: the URDF loader's and the scene's (a spring
-    /// too stiff for the physics step), each naming its file and line.
+    /// A warning about the run: before it starts, the URDF loader's and the scene's (a spring
+    /// too stiff for the physics step), each naming its file and line; at its end, a
+    /// `plot.png` that could not be drawn.
     fn warning(&mut self, _message: &str) {}
     /// Simulated time reached, s, out of the scene's duration (once per control tick).
     fn progress(&mut self, _sim_time_s: f64, _duration_s: f64) {}

@@ -34,6 +34,8 @@ pub struct RunReport {
     pub out_dir: PathBuf,
     /// The summary as written to `summary.json`.
     pub summary: Summary,
+    /// Why `plot.png` could not be drawn (the run's other outputs are written), if it could not.
+    pub plot_error: Option<String>,
 }
 
 /// The output directory of a run: the option, else the scene's `output.dir`, else

@@ -2,7 +2,7 @@
 //! and writing them.
 
 use crate::error::RunError;
-use forcelab_metrics::Channel;
+use forcelab_sdk::Channel;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -39,12 +39,14 @@ pub struct Manifest {
     /// Physics steps per control tick.
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`).
-    pub substeps: u32,
+    pub substeps: usize,
     /// Constraint-solver iterations per substep (`timing.solver_iterations`).
-    pub solver_iterations: u32,
+    pub solver_iterations: usize,
     /// How the velocity-product forces are integrated (`timing.coriolis`).
     pub coriolis: &'static str,
-    /// The columns of `log.csv` with their units.
+    /// The columns of `log.csv` with their units (written as `{name, unit}`: a column has no
+    /// role).
+    #[serde(serialize_with = "names_and_units")]
     pub channels: Vec<Channel>,
     /// What the plugin declared: ABI, parameters (and those used), channels with roles,
     /// routines.
@@ -53,6 +55,23 @@ pub struct Manifest {
     pub plot_channels: Option<Vec<String>>,
     /// Every warning found before the run (URDF loader, scene), each once.
     pub warnings: Vec<String>,
+}
+
+/// Writes channels as `{name, unit}` objects.
+fn names_and_units<S: serde::Serializer>(
+    channels: &[Channel],
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    /// One column as written.
+    #[derive(Serialize)]
+    struct Column<'a> {
+        name: &'a str,
+        unit: &'a str,
+    }
+    serializer.collect_seq(channels.iter().map(|c| Column {
+        name: &c.name,
+        unit: &c.unit,
+    }))
 }
 
 /// Hex SHA-256 of a file.
@@ -69,7 +88,7 @@ pub fn sha256_bytes(bytes: &[u8]) -> String {
         .collect()
 }
 
-/// The files a run writes in its output directory, with the plot the CLI draws from the log.
+/// The files a run writes in its output directory (`plot.png` drawn from `log.csv` at the end).
 pub const RUN_OUTPUTS: [&str; 4] = ["log.csv", "summary.json", "manifest.json", "plot.png"];
 
 /// Removes what an earlier run left in `out_dir` of the files a run writes ([`RUN_OUTPUTS`]),

@@ -3,10 +3,10 @@
 //! against the robot, reporting the scene key and line.
 
 use crate::error::RunError;
-use forcelab_model::{load_urdf, JointKind, LoadOptions, RobotModel};
+use forcelab_model::{parse_urdf, JointKind, LoadOptions, ModelError, RobotModel};
 use forcelab_plant::{EnvironmentConfig, PlantConfig, SensorJointConfig};
-use forcelab_scene::{CommandKind, Scene};
-use forcelab_sdk::RobotInfo;
+use forcelab_scene::Scene;
+use forcelab_sdk::{CommandKind, RobotInfo};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
 
@@ -18,6 +18,8 @@ pub struct Prepared {
     /// The robot as the controller's model services and the host's conversions know it: the
     /// true model with the scene's `[model_error]` applied (see `scenes/README.md`).
     pub nominal: RobotModel,
+    /// Hex SHA-256 of the URDF's bytes, from the one read that the model was parsed from.
+    pub urdf_sha256: String,
     /// Warnings from the URDF loader.
     pub warnings: Vec<String>,
     /// Warnings about the scene, each located at its key: springs too stiff for the physics
@@ -45,7 +47,8 @@ impl Prepared {
     }
 }
 
-/// Loads the URDF and checks and converts the scene.
+/// Reads the URDF once (parsed and hashed from the same bytes) and checks and converts the
+/// scene.
 pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
     let rate = scene.controller.command == CommandKind::JointRate;
     if !rate && scene.actuators.rate_servo.is_some() {
@@ -59,7 +62,14 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         package_paths: scene.robot.package_paths.clone(),
         balance_inertia: scene.robot.balance_inertia,
     };
-    let loaded = load_urdf(&scene.robot.urdf, &opts)?;
+    let path = &scene.robot.urdf;
+    let text = forcelab_files::read_text(path, forcelab_files::Cap::URDF).map_err(|error| {
+        ModelError::Io {
+            file: path.clone(),
+            error,
+        }
+    })?;
+    let loaded = parse_urdf(&text, path, &opts)?;
     let mut model = loaded.model;
     model.gravity_m_s2 = Vector3::from(scene.robot.gravity_m_s2);
     let mut scene_warnings = Vec::new();
@@ -71,12 +81,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         .and_then(|s| model.joint_index(&s.joint))
         .map(|j| model.joints[j].child);
     let tool_link = tool_link(scene, &model)?;
-    let command_kind = if rate {
-        forcelab_sdk::CommandKind::JointRate
-    } else {
-        forcelab_sdk::CommandKind::JointTorque
-    };
-    let robot = describe(&model, tool_link, sensor_link, command_kind);
+    let robot = describe(&model, tool_link, sensor_link, scene.controller.command);
     let nominal = crate::nominal::nominal_model(scene, &model)?;
     scene_warnings.extend(crate::stiffness::stiffness_warnings(
         scene,
@@ -87,6 +92,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         nominal,
         scene_warnings,
         references: scene.references.iter().map(|r| r.name.clone()).collect(),
+        urdf_sha256: crate::outputs::sha256_bytes(text.as_bytes()),
         warnings: loaded.warnings,
         model,
         plant,
@@ -236,15 +242,13 @@ fn plant_config(
             ));
         }
     }
-    let sensor = robot
-        .sensor
-        .as_ref()
-        .map(|s| sensor_config(scene, model, s))
-        .transpose()?;
+    if let Some(sensor) = &robot.sensor {
+        check_sensor_joint(scene, model, sensor)?;
+    }
     Ok(PlantConfig {
         dt_s: scene.timing.physics_dt_s,
-        substeps: scene.timing.substeps as usize,
-        solver_iterations: scene.timing.solver_iterations as usize,
+        substeps: scene.timing.substeps,
+        solver_iterations: scene.timing.solver_iterations,
         semi_implicit_coriolis: scene.timing.coriolis == forcelab_scene::Coriolis::SemiImplicit,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,
@@ -252,7 +256,7 @@ fn plant_config(
         joint_dynamics: robot.joint_dynamics,
         damping_scale: scene.actuators.damping_scale,
         friction_scale: scene.actuators.friction_scale,
-        sensor,
+        sensor: robot.sensor.clone(),
         contact_links: robot.contact_links.clone(),
         environment: scene.environment.as_ref().map(|e| EnvironmentConfig {
             surface_point_m: Vector3::from(e.surface_point_m),
@@ -263,24 +267,17 @@ fn plant_config(
             damping_n_s_m: e.material.damping_n_s_m,
             mass_kg: e.material.mass_kg,
             friction: e.friction,
-            hardening: e.material.hardening.map(spring_hardening),
+            hardening: e.material.hardening,
         }),
     })
 }
 
-/// The plant's form of a scene hardening.
-pub fn spring_hardening(h: forcelab_scene::Hardening) -> forcelab_plant::SpringHardening {
-    forcelab_plant::SpringHardening {
-        depth_m: h.depth_m,
-        stiffness_n_m: h.stiffness_n_m,
-    }
-}
-
-fn sensor_config(
+/// The scene's sensor joint must be a fixed joint of the URDF.
+fn check_sensor_joint(
     scene: &Scene,
     model: &RobotModel,
-    s: &forcelab_scene::SensorSpec,
-) -> Result<SensorJointConfig, RunError> {
+    s: &SensorJointConfig,
+) -> Result<(), RunError> {
     match model.joint_index(&s.joint).map(|j| model.joints[j].kind) {
         Some(JointKind::Fixed) => {}
         Some(kind) => {
@@ -301,12 +298,7 @@ fn sensor_config(
             ))
         }
     }
-    let join = |a: [f64; 3], b: [f64; 3]| [a[0], a[1], a[2], b[0], b[1], b[2]];
-    Ok(SensorJointConfig {
-        joint: s.joint.clone(),
-        stiffness: join(s.stiffness_n_m, s.stiffness_nm_rad),
-        damping: join(s.damping_n_s_m, s.damping_nm_s_rad),
-    })
+    Ok(())
 }
 
 fn tool_link(scene: &Scene, model: &RobotModel) -> Result<Option<usize>, RunError> {
@@ -326,7 +318,7 @@ fn describe(
     model: &RobotModel,
     tool_link: Option<usize>,
     sensor_link: Option<usize>,
-    command_kind: forcelab_sdk::CommandKind,
+    command_kind: CommandKind,
 ) -> RobotInfo {
     let joints: Vec<_> = model.moving_joints().collect();
     RobotInfo {
@@ -381,18 +373,6 @@ mod tests {
              {extra}\n[controller]\nplugin = \"p\"\n"
         );
         forcelab_scene::parse_scene(&text, &dir.join("x.toml")).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    #[test]
-    fn a_scene_without_timing_counts_gets_the_plant_s_defaults() {
-        // The scene crate and the plant each name the defaults (the scene does not depend on
-        // the plant): they must agree.
-        let prepared = prepare(&beam_scene(-1.0, "")).expect("loads");
-        assert_eq!(prepared.plant.substeps, forcelab_plant::DEFAULT_SUBSTEPS);
-        assert_eq!(
-            prepared.plant.solver_iterations,
-            forcelab_plant::DEFAULT_SOLVER_ITERATIONS
-        );
     }
 
     #[test]

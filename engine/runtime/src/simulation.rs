@@ -23,17 +23,19 @@ use crate::outputs::{remove_stale_outputs, sha256_bytes, write_json, Manifest};
 use crate::preflight::{build_devices, build_plant, Devices};
 use crate::recorder::RunLog;
 use crate::references::References;
+use crate::run_plot::plot_run;
 use crate::sensing::Sensing;
 use crate::setup::{prepare, Prepared};
-use forcelab_host::{ControllerInstance, Measurement, PluginSearch};
+use forcelab_host::{ControllerInstance, HostError, Measurement, PluginSearch};
 use forcelab_metrics::{
-    standard_metrics, Layout, Metric, MetricSetup, RowView, RunEnd, RunStatus, Summary, ToolAxis,
-    TruthTracker,
+    standard_metrics, Layout, Metric, MetricSetup, ParamChange, RowView, RunEnd, RunStatus,
+    Summary, ToolAxis, TruthTracker,
 };
 use forcelab_model::Wrench;
 use forcelab_plant::Plant;
 use forcelab_scene::{Profile, Scene};
 use forcelab_sdk::abi::{ABI_MAJOR, ABI_MINOR};
+use forcelab_sdk::ParamValue;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -43,7 +45,7 @@ use std::time::Instant;
 ///
 /// ```
 /// use forcelab_runtime::{
-///     ControllerBackend, GivenController, HostError, Measurement, PluginChannel, RunOptions,
+///     ControllerBackend, GivenController, HostError, Measurement, Channel, RunOptions,
 ///     Simulation, StepOutcome,
 /// };
 ///
@@ -54,7 +56,7 @@ use std::time::Instant;
 /// }
 ///
 /// impl ControllerBackend for Pd {
-///     fn channels(&self) -> &[PluginChannel] {
+///     fn channels(&self) -> &[Channel] {
 ///         &[]
 ///     }
 ///     fn step(
@@ -125,6 +127,8 @@ pub struct Simulation {
     /// How the run ended when it stopped at an error: the status and message for
     /// `summary.json` (the error itself went to the caller).
     ended: Option<(RunStatus, String)>,
+    /// The parameters changed between ticks, for `summary.json`.
+    param_changes: Vec<ParamChange>,
     /// True joint positions and velocities (scratch, filled from the plant).
     q_true: Vec<f64>,
     qd_true: Vec<f64>,
@@ -194,7 +198,7 @@ impl Simulation {
             prepared.robot.command_kind,
         );
         check_plot_channels(scene, &layout)?;
-        let manifest = manifest(scene, &prepared, plugin, &layout)?;
+        let manifest = manifest(scene, &prepared, plugin, &layout);
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
         let tool = ToolAxis::new(prepared.robot.tool_link, &plant);
@@ -332,6 +336,39 @@ impl Simulation {
         Ok(())
     }
 
+    /// Changes the controller's declared parameter `name` to `value` from the next tick on
+    /// (ABI 1.3 `set_param`), checked against its declaration as the scene's value was, and
+    /// listed in `summary.json`'s `param_changes`. A refusal
+    /// ([`HostError::ParamRefused`](forcelab_host::HostError::ParamRefused): not declared, out
+    /// of range, not changeable, or refused by the controller) changes nothing and the run
+    /// goes on; a Fatal answer ends the run there, as a Fatal step would.
+    pub fn set_param(&mut self, name: &str, value: ParamValue) -> Result<(), RunError> {
+        if self.is_finished() {
+            return Err(RunError::Finished {
+                what: format!("set parameter `{name}`"),
+            });
+        }
+        let tick = self.ticks;
+        let time_s = tick as f64 * self.scene.timing.control_period_s;
+        match self.controller.set_param(name, &value, tick, time_s) {
+            Ok(()) => {
+                self.param_changes.push(ParamChange {
+                    tick,
+                    time_s,
+                    name: name.to_string(),
+                    value: forcelab_host::json_of(&value),
+                });
+                Ok(())
+            }
+            Err(e @ HostError::ParamRefused { .. }) => Err(e.into()),
+            Err(e) => {
+                let error = RunError::from(e);
+                self.ended = Some((error.status(), error.to_string()));
+                Err(error)
+            }
+        }
+    }
+
     /// The scene being run.
     pub fn scene(&self) -> &Scene {
         &self.scene
@@ -353,14 +390,15 @@ impl Simulation {
     }
 
     /// Ends the run where it is: the log flushed, `summary.json` written (with the error the
-    /// run stopped at, if it did). The run's own error was returned by the step that met it;
+    /// run stopped at, if it did), `plot.png` drawn from the log (a plot that cannot be drawn
+    /// is [`RunReport::plot_error`], not an error). The run's own error was returned by the step that met it;
     /// this returns only an error of writing the outputs.
     pub fn finish(self) -> Result<RunReport, RunError> {
         self.finish_observed(&mut Quiet)
     }
 
     /// [`Simulation::finish`], telling `observer` the summary once it is written (or failed
-    /// to be).
+    /// to be), after a warning when `plot.png` could not be drawn.
     pub fn finish_observed(
         mut self,
         observer: &mut dyn RunObserver,
@@ -372,10 +410,15 @@ impl Simulation {
             summary.error = Some(error.to_string());
         }
         let written = write_json(&self.out_dir.join("summary.json"), &summary);
+        let plot_error = plot_run(&self.out_dir).err().map(|e| e.to_string());
+        if let Some(e) = &plot_error {
+            observer.warning(&format!("no plot.png: {e}"));
+        }
         observer.finished(&summary);
         first_error(flushed, written).map(|()| RunReport {
             out_dir: self.out_dir,
             summary,
+            plot_error,
         })
     }
 
@@ -597,6 +640,7 @@ impl Simulation {
             controller_first_warning: notes.first_warning.clone(),
             controller_first_discard: notes.first_discard.clone(),
             controller_messages: notes.messages.clone(),
+            param_changes: self.param_changes.clone(),
             ..Summary::default()
         };
         let end = RunEnd { truth: &self.truth };
@@ -684,6 +728,7 @@ impl Parts {
             q_true: vec![0.0; n],
             qd_true: vec![0.0; n],
             mimic_q_true: vec![0.0; n_mimic],
+            param_changes: Vec::new(),
             scene,
             out_dir,
             prepared: self.prepared,
@@ -706,15 +751,15 @@ fn manifest(
     prepared: &Prepared,
     plugin: PluginIdentity,
     layout: &Layout,
-) -> Result<Manifest, RunError> {
-    Ok(Manifest {
+) -> Manifest {
+    Manifest {
         forcelab_version: env!("CARGO_PKG_VERSION").into(),
         controller_abi: format!("{ABI_MAJOR}.{ABI_MINOR}"),
         scene_path: scene.path.clone(),
         scene_sha256: sha256_bytes(scene.text.as_bytes()),
         seed: scene.seed,
         urdf_path: scene.robot.urdf.clone(),
-        urdf_sha256: crate::outputs::sha256_file(&scene.robot.urdf)?,
+        urdf_sha256: prepared.urdf_sha256.clone(),
         plugin_sha256: plugin.sha256,
         plugin_path: plugin.path,
         plugin_name: plugin.name,
@@ -729,7 +774,7 @@ fn manifest(
         plugin: plugin.report,
         plot_channels: scene.output.plot_channels.clone(),
         warnings: prepared.all_warnings(),
-    })
+    }
 }
 
 /// Every `[output] plot_channels` entry must be a column of `log.csv`.

@@ -95,8 +95,7 @@ fn sensor_springs(scene: &Scene, model: &RobotModel, q0: &[f64]) -> Vec<Spring> 
         return Vec::new();
     };
     let (mass_kg, inertia_kg_m2) = rigid_load(model, joint.child, q0);
-    let linear = sensor
-        .stiffness_n_m
+    let linear = sensor.stiffness[..3]
         .iter()
         .enumerate()
         .map(|(axis, k)| Spring {
@@ -106,8 +105,7 @@ fn sensor_springs(scene: &Scene, model: &RobotModel, q0: &[f64]) -> Vec<Spring> 
             units: ("N/m", "kg"),
             what: "the tool side's",
         });
-    let angular = sensor
-        .stiffness_nm_rad
+    let angular = sensor.stiffness[3..]
         .iter()
         .zip(inertia_kg_m2)
         .enumerate()

@@ -29,11 +29,13 @@ use std::path::{Path, PathBuf};
 use toml::de::DeTable;
 
 pub use error::{line_column, SceneError};
+/// The SDK's command kind and parameter value, which `controller.command` and
+/// `[controller.params]` are read into (re-exported: one type each, the SDK's).
+pub use forcelab_sdk::{CommandKind, ParamValue};
 pub use locations::Locations;
 pub use model::{
-    CommandKind, ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping,
-    Hardening, Material, OutputSpec, ParamValue, Preset, Reference, RobotSpec, Safety, Scene,
-    SensorSpec, Timing,
+    ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping, Material,
+    OutputSpec, Preset, Reference, RobotSpec, Safety, Scene, Timing,
 };
 pub use profile::Profile;
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};

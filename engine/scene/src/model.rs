@@ -3,6 +3,9 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use forcelab_plant::{SensorJointConfig, SpringHardening};
+use forcelab_sdk::{CommandKind, ParamValue};
+
 use crate::profile::Profile;
 
 /// A validated scene: everything a run needs, with paths resolved against the scene directory.
@@ -87,11 +90,13 @@ pub struct Timing {
     pub physics_dt_s: f64,
     /// Physics steps per controller tick.
     pub steps_per_tick: u32,
-    /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`).
-    pub substeps: u32,
+    /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`;
+    /// default [`forcelab_plant::DEFAULT_SUBSTEPS`]).
+    pub substeps: usize,
     /// Gauss–Seidel iterations of the constraint solver per substep
-    /// (`timing.solver_iterations`; Rapier's `num_internal_pgs_iterations`).
-    pub solver_iterations: u32,
+    /// (`timing.solver_iterations`; Rapier's `num_internal_pgs_iterations`; default
+    /// [`forcelab_plant::DEFAULT_SOLVER_ITERATIONS`]).
+    pub solver_iterations: usize,
     /// How the plant integrates the velocity-product forces (`timing.coriolis`).
     pub coriolis: Coriolis,
     /// Compute latency: when the command of a tick is applied.
@@ -123,34 +128,9 @@ pub struct RobotSpec {
     /// Clamp initial joint positions outside the URDF limits into them (with a warning);
     /// off: such a start is an error.
     pub clamp_initial_q: bool,
-    /// The fixed joint made into a compliant 6-axis force/torque sensor, if any.
-    pub sensor: Option<SensorSpec>,
-}
-
-/// A fixed URDF joint modelled as a stiff spring-damper that measures force and torque.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SensorSpec {
-    /// The URDF fixed joint.
-    pub joint: String,
-    /// Translational stiffness along x y z of the joint frame, N/m.
-    pub stiffness_n_m: [f64; 3],
-    /// Rotational stiffness about x y z of the joint frame, N·m/rad.
-    pub stiffness_nm_rad: [f64; 3],
-    /// Translational damping along x y z, N·s/m.
-    pub damping_n_s_m: [f64; 3],
-    /// Rotational damping about x y z, N·m·s/rad.
-    pub damping_nm_s_rad: [f64; 3],
-}
-
-impl SensorSpec {
-    /// Default translational stiffness (Lord 15/50 / ATI Gamma stand-in), N/m.
-    pub const DEFAULT_STIFFNESS_N_M: [f64; 3] = [1.8e7, 9.1e6, 9.1e6];
-    /// Default rotational stiffness, N·m/rad.
-    pub const DEFAULT_STIFFNESS_NM_RAD: [f64; 3] = [1.6e4, 1.1e4, 1.1e4];
-    /// Default translational damping, N·s/m.
-    pub const DEFAULT_DAMPING_N_S_M: [f64; 3] = [130.0, 90.0, 90.0];
-    /// Default rotational damping, N·m·s/rad.
-    pub const DEFAULT_DAMPING_NM_S_RAD: [f64; 3] = [0.05, 0.075, 0.075];
+    /// The fixed joint made into a compliant 6-axis force/torque sensor, if any (the plant's
+    /// configuration of it, read straight from `[robot.sensor]`).
+    pub sensor: Option<SensorJointConfig>,
 }
 
 /// A named environment material.
@@ -193,9 +173,9 @@ impl Preset {
     }
 
     /// The preset's spring hardening, if its spring hardens.
-    pub fn hardening(self) -> Option<Hardening> {
+    pub fn hardening(self) -> Option<SpringHardening> {
         match self {
-            Preset::BubbleSheet => Some(Hardening {
+            Preset::BubbleSheet => Some(SpringHardening {
                 depth_m: 0.003,
                 stiffness_n_m: 2.0e6,
             }),
@@ -229,17 +209,7 @@ pub struct Material {
     /// Effective surface mass, kg.
     pub mass_kg: f64,
     /// Piecewise-linear hardening of the spring (`None`: linear).
-    pub hardening: Option<Hardening>,
-}
-
-/// A spring that hardens: stiffness k₁ (the material's) up to `depth_m` of compression x, then
-/// `stiffness_n_m`: force k₁·x for x ≤ x_h, k₁·x_h + k₂·(x − x_h) beyond (continuous).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hardening {
-    /// Compression at which the spring hardens (x_h), m (> 0).
-    pub depth_m: f64,
-    /// Stiffness beyond it (k₂), N/m (> 0).
-    pub stiffness_n_m: f64,
+    pub hardening: Option<SpringHardening>,
 }
 
 /// The block the tool touches.
@@ -304,28 +274,6 @@ pub struct FmuMapping {
     pub logging: bool,
 }
 
-/// What a controller's output means.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum CommandKind {
-    /// Joint torques (N·m) or forces (N).
-    JointTorque,
-    /// Joint velocities (rad/s or m/s).
-    JointRate,
-}
-
-/// One controller parameter.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ParamValue {
-    /// A number (TOML integers become numbers too).
-    Number(f64),
-    /// A boolean.
-    Bool(bool),
-    /// A string; for keys ending in `_path`, resolved against the scene directory.
-    Text(String),
-    /// An array of numbers.
-    Numbers(Vec<f64>),
-}
-
 /// A named reference channel the controller reads.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
@@ -362,7 +310,7 @@ pub enum EventAction {
         damping_n_s_m: Option<f64>,
         /// New hardening (`hardening_depth_m` with `hardened_stiffness_n_m`); `None` keeps the
         /// preset's when a preset is given, else the current one.
-        hardening: Option<Hardening>,
+        hardening: Option<SpringHardening>,
     },
     /// Replaces the profile of a reference channel.
     SetReference {

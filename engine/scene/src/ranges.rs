@@ -15,13 +15,9 @@ pub(crate) const DURATION_S: Bounds = Bounds::POSITIVE.at_most(MAX_DURATION_S);
 pub(crate) const CONTROL_RATE_HZ: Bounds = Bounds::between(1.0, 1e5);
 /// `timing.substeps`: Rapier substeps per physics step (its `num_solver_iterations`), 1 … 64.
 pub(crate) const SUBSTEPS: (u64, u64) = (1, 64);
-/// The default of `timing.substeps`: Rapier's.
-pub const DEFAULT_SUBSTEPS: u32 = 4;
 /// `timing.solver_iterations`: constraint-solver iterations per substep (Rapier's
 /// `num_internal_pgs_iterations`), 1 … 64.
 pub(crate) const SOLVER_ITERATIONS: (u64, u64) = (1, 64);
-/// The default of `timing.solver_iterations`: Rapier's.
-pub const DEFAULT_SOLVER_ITERATIONS: u32 = 1;
 /// Shortest `timing.physics_dt_s`, s (0.1 µs; the longest is the control period).
 pub(crate) const MIN_PHYSICS_DT_S: f64 = 1e-7;
 

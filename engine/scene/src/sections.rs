@@ -5,10 +5,12 @@ use std::path::PathBuf;
 
 use toml::de::DeValue;
 
+use forcelab_plant::{SensorJointConfig, SpringHardening};
+use forcelab_sdk::{CommandKind, ParamValue};
+
 use crate::error::quote;
 use crate::model::{
-    CommandKind, ControllerSpec, EnvironmentSpec, FmuMapping, Hardening, Material, OutputSpec,
-    ParamValue, Preset, RobotSpec, Safety, SensorSpec,
+    ControllerSpec, EnvironmentSpec, FmuMapping, Material, OutputSpec, Preset, RobotSpec, Safety,
 };
 use crate::ranges;
 use crate::reader::{Bounds, Ctx, Field, Result, Table};
@@ -61,37 +63,36 @@ fn joint_values(field: &Field<'_>, bounds: Bounds) -> Result<BTreeMap<String, f6
         .collect()
 }
 
-/// Reads `[robot.sensor]`.
-fn read_sensor(mut t: Table<'_>) -> Result<SensorSpec> {
-    let mut triple = |key, default, bounds| -> Result<[f64; 3]> {
-        Ok(t.opt_with(key, |f| f.fixed(bounds))?.unwrap_or(default))
+/// Reads `[robot.sensor]` into the plant's sensor joint: each of its six stiffnesses and
+/// dampings from a translational (x y z) and a rotational (x y z) key, the plant's default
+/// where a key is absent.
+fn read_sensor(mut t: Table<'_>) -> Result<SensorJointConfig> {
+    let mut axes = |mut values: [f64; 6], keys: [(&'static str, Bounds); 2]| -> Result<[f64; 6]> {
+        for ((key, bounds), part) in keys.into_iter().zip(values.chunks_exact_mut(3)) {
+            if let Some(given) = t.opt_with(key, |f| f.fixed::<3>(bounds))? {
+                part.copy_from_slice(&given);
+            }
+        }
+        Ok(values)
     };
-    let stiffness_n_m = triple(
-        "stiffness_n_m",
-        SensorSpec::DEFAULT_STIFFNESS_N_M,
-        ranges::SENSOR_STIFFNESS_N_M,
+    let stiffness = axes(
+        SensorJointConfig::DEFAULT_STIFFNESS,
+        [
+            ("stiffness_n_m", ranges::SENSOR_STIFFNESS_N_M),
+            ("stiffness_nm_rad", ranges::SENSOR_STIFFNESS_NM_RAD),
+        ],
     )?;
-    let stiffness_nm_rad = triple(
-        "stiffness_nm_rad",
-        SensorSpec::DEFAULT_STIFFNESS_NM_RAD,
-        ranges::SENSOR_STIFFNESS_NM_RAD,
+    let damping = axes(
+        SensorJointConfig::DEFAULT_DAMPING,
+        [
+            ("damping_n_s_m", ranges::SENSOR_DAMPING_N_S_M),
+            ("damping_nm_s_rad", ranges::SENSOR_DAMPING_NM_S_RAD),
+        ],
     )?;
-    let damping_n_s_m = triple(
-        "damping_n_s_m",
-        SensorSpec::DEFAULT_DAMPING_N_S_M,
-        ranges::SENSOR_DAMPING_N_S_M,
-    )?;
-    let damping_nm_s_rad = triple(
-        "damping_nm_s_rad",
-        SensorSpec::DEFAULT_DAMPING_NM_S_RAD,
-        ranges::SENSOR_DAMPING_NM_S_RAD,
-    )?;
-    let sensor = SensorSpec {
+    let sensor = SensorJointConfig {
         joint: t.req("joint")?.nonempty_text()?.to_string(),
-        stiffness_n_m,
-        stiffness_nm_rad,
-        damping_n_s_m,
-        damping_nm_s_rad,
+        stiffness,
+        damping,
     };
     t.finish()?;
     Ok(sensor)
@@ -122,13 +123,13 @@ pub(crate) fn damping(field: &Field<'_>) -> Result<f64> {
 
 /// `hardening_depth_m` (m, [`ranges::HARDENING_DEPTH_M`]) and `hardened_stiffness_n_m` (N/m,
 /// as [`stiffness`]) of table `t`: both or neither.
-pub(crate) fn hardening(t: &mut Table<'_>) -> Result<Option<Hardening>> {
+pub(crate) fn hardening(t: &mut Table<'_>) -> Result<Option<SpringHardening>> {
     let depth = t.opt("hardening_depth_m");
     let stiff = t.opt("hardened_stiffness_n_m");
     let depth_m = |f: &Field<'_>| f.number_in(ranges::HARDENING_DEPTH_M);
     match (depth, stiff) {
         (None, None) => Ok(None),
-        (Some(d), Some(k)) => Ok(Some(Hardening {
+        (Some(d), Some(k)) => Ok(Some(SpringHardening {
             depth_m: depth_m(&d)?,
             stiffness_n_m: stiffness(&k)?,
         })),

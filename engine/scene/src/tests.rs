@@ -6,6 +6,7 @@ use crate::*;
 use forcelab_devices::force_torque::Delivery;
 use forcelab_devices::latency::LatencySpec;
 use forcelab_devices::strain_gauge::StrainGaugeConfig;
+use forcelab_plant::{SensorJointConfig, SpringHardening};
 
 const FILE: &str = "scenes/demo/x.toml";
 
@@ -171,13 +172,13 @@ fn parses_a_full_example() {
     let sensor = r
         .sensor
         .as_ref()
-        .map(|s| (s.joint.as_str(), s.stiffness_n_m, s.damping_n_s_m));
+        .map(|s| (s.joint.as_str(), s.stiffness, s.damping));
     assert_eq!(
         sensor,
         Some((
             "tool_mount",
-            [1.0e7, 9.1e6, 9.1e6],
-            SensorSpec::DEFAULT_DAMPING_N_S_M
+            [1.0e7, 9.1e6, 9.1e6, 1.6e4, 1.1e4, 1.1e4],
+            SensorJointConfig::DEFAULT_DAMPING
         ))
     );
 
@@ -611,7 +612,7 @@ fn reads_environment_events() {
         preset: None,
         stiffness_n_m: None,
         damping_n_s_m: None,
-        hardening: Some(Hardening {
+        hardening: Some(SpringHardening {
             depth_m: 0.002,
             stiffness_n_m: 1e6,
         }),
@@ -629,7 +630,7 @@ fn reads_environment_hardening() {
         ));
         scene(&text).environment.map(|e| e.material.hardening)
     };
-    let sheet = Some(Hardening {
+    let sheet = Some(SpringHardening {
         depth_m: 0.003,
         stiffness_n_m: 2.0e6,
     });
@@ -640,7 +641,7 @@ fn reads_environment_hardening() {
         assert_eq!(p.hardening(), None, "{p:?}");
     }
     let own = "hardening_depth_m = 0.001\nhardened_stiffness_n_m = 3e5\n";
-    let expected = Some(Some(Hardening {
+    let expected = Some(Some(SpringHardening {
         depth_m: 0.001,
         stiffness_n_m: 3e5,
     }));

@@ -1,9 +1,10 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
+use forcelab_plant::{DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS};
+
 use crate::model::{Coriolis, Timing};
 use crate::ranges::{
-    CONTROL_RATE_HZ, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS, MAX_PHYSICS_STEPS,
-    MIN_PHYSICS_DT_S, SOLVER_ITERATIONS, SUBSTEPS,
+    CONTROL_RATE_HZ, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SOLVER_ITERATIONS, SUBSTEPS,
 };
 use crate::reader::{number_text, Bounds, Field, Result, Table};
 
@@ -14,10 +15,9 @@ const RATIO_TOLERANCE: f64 = 1e-9;
 /// Most physics steps per control tick accepted.
 const MAX_STEPS_PER_TICK: f64 = 1e6;
 
-/// Reads and checks `[timing]` for a scene of `duration_s` (read from `duration`): at least
-/// one control period long, and at most [`MAX_PHYSICS_STEPS`] physics steps.
-/// `timing.substeps`: a whole number in [`SUBSTEPS`], default [`DEFAULT_SUBSTEPS`].
-fn read_substeps(table: &mut Table<'_>) -> Result<u32> {
+/// `timing.substeps`: a whole number in [`SUBSTEPS`], default the plant's
+/// [`DEFAULT_SUBSTEPS`].
+fn read_substeps(table: &mut Table<'_>) -> Result<usize> {
     read_count(
         table,
         "substeps",
@@ -27,9 +27,9 @@ fn read_substeps(table: &mut Table<'_>) -> Result<u32> {
     )
 }
 
-/// `timing.solver_iterations`: a whole number in [`SOLVER_ITERATIONS`], default
+/// `timing.solver_iterations`: a whole number in [`SOLVER_ITERATIONS`], default the plant's
 /// [`DEFAULT_SOLVER_ITERATIONS`].
-fn read_solver_iterations(table: &mut Table<'_>) -> Result<u32> {
+fn read_solver_iterations(table: &mut Table<'_>) -> Result<usize> {
     read_count(
         table,
         "solver_iterations",
@@ -45,9 +45,9 @@ fn read_count(
     table: &mut Table<'_>,
     key: &'static str,
     (lo, hi): (u64, u64),
-    default: u32,
+    default: usize,
     what: &str,
-) -> Result<u32> {
+) -> Result<usize> {
     let Some(field) = table.opt(key) else {
         return Ok(default);
     };
@@ -57,8 +57,8 @@ fn read_count(
             "{n} {key}: must be a whole number from {lo} to {hi} ({what}; default {default})"
         )));
     }
-    // `hi` fits a u32.
-    Ok(n as u32)
+    // `hi` fits a usize.
+    Ok(n as usize)
 }
 
 /// `timing.coriolis`: `"explicit"` (default) or `"semi_implicit"`.
@@ -76,6 +76,8 @@ fn read_coriolis(table: &mut Table<'_>) -> Result<Coriolis> {
     }
 }
 
+/// Reads and checks `[timing]` for a scene of `duration_s` (read from `duration`): at least
+/// one control period long, and at most [`MAX_PHYSICS_STEPS`] physics steps.
 pub(crate) fn read_timing(
     mut table: Table<'_>,
     duration: &Field<'_>,

@@ -6,8 +6,8 @@
 use super::exit::{signal_meaning, signal_name, ExitClass};
 use super::parent::{End, Kill, STEP_GRACE, WALL_GRACE};
 use crate::jobs::Job;
-use crate::plot_cmd::plot_run;
 use anyhow::{Context, Result};
+use forcelab_runtime::plot_run;
 use forcelab_runtime::{write_json, Summary};
 use std::fs::OpenOptions;
 use std::io::{Read, Seek, SeekFrom, Write};

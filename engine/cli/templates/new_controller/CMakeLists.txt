@@ -15,4 +15,4 @@ set_target_properties({{name}} PROPERTIES
   {{cmake_lang}}_EXTENSIONS OFF
   {{cmake_lang}}_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_compile_options({{name}} PRIVATE -Wall -Wextra -Werror){{cmake_libs}}
+target_compile_options({{name}} PRIVATE -Wall -Wextra -Werror -pedantic){{cmake_libs}}

@@ -1,7 +1,7 @@
 # Builds build/lib{{name}}.so, the file scene.toml loads: `make` (`make clean` removes build/).
 # The flags every forcelab plugin is held to; only the FL_EXPORT descriptor symbol is exported.
 {{compiler}} ?= {{default_compiler}}
-FLAGS := {{std}} -O2 -fPIC -shared -fvisibility=hidden -Wall -Wextra -Werror -Iinclude
+FLAGS := {{std}} -O2 -fPIC -shared -fvisibility=hidden -Wall -Wextra -Werror -pedantic -Iinclude
 LIB := build/lib{{name}}.so
 
 $(LIB): {{source}} $(wildcard include/*.h include/*.hpp)

@@ -7,9 +7,10 @@ use super::mapping::{map, MappingInput, Source};
 use super::model_description::ModelDescription;
 use super::FmuError;
 use crate::error::HostError;
-use crate::instance::{PluginChannel, StepOutcome};
+use crate::instance::StepOutcome;
 use crate::measurement::Measurement;
 use forcelab_scene::Scene;
+use forcelab_sdk::Channel;
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
 
@@ -40,7 +41,7 @@ pub struct FmuInstance {
     input_vrs: Vec<u32>,
     input_values: Vec<f64>,
     command_vrs: Vec<u32>,
-    channels: Vec<PluginChannel>,
+    channels: Vec<Channel>,
     channel_vrs: Vec<u32>,
     control_period_s: f64,
     /// In step mode (initialisation done), so `fmi3Terminate` is allowed.
@@ -260,7 +261,7 @@ impl FmuInstance {
     }
 
     /// The logged outputs, as plugin channels.
-    pub fn channels(&self) -> &[PluginChannel] {
+    pub fn channels(&self) -> &[Channel] {
         &self.channels
     }
 

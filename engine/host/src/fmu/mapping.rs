@@ -3,8 +3,8 @@
 
 use super::model_description::{Causality, ModelDescription, Variable};
 use super::FmuError;
-use crate::instance::PluginChannel;
-use forcelab_scene::{CommandKind, ParamValue, Scene};
+use forcelab_scene::Scene;
+use forcelab_sdk::{Channel, CommandKind, ParamValue};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -29,7 +29,7 @@ pub struct Mapping {
     /// One output per joint, in joint order.
     pub commands: Vec<u32>,
     /// The outputs logged as plugin channels.
-    pub channels: Vec<(PluginChannel, u32)>,
+    pub channels: Vec<(Channel, u32)>,
     /// The parameters set during initialisation.
     pub params: Vec<(u32, f64)>,
 }
@@ -296,18 +296,8 @@ fn inputs(input: &MappingInput<'_>) -> Result<Vec<(Source, u32)>, FmuError> {
 
 /// The channel name of a variable: its name with every character outside `[A-Za-z0-9_]`
 /// made `_`; its unit where that is a valid channel unit, else none.
-fn channel_of(v: &Variable) -> PluginChannel {
-    let name = v
-        .name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
+fn channel_of(v: &Variable) -> Channel {
+    let name = Channel::sanitize(&v.name);
     let unit = v
         .unit
         .clone()
@@ -316,19 +306,12 @@ fn channel_of(v: &Variable) -> PluginChannel {
                 .all(|c| c.is_ascii_graphic() && c != ',' && c != '"')
         })
         .unwrap_or_default();
-    PluginChannel {
-        name,
-        unit,
-        role: forcelab_sdk::abi::FL_ROLE_NONE,
-    }
+    Channel::new(name, unit)
 }
 
 /// The logged outputs: `controller.fmu.log`, else every scalar Float64 output that is no
 /// command.
-fn channels(
-    input: &MappingInput<'_>,
-    commands: &[u32],
-) -> Result<Vec<(PluginChannel, u32)>, FmuError> {
+fn channels(input: &MappingInput<'_>, commands: &[u32]) -> Result<Vec<(Channel, u32)>, FmuError> {
     match &input.scene.controller.fmu.log {
         Some(names) => names
             .iter()
