@@ -2,11 +2,12 @@
 //! wrong ABI version (`tests/fixtures/wrong_abi.c`), a library without the descriptor symbol
 //! (`tests/fixtures/no_symbol.c`) and one that exports it under its C++-mangled name
 //! (`tests/fixtures/cpp_mangled.c`), and a C plugin declaring forbidden log channels
-//! (`tests/fixtures/bad_channel.c`), and the C joint PD as built against ABI 1.0 and 1.1 with
-//! those versions' frozen headers (`tests/fixtures/abi_1_0/`, `abi_1_1/`, `abi_1_2/`). Their paths reach
-//! the tests as `FORCELAB_TEST_WRONG_ABI_SO`, `FORCELAB_TEST_NO_SYMBOL_SO`,
-//! `FORCELAB_TEST_CPP_MANGLED_SO`, `FORCELAB_TEST_BAD_CHANNEL_SO`, `FORCELAB_TEST_ABI_1_0_SO` and
-//! `FORCELAB_TEST_ABI_1_1_SO`.
+//! (`tests/fixtures/bad_channel.c`), one whose descriptor function returns NULL
+//! (`null_descriptor.c`), one whose create fails silently (`silent_create.c`), and the C joint
+//! PD as built against ABI 1.0, 1.1 and 1.2 with those versions' frozen headers
+//! (`tests/fixtures/abi_1_0/`, `abi_1_1/`, `abi_1_2/`). Their paths reach the tests as
+//! `FORCELAB_TEST_<NAME>_SO` (`WRONG_ABI`, `NO_SYMBOL`, `CPP_MANGLED`, `BAD_CHANNEL`,
+//! `NULL_DESCRIPTOR`, `SILENT_CREATE`, `ABI_1_0`, `ABI_1_1`, `ABI_1_2`).
 
 use c_plugin_build::{compile_shared, env_path, library_name};
 
@@ -22,6 +23,8 @@ fn main() {
         ("no_symbol", "FORCELAB_TEST_NO_SYMBOL_SO"),
         ("cpp_mangled", "FORCELAB_TEST_CPP_MANGLED_SO"),
         ("bad_channel", "FORCELAB_TEST_BAD_CHANNEL_SO"),
+        ("null_descriptor", "FORCELAB_TEST_NULL_DESCRIPTOR_SO"),
+        ("silent_create", "FORCELAB_TEST_SILENT_CREATE_SO"),
         ("abi_1_0/c_joint_pd", "FORCELAB_TEST_ABI_1_0_SO"),
         ("abi_1_1/c_joint_pd", "FORCELAB_TEST_ABI_1_1_SO"),
         ("abi_1_2/c_joint_pd", "FORCELAB_TEST_ABI_1_2_SO"),

@@ -259,6 +259,38 @@ fn plugin_built_for_another_abi_is_refused() {
 }
 
 #[test]
+fn a_null_descriptor_is_named_as_such() {
+    let dir = TempDir::new("null_descriptor");
+    let lib = env!("FORCELAB_TEST_NULL_DESCRIPTOR_SO");
+    let err = plugin_fails(&dir, lib);
+    assert_contains(
+        &err,
+        &[lib, "`forcelab_controller_descriptor()` returned NULL"],
+    );
+    assert!(!err.contains("struct_size 0"), "{err}");
+}
+
+#[test]
+fn a_create_that_fails_silently_is_told_apart() {
+    let dir = TempDir::new("silent_create");
+    let lib = env!("FORCELAB_TEST_SILENT_CREATE_SO");
+    let err = plugin_fails(&dir, lib);
+    assert_contains(
+        &err,
+        &["controller `silent_create` failed to create (Error): it gave no message"],
+    );
+    let rest = format!(
+        "[controller]\nplugin = {}\n\n[controller.params]\nok_but_null = true",
+        toml_path(Path::new(lib))
+    );
+    let err = run_fails(&dir, &scene("s2", &beam_urdf(), &rest));
+    assert_contains(
+        &err,
+        &["failed to create (OK): it returned success but left *instance NULL"],
+    );
+}
+
+#[test]
 fn library_without_the_descriptor_symbol_is_refused() {
     let dir = TempDir::new("symbol");
     let lib = env!("FORCELAB_TEST_NO_SYMBOL_SO");

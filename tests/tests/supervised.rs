@@ -8,8 +8,10 @@
 //! (`--timeout`, `safety.max_wall_s`), SIGINT and SIGTERM sent to a real run, a second SIGINT
 //! while a step hangs, the exit statuses of errors and bad input, and `--in-process`.
 //!
-//! The crashing scenes pace their steps (`pace_ms`) so that the run has flushed rows of its
-//! log before the fault (the log is flushed every 0.25 s of wall time).
+//! Every row of a tick the plugin returned from reaches the file before its next step, so a
+//! crash at tick 300 leaves exactly 300 rows, however fast the run; the hangs start early
+//! (tick 20) and the signals go once the log holds those rows, so that no test races the
+//! machine's speed.
 
 use forcelab_tests::{
     beam_scene, binary_path, read_summary, repo_root, require_plugins, Csv, TempDir,
@@ -31,14 +33,42 @@ fn scene(duration_s: f64, controller: &str, params: &str, tail: &str) -> String 
     )
 }
 
-/// A fault at tick 300, after 300 steps of 1 ms (the log has been flushed by then).
+/// A fault at tick 300 (unpaced: the rows before it are kept however fast the run goes).
 fn fault(mode: &str, extra: &str) -> String {
     scene(
         2.0,
         "",
-        &format!("mode = \"{mode}\"\nat_tick = 300\npace_ms = 1.0\n{extra}"),
+        &format!("mode = \"{mode}\"\nat_tick = 300\n{extra}"),
         "",
     )
+}
+
+/// A step that hangs from tick 20, the steps before it paced at 1 ms.
+fn hang(controller: &str, duration_s: f64) -> String {
+    scene(
+        duration_s,
+        controller,
+        "mode = \"hang\"\nat_tick = 20\npace_ms = 1.0",
+        "",
+    )
+}
+
+/// Waits until `out/log.csv` holds at least `rows` rows.
+fn wait_for_rows(out: &Path, rows: usize) {
+    let deadline = Instant::now() + Duration::from_secs(30);
+    loop {
+        let lines = std::fs::read(out.join("log.csv"))
+            .map(|t| t.iter().filter(|&&b| b == b'\n').count())
+            .unwrap_or(0);
+        if lines > rows {
+            return;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "log.csv never reached {rows} rows"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
 }
 
 /// What one command did.
@@ -139,7 +169,7 @@ fn tick_named(error: &str) -> u64 {
 }
 
 /// A crash at tick 300 in step: exit 3, status crashed, the signal or exit status and the
-/// plugin named with the last tick reported (at most 299, the summary agreeing), whole rows.
+/// plugin named with the last row (tick 299, the summary agreeing), all 300 rows kept whole.
 fn assert_crash_in_step(mode: &str, extra: &str, parts: &[&str]) -> Ran {
     let dir = TempDir::new(mode);
     let ran = run(&dir, &fault(mode, extra), &[]);
@@ -147,21 +177,12 @@ fn assert_crash_in_step(mode: &str, extra: &str, parts: &[&str]) -> Ran {
     all.extend_from_slice(parts);
     let (summary, log) = assert_end(&ran, 3, "crashed", &all);
     let error = summary["error"].as_str().unwrap_or_default();
-    let tick = tick_named(error);
-    assert!(
-        tick < 300 && summary["control_ticks"] == tick + 1,
-        "{summary}"
-    );
+    assert_eq!(tick_named(error), 299, "{error}");
+    assert!(error.contains("the last row of log.csv"), "{error}");
+    assert_eq!(log.rows.len(), 300, "every tick before the fault at 300");
+    assert_eq!(summary["control_ticks"], 300, "{summary}");
     let time_s = summary["sim_time_s"].as_f64().unwrap_or(f64::NAN);
-    assert!(
-        (time_s - (tick + 1) as f64 * 1e-3).abs() < 1e-9,
-        "{summary}"
-    );
-    assert!(
-        (1..=300).contains(&log.rows.len()),
-        "{} rows before the fault at tick 300",
-        log.rows.len()
-    );
+    assert!((time_s - 0.3).abs() < 1e-9, "{summary}");
     ran
 }
 
@@ -261,12 +282,7 @@ fn segfault_in_create_is_a_crash_of_run_and_of_check() {
 #[test]
 fn a_hung_step_is_killed_after_max_step_ms_and_the_grace() {
     let dir = TempDir::new("hang");
-    let text = scene(
-        2.0,
-        "max_step_ms = 50",
-        "mode = \"hang\"\nat_tick = 300\npace_ms = 1.0",
-        "",
-    );
+    let text = hang("max_step_ms = 50", 2.0);
     let started = Instant::now();
     let ran = run(&dir, &text, &[]);
     let (summary, _) = assert_end(
@@ -277,11 +293,39 @@ fn a_hung_step_is_killed_after_max_step_ms_and_the_grace() {
             "controller `test_faults`",
             "did not return from step",
             "controller.max_step_ms = 50 ms + 1 s grace",
+            "after tick 19",
             "killed with SIGKILL",
         ],
     );
-    assert!(tick_named(summary["error"].as_str().unwrap_or_default()) < 300);
+    assert_eq!(
+        tick_named(summary["error"].as_str().unwrap_or_default()),
+        19
+    );
+    assert_eq!(summary["control_ticks"], 20);
     assert!(started.elapsed() < Duration::from_secs(20));
+}
+
+#[test]
+fn a_hung_step_without_any_limit_is_killed_at_the_default_deadline() {
+    let dir = TempDir::new("hang_default");
+    let started = Instant::now();
+    let ran = run(&dir, &hang("", 2.0), &[]);
+    let (summary, log) = assert_end(
+        &ran,
+        4,
+        "timeout",
+        &[
+            "did not return from step",
+            "the default step deadline 10 s, the larger of 10 s and 1000 control periods",
+            "killed with SIGKILL",
+            "after tick 19",
+        ],
+    );
+    assert_eq!(log.rows.len(), 20);
+    assert_eq!(summary["control_ticks"], 20);
+    let manifest = forcelab_tests::read_manifest(&ran.out);
+    assert_eq!(manifest["step_deadline_s"], 10.0);
+    assert!(started.elapsed() >= Duration::from_secs(10));
 }
 
 #[test]
@@ -331,8 +375,7 @@ fn wall_clock_limits_stop_the_run_at_a_tick() {
 #[test]
 fn timeout_kills_a_hung_step_without_max_step_ms() {
     let dir = TempDir::new("timeout_hang");
-    let text = scene(2.0, "", "mode = \"hang\"\nat_tick = 300\npace_ms = 1.0", "");
-    let ran = run(&dir, &text, &["--timeout", "0.5"]);
+    let ran = run(&dir, &hang("", 2.0), &["--timeout", "0.5"]);
     assert_end(
         &ran,
         4,
@@ -413,12 +456,9 @@ fn sigterm_stops_a_run_at_the_next_tick() {
 #[test]
 fn a_second_sigint_kills_a_hung_run_and_keeps_whole_rows() {
     let dir = TempDir::new("second_sigint");
-    // The step hangs from tick 300 (0.3 s in); the first SIGINT cannot be obeyed.
-    let (child, out) = start_run(
-        &dir,
-        &scene(2.0, "", "mode = \"hang\"\nat_tick = 300\npace_ms = 1.0", ""),
-        Duration::from_millis(600),
-    );
+    // The step hangs from tick 20; the first SIGINT cannot be obeyed.
+    let (child, out) = start_run(&dir, &hang("", 30.0), Duration::ZERO);
+    wait_for_rows(&out, 20);
     send(&child, "INT");
     std::thread::sleep(Duration::from_millis(300));
     send(&child, "INT");
@@ -430,7 +470,40 @@ fn a_second_sigint_kills_a_hung_run_and_keeps_whole_rows() {
         "interrupted",
         &["interrupted by SIGINT, then killed with SIGKILL at a second signal"],
     );
-    assert!(tick_named(summary["error"].as_str().unwrap_or_default()) < 300);
+    assert_eq!(
+        tick_named(summary["error"].as_str().unwrap_or_default()),
+        19
+    );
+}
+
+#[test]
+fn sigterm_to_a_hung_run_ends_it_after_the_grace_with_its_rows() {
+    let dir = TempDir::new("term_hung");
+    // What `timeout 60 forcelab run` does to a step that never returns.
+    let (child, out) = start_run(&dir, &hang("", 30.0), Duration::ZERO);
+    wait_for_rows(&out, 20);
+    let sent = Instant::now();
+    send(&child, "TERM");
+    let output = child.wait_with_output().expect("wait");
+    let waited = sent.elapsed();
+    let ran = Ran::of(&output, out);
+    let (summary, log) = assert_end(
+        &ran,
+        143,
+        "interrupted",
+        &[
+            "interrupted by SIGTERM",
+            "did not reach the end of its tick within 2 s",
+            "killed with SIGKILL",
+            "after tick 19",
+        ],
+    );
+    assert_eq!(log.rows.len(), 20);
+    assert_eq!(summary["control_ticks"], 20);
+    assert!(
+        waited >= Duration::from_secs(2) && waited < Duration::from_secs(15),
+        "{waited:?}"
+    );
 }
 
 // ---- exit statuses and the in-process mode ----------------------------------------------------
@@ -455,6 +528,32 @@ fn exit_statuses_tell_errors_from_bad_input() {
         !ok.stdout.contains('\u{1f}'),
         "reports stay between the processes"
     );
+}
+
+#[test]
+fn a_report_lost_on_a_full_standard_output_is_a_failure() {
+    let full = Path::new("/dev/full");
+    if !full.exists() {
+        return;
+    }
+    let dir = TempDir::new("dev_full");
+    let scene = dir.write("scene.toml", &scene(0.05, "", "", ""));
+    for in_process in [false, true] {
+        let mut cmd = command(&["check".as_ref(), scene.as_os_str()]);
+        if in_process {
+            cmd.arg("--in-process");
+        }
+        let out = cmd
+            .stdout(std::fs::File::create(full).expect("/dev/full"))
+            .output()
+            .expect("forcelab check");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "in-process {in_process}: {stderr}");
+        assert!(
+            stderr.contains("cannot write to standard output: No space left on device"),
+            "{stderr}"
+        );
+    }
 }
 
 #[test]

@@ -47,12 +47,17 @@ pub fn run(
     let recorder = target.map(|t| VideoRecorder::new(scene, video.overrides.apply(scene), t));
     // The run draws plot.png at its end, of a failed run's partial log too.
     let (result, video) = run_filmed(scene, &options, quiet, recorder, watch);
-    let report = result.with_context(|| {
-        format!(
-            "run of {} failed; what was written so far is in {}",
+    let report = result.map_err(|e| {
+        let ended = match e {
+            RunError::Interrupted { .. } => "was interrupted",
+            RunError::Timeout { .. } => "timed out",
+            _ => "failed",
+        };
+        anyhow::Error::new(e).context(format!(
+            "run of {} {ended}; what was written so far is in {}",
             scene_path.display(),
             dir.display()
-        )
+        ))
     });
     if let Ok(report) = &report {
         print_report(&scene.name, report);

@@ -136,7 +136,19 @@ enum BenchTarget {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().command {
+    let code = command(Cli::parse().command);
+    match output::stdout_error() {
+        Some(e) if code == ExitCode::SUCCESS => {
+            eprintln!("error: cannot write to standard output: {e}");
+            ExitCode::FAILURE
+        }
+        _ => code,
+    }
+}
+
+/// Does the command; its exit status.
+fn command(command: Command) -> ExitCode {
+    match command {
         Command::Run(args) => supervise::main(Job::Run(args)),
         Command::Render(args) => supervise::main(Job::Render(args)),
         Command::Check(args) => supervise::main(Job::Check(args)),

@@ -48,7 +48,13 @@ pub enum HostError {
         /// The host's minor version.
         host_minor: u16,
     },
-    /// The descriptor is null, smaller than ABI 1.0's, or lacks an entry point.
+    /// The descriptor function returned NULL.
+    #[error("plugin {}: `forcelab_controller_descriptor()` returned NULL; it must return a pointer to a static fl_descriptor (forcelab_controller.h)", .path.display())]
+    NullDescriptor {
+        /// The library path.
+        path: PathBuf,
+    },
+    /// The descriptor is smaller than ABI 1.0's, or lacks an entry point.
     #[error("plugin {}: bad descriptor (struct_size {found}, ABI 1.0 needs {expected}{})", .path.display(), .missing.map(|m| format!("; entry point `{m}` is null")).unwrap_or_default())]
     BadDescriptor {
         /// The library path.
@@ -81,7 +87,7 @@ pub enum HostError {
         value: String,
     },
     /// create failed.
-    #[error("controller `{plugin}` failed to create ({status}): {message}")]
+    #[error("controller `{plugin}` failed to create ({status}): {}", if .message.is_empty() { "it gave no message (create writes one into its message buffer on failure)" } else { .message.as_str() })]
     CreateFailed {
         /// Plugin name.
         plugin: String,

@@ -93,11 +93,18 @@ impl PluginInstance {
                 message.len(),
             )
         };
-        if status != FL_OK && status != FL_WARNING || instance.is_null() {
+        if status != FL_OK && status != FL_WARNING {
             return Err(HostError::CreateFailed {
                 plugin,
                 status: status_name(status),
                 message: buffer_text(&message),
+            });
+        }
+        if instance.is_null() {
+            return Err(HostError::CreateFailed {
+                plugin,
+                status: status_name(status),
+                message: "it returned success but left *instance NULL (create must set it)".into(),
             });
         }
         // SAFETY: on success the plugin hands back n_channels declarations and n_routines

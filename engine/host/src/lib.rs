@@ -13,9 +13,12 @@
 //! - `measurement`: what a controller gets at a tick.
 //! - `notes`, `step_times`: the step bookkeeping (Warning/Discard answers, step wall times).
 //! - `plugin_report`: what the plugin declared, in words.
+//! - `crash_safe_file`: the file a run's log goes to, whose bytes outlive a plugin that kills
+//!   the process.
 //! - `error`: [`HostError`].
 
 pub mod controller;
+pub mod crash_safe_file;
 pub mod declared_params;
 pub mod error;
 pub mod fmu;
@@ -29,6 +32,7 @@ pub mod step_times;
 mod storage;
 
 pub use controller::{ControllerBackend, ControllerInstance};
+pub use crash_safe_file::CrashSafeFile;
 pub use error::{status_name, HostError};
 pub use fmu::{FmuError, FmuInstance, FmuSetup};
 pub use instance::{InstanceSetup, PluginInstance, StepOutcome};

@@ -276,7 +276,9 @@ fn read_descriptor(path: &Path, raw: *const FlDescriptor) -> Result<FlDescriptor
         missing: None,
     };
     if raw.is_null() {
-        return Err(bad(0));
+        return Err(HostError::NullDescriptor {
+            path: path.to_path_buf(),
+        });
     }
     // SAFETY: the first three fields (u32, u16, u16) are common to every ABI version; they are
     // read before anything else, through a pointer the plugin returned as its descriptor.

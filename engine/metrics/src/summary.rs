@@ -119,9 +119,10 @@ pub struct Summary {
     pub stopped_early: bool,
     /// The processor budget, when the scene has a `[processor]` table (else null).
     pub processor: Option<ProcessorReport>,
-    /// Lag of the plugin's `ctl_MezXVel_m_s` behind `true_tool_vel_m_s`, s (cross-correlation
-    /// peak over 0…50 ms after first contact; null without that channel, a tool link, an
-    /// environment or a contact). See `engine/runtime/SCHEMA.md`.
+    /// Lag of the plugin's channel of role `axis_velocity` (`explicit_force`'s
+    /// `ctl_MezXVel_m_s`) behind `true_tool_vel_m_s`, s (cross-correlation peak over 0…50 ms
+    /// after first contact; null without that channel, a tool link, an environment or a
+    /// contact). See `engine/runtime/SCHEMA.md`.
     pub velocity_lag_s: Option<f64>,
     /// Dominant frequency of the true contact force after first contact, Hz (null as above).
     pub oscillation_hz: Option<f64>,

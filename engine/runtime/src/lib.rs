@@ -52,7 +52,10 @@ pub use forcelab_metrics::{
     Channel, ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
 };
 pub use observer::{Interruption, Quiet, RunObserver, StepView};
-pub use options::{output_dir, GivenController, RunOptions, RunReport};
+pub use options::{
+    output_dir, GivenController, RunOptions, RunReport, StepDeadline, DEFAULT_STEP_DEADLINE_MIN_S,
+    DEFAULT_STEP_DEADLINE_PERIODS,
+};
 pub use outputs::{write_json, Manifest};
 pub use run::{check_scene, run_scene, SceneCheck};
 pub use run_plot::{plot_log, plot_run};

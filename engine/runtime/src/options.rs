@@ -47,3 +47,54 @@ pub fn output_dir(scene: &Scene, options: &RunOptions) -> PathBuf {
         .or_else(|| scene.output.dir.clone())
         .unwrap_or_else(|| PathBuf::from("out").join(&scene.name))
 }
+
+/// The shortest default step deadline, s (see [`StepDeadline::of`]).
+pub const DEFAULT_STEP_DEADLINE_MIN_S: f64 = 10.0;
+
+/// Control periods in the default step deadline (see [`StepDeadline::of`]).
+pub const DEFAULT_STEP_DEADLINE_PERIODS: f64 = 1000.0;
+
+/// How long one controller step may take before the supervising process kills a run that is
+/// still inside it (`manifest.json`'s `step_deadline_s`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepDeadline {
+    /// The deadline, s.
+    pub seconds: f64,
+    /// The scene's `controller.max_step_ms` it comes from, if it does (else it is the
+    /// default).
+    pub max_step_ms: Option<f64>,
+}
+
+impl StepDeadline {
+    /// The scene's `controller.max_step_ms`, else the default: the larger of
+    /// [`DEFAULT_STEP_DEADLINE_MIN_S`] (10 s) and [`DEFAULT_STEP_DEADLINE_PERIODS`] (1,000)
+    /// control periods. Long enough that no working controller meets it (a step of 10 s is
+    /// 10,000 times the papers' slowest 1 ms), short enough that a step that never returns is
+    /// ended within seconds instead of never.
+    pub fn of(scene: &Scene) -> Self {
+        match scene.controller.max_step_ms {
+            Some(ms) => Self {
+                seconds: ms / 1e3,
+                max_step_ms: Some(ms),
+            },
+            None => Self {
+                seconds: DEFAULT_STEP_DEADLINE_MIN_S
+                    .max(DEFAULT_STEP_DEADLINE_PERIODS * scene.timing.control_period_s),
+                max_step_ms: None,
+            },
+        }
+    }
+
+    /// Where it comes from, in words: `controller.max_step_ms = 50 ms`, or the default's rule.
+    pub fn source(&self) -> String {
+        if let Some(ms) = self.max_step_ms {
+            format!("controller.max_step_ms = {ms} ms")
+        } else {
+            format!(
+                "the default step deadline {} s, the larger of {DEFAULT_STEP_DEADLINE_MIN_S} s \
+                 and {DEFAULT_STEP_DEADLINE_PERIODS} control periods (set controller.max_step_ms)",
+                self.seconds
+            )
+        }
+    }
+}

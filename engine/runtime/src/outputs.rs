@@ -44,6 +44,11 @@ pub struct Manifest {
     pub solver_iterations: usize,
     /// How the velocity-product forces are integrated (`timing.coriolis`).
     pub coriolis: &'static str,
+    /// How long one controller step may take before the supervising process kills the run,
+    /// s: `controller.max_step_ms`, else the default (see `step_deadline_source`).
+    pub step_deadline_s: f64,
+    /// Where `step_deadline_s` comes from, in words.
+    pub step_deadline_source: String,
     /// The columns of `log.csv` with their units (written as `{name, unit}`: a column has no
     /// role).
     #[serde(serialize_with = "names_and_units")]

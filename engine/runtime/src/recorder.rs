@@ -1,23 +1,24 @@
 //! The recorder: channels declared up front (name, unit), then one CSV row per control tick,
 //! streamed to disk. Each value is written in Rust's shortest round-trip digits, plain
 //! (`0.25`) or, for magnitudes below 1e-6 or from 1e21 on, with an exponent (`4.2e-39`), so the
-//! same run gives the same bytes and a number never takes 40 digits. Rows are written whole: a row is formatted in full
-//! before it goes to the file, and the file is flushed at least every
-//! [`FLUSH_INTERVAL_S`] of wall time and at every end of a run, so a killed run leaves a CSV
-//! readable up to its last flush (with at most the last row torn, which the supervisor trims).
+//! //! same run gives the same bytes and a number never takes 40 digits. Rows are written whole: a
+//! row is formatted in full before it goes to the file.
+//!
+//! Every row is the operating system's as soon as it is written (a shared map of the file,
+//! [`CrashSafeFile`], no system call per row): a plugin that crashes, aborts, exits or is
+//! killed in a step loses no row of a tick it returned from. The file is synced to the disk
+//! (`fdatasync`) at least every [`SYNC_INTERVAL_S`] of wall time and at every end of a run, so a
+//! power cut loses at most that much.
 
 use crate::error::RunError;
+use forcelab_host::CrashSafeFile;
 use forcelab_metrics::{Channel, Layout, Row};
-use std::fs::{File, OpenOptions};
-use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// Longest wall time between two flushes of `log.csv` while a run goes, s.
-pub const FLUSH_INTERVAL_S: f64 = 0.25;
-
-/// Capacity of the file buffer, bytes (rows are smaller, so it flushes at row boundaries).
-const BUFFER_BYTES: usize = 1 << 16;
+/// Longest wall time between two syncs of `log.csv` to the disk while a run goes, s.
+pub const SYNC_INTERVAL_S: f64 = 0.25;
 
 /// Room that cutting a log back after a full disk frees for the files written after it
 /// (`summary.json`, about 1.5 KiB), bytes: the rows of the log's last 64 KiB are dropped.
@@ -42,21 +43,17 @@ pub fn push_number(out: &mut Vec<u8>, v: f64) {
     };
 }
 
-/// Streams rows of a fixed set of channels to a CSV file. After a write error (a full disk)
-/// the file is cut back to whole rows, [`CUT_BACK_RESERVE_BYTES`] short of those it held (so
-/// that the run's summary fits), so it never ends in a torn row, and later writes fail.
+/// Streams rows of a fixed set of channels to a CSV file, through a
+/// [`CrashSafeFile`] (every row the kernel's as soon as it is written). After a write error
+/// (a full disk) the file is cut back to whole rows, [`CUT_BACK_RESERVE_BYTES`] short of
+/// those it held (so that the run's summary fits), so it never ends in a torn row, and later
+/// writes fail.
 pub struct CsvRecorder {
-    /// The buffered file; `None` once a write failed.
-    out: Option<BufWriter<File>>,
+    /// The file; `None` once a write failed.
+    out: Option<CrashSafeFile>,
     width: usize,
     /// The row being formatted (reused: no allocation per row once it has grown).
     line: Vec<u8>,
-    /// Bytes of whole lines handed to the buffer.
-    written_bytes: u64,
-    /// Bytes of whole lines known to be in the file: those handed to the buffer less those it
-    /// still holds, after the last write or flush that succeeded (the buffer writes only whole
-    /// lines, rows being shorter than it).
-    file_bytes: u64,
     /// Bytes of the header line.
     header_bytes: u64,
 }
@@ -66,21 +63,15 @@ impl CsvRecorder {
     pub fn create(path: &Path, channels: &[Channel]) -> std::io::Result<Self> {
         let header: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
         let mut recorder = Self {
-            out: Some(BufWriter::with_capacity(
-                BUFFER_BYTES,
-                create_read_write(path)?,
-            )),
+            out: Some(CrashSafeFile::create(path)?),
             width: channels.len(),
             line: Vec::with_capacity(32 * channels.len()),
-            written_bytes: 0,
-            file_bytes: 0,
             header_bytes: 0,
         };
         recorder.line.extend_from_slice(header.join(",").as_bytes());
         recorder.line.push(b'\n');
         recorder.write_line()?;
-        recorder.flush()?;
-        recorder.header_bytes = recorder.file_bytes;
+        recorder.header_bytes = recorder.line.len() as u64;
         Ok(recorder)
     }
 
@@ -98,84 +89,68 @@ impl CsvRecorder {
         self.write_line()
     }
 
-    /// Flushes everything written so far to the file.
-    pub fn flush(&mut self) -> std::io::Result<()> {
+    /// Syncs what is written to the disk.
+    pub fn sync(&mut self) -> std::io::Result<()> {
+        let Some(out) = self.out.as_ref() else {
+            return Err(closed());
+        };
+        out.sync()
+    }
+
+    /// Syncs and ends the file at its last row (the end of a run).
+    pub fn close(&mut self) -> std::io::Result<()> {
         let Some(out) = self.out.as_mut() else {
             return Err(closed());
         };
-        match out.flush() {
-            Ok(()) => {
-                self.file_bytes = self.written_bytes;
-                Ok(())
-            }
-            Err(e) => Err(self.cut_back(e)),
-        }
+        out.sync()?;
+        out.trim()
     }
 
-    /// Hands the formatted line to the buffer (which writes whole lines to the file).
+    /// Bytes of whole lines in the file.
+    #[cfg(test)]
+    fn file_bytes(&self) -> u64 {
+        self.out.as_ref().map_or(0, CrashSafeFile::len)
+    }
+
+    /// Appends the formatted line to the file.
     fn write_line(&mut self) -> std::io::Result<()> {
         let Some(out) = self.out.as_mut() else {
             return Err(closed());
         };
         match out.write_all(&self.line) {
-            Ok(()) => {
-                self.written_bytes += self.line.len() as u64;
-                self.file_bytes = self.written_bytes - out.buffer().len() as u64;
-                Ok(())
-            }
+            Ok(()) => Ok(()),
             Err(e) => Err(self.cut_back(e)),
         }
     }
 
-    /// After write error `e`: drops what is buffered (without writing it), cuts the file back
-    /// to the end of the last whole line [`CUT_BACK_RESERVE_BYTES`] before the whole lines it
-    /// held after the last successful write or flush (the header at least), and returns `e`.
+    /// After write error `e`: cuts the file back to the end of the last whole line
+    /// [`CUT_BACK_RESERVE_BYTES`] before the whole lines it held (the header at least),
+    /// closes it and returns `e`.
     fn cut_back(&mut self, e: std::io::Error) -> std::io::Error {
-        if let Some(out) = self.out.take() {
-            let (mut file, _unwritten) = out.into_parts();
-            let limit = self.file_bytes.saturating_sub(CUT_BACK_RESERVE_BYTES);
-            // Whole lines at worst: those held if the line ends cannot be read back.
+        if let Some(mut out) = self.out.take() {
+            let limit = out.len().saturating_sub(CUT_BACK_RESERVE_BYTES);
             let keep = if limit <= self.header_bytes {
                 self.header_bytes
             } else {
-                line_end_before(&mut file, limit)
-                    .map_or(self.file_bytes, |end| end.max(self.header_bytes))
+                line_end_before(out.written(), limit).max(self.header_bytes)
             };
-            // Best effort: `e` is the error to report; a failed cut leaves a torn last line,
-            // which readers (and the supervisor) trim.
-            let _ = file.set_len(keep);
+            // Best effort: `e` is the error to report; a failed cut leaves the zeros of the
+            // last chunk after whole lines, which readers (and the supervisor) trim.
+            let _ = out.cut(keep);
         }
         e
     }
 }
 
-/// Creates (or truncates) `path` for writing, readable too: a cut-back reads line ends back.
-fn create_read_write(path: &Path) -> std::io::Result<File> {
-    OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(true)
-        .open(path)
-}
-
-/// The end of the last line that ends at or before byte `limit` of `file` (0 if none), read
-/// back from the file a block at a time.
-fn line_end_before(file: &mut File, limit: u64) -> std::io::Result<u64> {
-    const BLOCK: u64 = 4096;
-    let mut block = [0u8; BLOCK as usize];
-    let mut end = limit;
-    while end > 0 {
-        let start = end.saturating_sub(BLOCK);
-        let bytes = &mut block[..(end - start) as usize];
-        file.seek(SeekFrom::Start(start))?;
-        file.read_exact(bytes)?;
-        if let Some(i) = bytes.iter().rposition(|b| *b == b'\n') {
-            return Ok(start + i as u64 + 1);
-        }
-        end = start;
-    }
-    Ok(0)
+/// The end of the last line that ends at or before byte `limit` of `bytes` (0 if none).
+fn line_end_before(bytes: &[u8], limit: u64) -> u64 {
+    let limit = usize::try_from(limit)
+        .unwrap_or(usize::MAX)
+        .min(bytes.len());
+    bytes[..limit]
+        .iter()
+        .rposition(|b| *b == b'\n')
+        .map_or(0, |i| i as u64 + 1)
 }
 
 /// The error of a write to a log closed after an earlier write error.
@@ -191,7 +166,7 @@ pub struct RunLog {
     pub row: Row,
     csv: CsvRecorder,
     path: PathBuf,
-    last_flush: Instant,
+    last_sync: Instant,
 }
 
 impl RunLog {
@@ -204,25 +179,27 @@ impl RunLog {
             layout,
             csv,
             path,
-            last_flush: Instant::now(),
+            last_sync: Instant::now(),
         })
     }
 
-    /// Appends the row as it stands; flushes when the last flush is [`FLUSH_INTERVAL_S`] old.
+    /// Appends the row as it stands (the kernel's at once); syncs when the last sync is
+    /// [`SYNC_INTERVAL_S`] old.
     pub fn write_row(&mut self) -> Result<(), RunError> {
         self.csv
             .write_row(self.row.values())
             .map_err(|e| RunError::io(&self.path, e))?;
-        if self.last_flush.elapsed() >= Duration::from_secs_f64(FLUSH_INTERVAL_S) {
-            self.flush()?;
+        if self.last_sync.elapsed() >= Duration::from_secs_f64(SYNC_INTERVAL_S) {
+            self.last_sync = Instant::now();
+            self.csv.sync().map_err(|e| RunError::io(&self.path, e))?;
         }
         Ok(())
     }
 
-    /// Flushes everything written so far to the file.
+    /// Syncs the file to the disk and ends it at its last row (the end of a run).
     pub fn flush(&mut self) -> Result<(), RunError> {
-        self.last_flush = Instant::now();
-        self.csv.flush().map_err(|e| RunError::io(&self.path, e))
+        self.last_sync = Instant::now();
+        self.csv.close().map_err(|e| RunError::io(&self.path, e))
     }
 }
 
@@ -242,7 +219,7 @@ mod tests {
         .expect("create");
         rec.write_row(&[0.0, 0.1]).expect("row");
         rec.write_row(&[1.0 / 3.0, -2.5e-7]).expect("row");
-        rec.flush().expect("flush");
+        rec.close().expect("close");
         let text = std::fs::read_to_string(&path).expect("read");
         assert_eq!(text, "time_s,x_m\n0,0.1\n0.3333333333333333,-2.5e-7\n");
     }
@@ -264,23 +241,19 @@ mod tests {
         let path = dir.join("log.csv");
         let mut rec = CsvRecorder::create(&path, &[Channel::new("x", "")]).expect("create");
         rec.write_row(&[1.0]).expect("row");
-        rec.flush().expect("flush");
+        rec.sync().expect("sync");
         let e = rec.cut_back(std::io::Error::other("disk full"));
         assert_eq!(e.to_string(), "disk full");
         assert!(rec.write_row(&[2.0]).is_err());
         // Less than the reserve written: the header alone is kept.
         assert_eq!(std::fs::read_to_string(&path).expect("read"), "x\n");
-        // A long log: cut to whole rows, at least the reserve short of what the file held,
-        // whether the rows were still in the buffer or already written by it.
+        // A long log: cut to whole rows, at least the reserve short of what the file held.
         let mut rec = CsvRecorder::create(&path, &[Channel::new("x", "")]).expect("create");
         for i in 0..40_000 {
             rec.write_row(&[f64::from(i) + 0.5]).expect("row");
         }
-        let held = rec.file_bytes;
-        assert!(
-            held > CUT_BACK_RESERVE_BYTES * 2,
-            "the buffer wrote: {held}"
-        );
+        let held = rec.file_bytes();
+        assert!(held > CUT_BACK_RESERVE_BYTES * 2, "written: {held}");
         let _ = rec.cut_back(std::io::Error::other("disk full"));
         let text = std::fs::read_to_string(&path).expect("read");
         let kept = text.len() as u64;

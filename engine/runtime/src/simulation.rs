@@ -18,7 +18,7 @@ use crate::controller_setup::{given_controller, open_controller, PluginIdentity}
 use crate::error::{first_error, with_later, RunError};
 use crate::events::EventCursor;
 use crate::observer::{Interruption, Quiet, RunObserver, StepView};
-use crate::options::{output_dir, GivenController, RunOptions, RunReport};
+use crate::options::{output_dir, GivenController, RunOptions, RunReport, StepDeadline};
 use crate::outputs::{remove_stale_outputs, sha256_bytes, write_json, Manifest};
 use crate::preflight::{build_devices, build_plant, Devices};
 use crate::recorder::RunLog;
@@ -770,6 +770,8 @@ fn manifest(
         substeps: scene.timing.substeps,
         solver_iterations: scene.timing.solver_iterations,
         coriolis: scene.timing.coriolis.name(),
+        step_deadline_s: StepDeadline::of(scene).seconds,
+        step_deadline_source: StepDeadline::of(scene).source(),
         channels: layout.channels.clone(),
         plugin: plugin.report,
         plot_channels: scene.output.plot_channels.clone(),

@@ -10,7 +10,7 @@ use crate::jobs::Job;
 use crate::still::{self, StillRequest};
 use crate::video::VideoOverrides;
 use anyhow::Result;
-use forcelab_runtime::{output_dir, PluginSearch, RunOptions};
+use forcelab_runtime::{output_dir, PluginSearch, RunOptions, StepDeadline};
 use forcelab_scene::Scene;
 use std::path::PathBuf;
 
@@ -75,6 +75,7 @@ fn run_job(job: Job, watch: &mut Watch) -> Result<()> {
 /// The start report of `scene`, its outputs going to `out_dir`.
 fn start(scene: &Scene, out_dir: Option<PathBuf>, scratch: bool) -> Start {
     let plugin = &scene.controller.plugin;
+    let deadline = StepDeadline::of(scene);
     Start {
         scene: scene.path.clone(),
         plugin: plugin.clone(),
@@ -85,7 +86,8 @@ fn start(scene: &Scene, out_dir: Option<PathBuf>, scratch: bool) -> Start {
         scratch,
         control_period_s: scene.timing.control_period_s,
         steps_per_tick: scene.timing.steps_per_tick,
-        max_step_ms: scene.controller.max_step_ms,
+        step_deadline_s: deadline.seconds,
+        step_deadline_source: deadline.source(),
         max_wall_s: scene.safety.max_wall_s,
     }
 }

@@ -19,9 +19,15 @@ use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// How long past `controller.max_step_ms` (and the report interval) a step may go without a
-/// tick report before the parent kills the child.
+/// How long past the step deadline (`controller.max_step_ms` or the default, and the report
+/// interval) a step may go without a tick report before the parent kills the child.
 pub const STEP_GRACE: Duration = Duration::from_secs(1);
+
+/// How long after a stop signal (forwarded to the child) the child is given to reach the end
+/// of its tick and write its outputs before the parent kills it: a step that does not return
+/// cannot obey. Two seconds is a thousand times a 1 kHz tick and short enough for a person at
+/// Ctrl-C (a second Ctrl-C ends it at once).
+pub const SIGNAL_GRACE: Duration = Duration::from_secs(2);
 
 /// How long past a wall-clock limit (`--timeout`, `safety.max_wall_s`) a child that has not
 /// stopped by itself is given before it is killed.
@@ -102,12 +108,17 @@ impl Seen {
 /// Why the parent killed the child.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kill {
-    /// No tick was reported for longer than `controller.max_step_ms` allows.
+    /// No tick was reported for longer than the step deadline allows.
     Step {
         /// Time since the last report, s.
         waited_s: f64,
-        /// The scene's `controller.max_step_ms`.
-        max_step_ms: f64,
+        /// The deadline, in words (`controller.max_step_ms = 50 ms`, or the default's).
+        deadline: String,
+    },
+    /// A stop signal was forwarded and the child had not ended [`SIGNAL_GRACE`] later.
+    SignalGrace {
+        /// The signal.
+        signal: i32,
     },
     /// The run went past its wall-clock limit and [`WALL_GRACE`].
     Wall {
@@ -149,6 +160,8 @@ pub struct Supervisor {
     timeout_s: Option<f64>,
     seen: Seen,
     forwarded: Option<i32>,
+    /// When the first stop signal was forwarded.
+    forwarded_at: Option<Instant>,
     /// Whether the child's stdout has ended.
     closed: bool,
     /// Whether the child's stderr has ended (or does not pass through).
@@ -197,6 +210,7 @@ impl Supervisor {
             timeout_s,
             seen: Seen::default(),
             forwarded: None,
+            forwarded_at: None,
             closed: false,
             stderr_closed: tail.is_none(),
             tail,
@@ -248,6 +262,7 @@ impl Supervisor {
             });
         }
         self.forwarded = Some(signal);
+        self.forwarded_at = Some(Instant::now());
         if let Some(stdin) = self.stdin.as_mut() {
             // A child that cannot take the order any more is ending anyway.
             let _ = stdin
@@ -263,16 +278,24 @@ impl Supervisor {
         if seen.finished.is_some() {
             return None;
         }
-        let max_step_ms = seen.start.as_ref().and_then(|s| s.max_step_ms);
-        if let (Some(max_step_ms), Some(_), Some(last)) =
-            (max_step_ms, seen.running_at, seen.last_report_at)
+        if let (Some(signal), Some(at)) = (self.forwarded, self.forwarded_at) {
+            if now.saturating_duration_since(at) > SIGNAL_GRACE {
+                return Some(Kill::SignalGrace { signal });
+            }
+        }
+        if let (Some(start), Some(_), Some(last)) =
+            (&seen.start, seen.running_at, seen.last_report_at)
         {
-            let allowed = REPORT_INTERVAL + Duration::from_secs_f64(max_step_ms / 1e3) + STEP_GRACE;
+            let deadline =
+                Duration::try_from_secs_f64(start.step_deadline_s).unwrap_or(Duration::MAX);
+            let allowed = REPORT_INTERVAL
+                .saturating_add(deadline)
+                .saturating_add(STEP_GRACE);
             let waited = now.saturating_duration_since(last);
             if waited > allowed {
                 return Some(Kill::Step {
                     waited_s: waited.as_secs_f64(),
-                    max_step_ms,
+                    deadline: start.step_deadline_source.clone(),
                 });
             }
         }
@@ -403,8 +426,9 @@ fn pass_through(stdout: ChildStdout, sender: Sender<Event>) {
         let (text, report) = split_line(&line);
         if !text.is_empty() {
             let mut out = std::io::stdout().lock();
-            // A reader of forcelab's stdout that has gone (`| head -1`) loses only text.
-            let _ = out.write_all(text).and_then(|()| out.flush());
+            // A reader of forcelab's stdout that has gone (`| head -1`) loses only text; any
+            // other failure makes the command's exit status non-zero.
+            crate::output::note(out.write_all(text).and_then(|()| out.flush()));
         }
         if let Some(report) = report {
             if sender.send(Event::Report(report)).is_err() {

@@ -63,8 +63,11 @@ pub struct Start {
     pub control_period_s: f64,
     /// Physics steps per control tick.
     pub steps_per_tick: u32,
-    /// The scene's `controller.max_step_ms`.
-    pub max_step_ms: Option<f64>,
+    /// How long one step may take before the parent kills the child, s
+    /// ([`forcelab_runtime::StepDeadline`]: `controller.max_step_ms`, else the default).
+    pub step_deadline_s: f64,
+    /// Where that deadline comes from, in words.
+    pub step_deadline_source: String,
     /// The scene's `safety.max_wall_s`.
     pub max_wall_s: Option<f64>,
 }
@@ -120,7 +123,8 @@ mod tests {
                 scratch: false,
                 control_period_s: 1e-3,
                 steps_per_tick: 10,
-                max_step_ms: Some(50.0),
+                step_deadline_s: 0.05,
+                step_deadline_source: "controller.max_step_ms = 50 ms".into(),
                 max_wall_s: None,
             }),
             Report::Tick {

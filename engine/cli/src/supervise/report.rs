@@ -4,7 +4,7 @@
 //! status and the error, `plot.png` drawn from what exists) and the exit status.
 
 use super::exit::{signal_meaning, signal_name, ExitClass};
-use super::parent::{End, Kill, STEP_GRACE, WALL_GRACE};
+use super::parent::{End, Kill, SIGNAL_GRACE, STEP_GRACE, WALL_GRACE};
 use crate::jobs::Job;
 use anyhow::{Context, Result};
 use forcelab_runtime::plot_run;
@@ -22,7 +22,18 @@ pub fn conclude(job: &Job, end: &End) -> ExitCode {
         return ExitCode::from(code);
     }
     let (class, what) = what_happened(end);
-    let mut error = format!("{what} {}", when(end));
+    let outputs = end
+        .seen
+        .start
+        .as_ref()
+        .and_then(|s| s.out_dir.clone().map(|dir| (dir, s.scratch)));
+    // The log made whole first: its rows say how far the run got (every finished tick's row
+    // reached the file before the next step began).
+    let log = match &outputs {
+        Some((dir, false)) if dir.is_dir() => repaired_rows(dir),
+        _ => None,
+    };
+    let mut error = format!("{what} {}", when(end, log));
     if let (Some(signal), None) = (end.forwarded, &end.killed) {
         error.push_str(&format!(
             ", after {} had asked it to stop",
@@ -35,18 +46,16 @@ pub fn conclude(job: &Job, end: &End) -> ExitCode {
         job.scene().display(),
         class.status()
     );
-    if let Some(start) = &end.seen.start {
-        match &start.out_dir {
-            Some(dir) if start.scratch => {
-                // The temporary outputs of `render`: nothing in them is asked for.
-                let _ = std::fs::remove_dir_all(dir);
-            }
-            Some(dir) if dir.is_dir() => {
-                keep_outputs(dir, end, class, &error);
-                message.push_str(&format!("; what was written is in {}", dir.display()));
-            }
-            _ => {}
+    match &outputs {
+        Some((dir, true)) => {
+            // The temporary outputs of `render`: nothing in them is asked for.
+            let _ = std::fs::remove_dir_all(dir);
         }
+        Some((dir, false)) if dir.is_dir() => {
+            keep_outputs(dir, end, class, &error, log);
+            message.push_str(&format!("; what was written is in {}", dir.display()));
+        }
+        _ => {}
     }
     eprintln!("error: {message}");
     class.into()
@@ -61,16 +70,23 @@ fn announced_exit(end: &End) -> Option<u8> {
 /// The class of an abnormal end, and what happened.
 fn what_happened(end: &End) -> (ExitClass, String) {
     match &end.killed {
-        Some(Kill::Step {
-            waited_s,
-            max_step_ms,
-        }) => (
+        Some(Kill::Step { waited_s, deadline }) => (
             ExitClass::Timeout,
             format!(
                 "{} did not return from step: no tick reported for {waited_s:.2} s \
-                 (controller.max_step_ms = {max_step_ms} ms + {} s grace); killed with SIGKILL",
+                 ({deadline} + {} s grace); killed with SIGKILL",
                 plugin(end),
                 STEP_GRACE.as_secs_f64()
+            ),
+        ),
+        Some(Kill::SignalGrace { signal }) => (
+            ExitClass::Interrupted(*signal),
+            format!(
+                "interrupted by {}: {} did not reach the end of its tick within {} s \
+                 (a step that does not return); killed with SIGKILL",
+                signal_name(*signal),
+                plugin(end),
+                SIGNAL_GRACE.as_secs_f64()
             ),
         ),
         Some(Kill::Wall { limit }) => (
@@ -143,11 +159,19 @@ fn plugin(end: &End) -> String {
     }
 }
 
-/// When, as far as the child reported.
-fn when(end: &End) -> String {
+/// When: after the last row of `log.csv` (`rows`, when there is a log), else as far as the
+/// child reported.
+fn when(end: &End, rows: Option<u64>) -> String {
     let seen = &end.seen;
     if seen.finished.is_some() {
         return "after the run had ended (its summary was written)".into();
+    }
+    if let (Some(rows @ 1..), Some(_), Some(start)) = (rows, &seen.running, &seen.start) {
+        return format!(
+            "after tick {} (t = {:.6} s), the last row of log.csv",
+            rows - 1,
+            rows as f64 * start.control_period_s
+        );
     }
     match (seen.last_tick, &seen.running, &seen.start) {
         (Some((ticks, time_s)), _, _) => format!(
@@ -165,31 +189,56 @@ fn when(end: &End) -> String {
 
 /// Makes the outputs in `dir` whole after an abnormal end; what cannot be done is warned
 /// about (the error of the run is what the command reports).
-fn keep_outputs(dir: &Path, end: &End, class: ExitClass, error: &str) {
-    let log = match repair_log(dir) {
-        Ok(exists) => exists,
-        Err(e) => {
-            eprintln!(
-                "warning: cannot repair {}: {e:#}",
-                dir.join("log.csv").display()
-            );
-            false
-        }
-    };
-    if let Err(e) = write_summary(dir, end, class, error) {
+fn keep_outputs(dir: &Path, end: &End, class: ExitClass, error: &str, rows: Option<u64>) {
+    if let Err(e) = write_summary(dir, end, class, error, rows) {
         eprintln!("warning: {e:#}");
     }
-    if log {
+    if rows.is_some() {
         if let Err(e) = plot_run(dir) {
             eprintln!("warning: no plot.png: {e:#}");
         }
     }
 }
 
+/// `log.csv` in `dir` made whole ([`repair_log`]) and its rows counted; `None` without a log
+/// (or when it cannot be repaired, which is warned about).
+fn repaired_rows(dir: &Path) -> Option<u64> {
+    let path = dir.join("log.csv");
+    match repair_log(dir).and_then(|exists| exists.then(|| count_rows(&path)).transpose()) {
+        Ok(rows) => rows,
+        Err(e) => {
+            eprintln!("warning: cannot repair {}: {e:#}", path.display());
+            None
+        }
+    }
+}
+
+/// The rows of a whole `log.csv` at `path`: its lines after the header.
+fn count_rows(path: &Path) -> Result<u64> {
+    let mut file =
+        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut buf = vec![0u8; 1 << 16];
+    let mut lines = 0u64;
+    loop {
+        let n = file.read(&mut buf)?;
+        if n == 0 {
+            break;
+        }
+        lines += buf[..n].iter().filter(|&&b| b == b'\n').count() as u64;
+    }
+    Ok(lines.saturating_sub(1))
+}
+
 /// `summary.json`: the child's, when it had written it, with the status and error of this
-/// end; otherwise what the parent knows (status, error, the ticks and simulated time last
-/// reported, wall time), every other key empty.
-fn write_summary(dir: &Path, end: &End, class: ExitClass, error: &str) -> Result<()> {
+/// end; otherwise what the parent knows: status, error, the ticks the log's `rows` hold
+/// (else the last reported) and their simulated time, wall time; every other key empty.
+fn write_summary(
+    dir: &Path,
+    end: &End,
+    class: ExitClass,
+    error: &str,
+    rows: Option<u64>,
+) -> Result<()> {
     let path = dir.join("summary.json");
     if end.seen.finished.is_some() {
         let text = std::fs::read_to_string(&path)
@@ -200,7 +249,11 @@ fn write_summary(dir: &Path, end: &End, class: ExitClass, error: &str) -> Result
         summary["error"] = error.into();
         return Ok(write_json(&path, &summary)?);
     }
-    let (ticks, sim_time_s) = end.seen.last_tick.unwrap_or((0, 0.0));
+    let reported = end.seen.last_tick.unwrap_or((0, 0.0));
+    let (ticks, sim_time_s) = match (rows, &end.seen.start) {
+        (Some(rows), Some(start)) => (rows, rows as f64 * start.control_period_s),
+        _ => reported,
+    };
     let steps_per_tick = end.seen.start.as_ref().map_or(0, |s| s.steps_per_tick);
     let wall_time_s = end.ticks_wall_s.unwrap_or(0.0);
     let summary = Summary {
