@@ -239,6 +239,13 @@ fn plugin_not_found_lists_every_searched_path() {
                 .to_string(),
         ],
     );
+    // Cited at the key that named it, with its line.
+    let at = format!("{}:", dir.path().join("scene.toml").display());
+    let cited = err
+        .split(&at)
+        .nth(1)
+        .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
+    assert!(cited && err.contains("controller.plugin"), "{err}");
 }
 
 #[test]
@@ -672,6 +679,28 @@ fn devices_and_directories_as_inputs_are_refused_at_once() {
         &["cannot read the URDF file: it is a directory, not a regular file"],
     );
     assert_eq!(stderr.matches("directory").count(), 1, "{stderr}");
+    // A plugin path that is a directory or a device: refused at `controller.plugin`'s line.
+    for plugin in [
+        dir.path().to_string_lossy().into_owned(),
+        "/dev/zero".into(),
+    ] {
+        let path = dir.write(
+            "plugin_scene.toml",
+            &scene(
+                "s",
+                &beam_urdf(),
+                &format!("[controller]\nplugin = {plugin:?}"),
+            ),
+        );
+        assert_refused(
+            forcelab_within(&[os("check"), path.as_os_str()], 60),
+            &[
+                "plugin_scene.toml:",
+                "controller.plugin",
+                "not a regular file",
+            ],
+        );
+    }
 }
 
 #[test]

@@ -263,6 +263,21 @@ fn segfault_in_create_is_a_crash_of_run_and_of_check() {
     }
     // The plugin died before the run began: no log to keep, none to plot.
     assert!(!ran.out.join("log.csv").exists() && !ran.out.join("plot.png").exists());
+    // Named by its path in the scene, it is still named by its descriptor's name.
+    let lib = forcelab_tests::profile_dir().join(forcelab_tests::plugin_file("test_faults"));
+    let by_path = text.replace(
+        "plugin = \"test_faults\"",
+        &format!("plugin = {:?}", lib.display().to_string()),
+    );
+    let ran = run(&dir, &by_path, &[]);
+    let error = read_summary(&ran.out)["error"]
+        .as_str()
+        .unwrap_or_default()
+        .to_string();
+    assert!(
+        error.contains(&format!("controller `test_faults` ({})", lib.display())),
+        "{error}"
+    );
 
     let scene = dir.join("scene.toml");
     let output = command(&["check".as_ref(), scene.as_os_str()])
@@ -548,7 +563,11 @@ fn a_report_lost_on_a_full_standard_output_is_a_failure() {
             .output()
             .expect("forcelab check");
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "in-process {in_process}: {stderr}");
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "in-process {in_process}: {stderr}"
+        );
         assert!(
             stderr.contains("cannot write to standard output: No space left on device"),
             "{stderr}"

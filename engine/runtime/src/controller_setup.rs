@@ -34,7 +34,10 @@ pub(crate) fn open_controller(
     prepared: &Prepared,
     search: &PluginSearch,
 ) -> Result<(ControllerInstance, PluginIdentity), RunError> {
-    let path = search.resolve(&scene.controller.plugin)?;
+    // A plugin not found, or a path that is no file, is cited at the key that named it.
+    let path = search
+        .resolve(&scene.controller.plugin)
+        .map_err(|e| RunError::Scene(scene.error_at("controller.plugin", e.to_string())))?;
     let n = prepared.robot.joint_names.len();
     let (descriptor, params, instance) = if is_fmu(&path) {
         let fmu = FmuInstance::open(FmuSetup {

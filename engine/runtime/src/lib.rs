@@ -46,7 +46,8 @@ mod stiffness;
 pub use error::RunError;
 pub use forcelab_host::{
     inspect_plugin, ControllerBackend, DeclaredParam, HostError, Measurement,
-    PluginDescriptorReport, PluginReport, PluginSearch, StepOutcome, StepTimeFigures,
+    PluginDescriptorReport, PluginLibrary, PluginReport, PluginSearch, StepOutcome,
+    StepTimeFigures,
 };
 pub use forcelab_metrics::{
     Channel, ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,

@@ -10,7 +10,7 @@ use crate::jobs::Job;
 use crate::still::{self, StillRequest};
 use crate::video::VideoOverrides;
 use anyhow::Result;
-use forcelab_runtime::{output_dir, PluginSearch, RunOptions, StepDeadline};
+use forcelab_runtime::{output_dir, PluginLibrary, PluginSearch, RunOptions, StepDeadline};
 use forcelab_scene::Scene;
 use std::path::PathBuf;
 
@@ -76,12 +76,17 @@ fn run_job(job: Job, watch: &mut Watch) -> Result<()> {
 fn start(scene: &Scene, out_dir: Option<PathBuf>, scratch: bool) -> Start {
     let plugin = &scene.controller.plugin;
     let deadline = StepDeadline::of(scene);
+    // Only to name the plugin if the child dies (in create, say): the run resolves and opens
+    // it again (the same loaded library) and reports a failure itself.
+    let plugin_path = PluginSearch::standard(&scene.dir).resolve(plugin).ok();
+    let plugin_name = plugin_path
+        .as_deref()
+        .and_then(|path| PluginLibrary::open(path).ok())
+        .map(|library| library.name_and_version().0);
     Start {
         scene: scene.path.clone(),
-        plugin: plugin.clone(),
-        // Only to name the plugin if the child dies: the run resolves it again and reports
-        // a failure itself.
-        plugin_path: PluginSearch::standard(&scene.dir).resolve(plugin).ok(),
+        plugin: plugin_name.unwrap_or_else(|| plugin.clone()),
+        plugin_path,
         out_dir,
         scratch,
         control_period_s: scene.timing.control_period_s,

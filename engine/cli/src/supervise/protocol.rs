@@ -51,7 +51,7 @@ pub enum Report {
 pub struct Start {
     /// The scene file.
     pub scene: PathBuf,
-    /// The scene's `controller.plugin`.
+    /// The plugin's name from its descriptor, else the scene's `controller.plugin`.
     pub plugin: String,
     /// The library that name resolves to, when it does.
     pub plugin_path: Option<PathBuf>,
