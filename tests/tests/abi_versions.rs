@@ -186,4 +186,72 @@ fn plugin_check_passes_a_good_plugin_and_reports_a_crash() {
     assert_eq!(out.status.code(), Some(1), "{text}");
     assert!(text.contains("PROBLEM: status crashed"), "{text}");
     assert!(text.contains("SIGSEGV"), "{text}");
+    // The crash is after tick 19: the 20 rows before it are the log's.
+    assert!(text.contains("after tick 19"), "{text}");
+}
+
+#[test]
+fn plugin_check_cites_the_users_scene_at_the_parameters_line() {
+    let dir = TempDir::new("plugin_check_located");
+    let text = beam_scene(
+        "typo",
+        0.5,
+        -0.3,
+        "[controller]\nplugin = \"joint_pd\"\n\n[controller.params]\nkpp_nm_rad = 20.0\n",
+    );
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("kpp_nm_rad"))
+        .expect("the typo's line")
+        + 1;
+    let scene = dir.write("typo.toml", &text);
+    let out = forcelab(&[
+        "plugin".as_ref(),
+        "check".as_ref(),
+        "joint_pd".as_ref(),
+        scene.as_os_str(),
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let at = format!("{}:{line}:", scene.display());
+    assert!(
+        stdout.contains(&at) && stdout.contains("did you mean `kp_nm_rad`"),
+        "not located at {at}:\n{stdout}"
+    );
+    assert!(
+        !stdout.contains("forcelab-plugin-"),
+        "a temporary file: {stdout}"
+    );
+}
+
+#[test]
+fn run_takes_another_plugin_and_a_tick_count_from_the_command_line() {
+    let dir = TempDir::new("run_overrides");
+    let scene = dir.write(
+        "hold.toml",
+        &hold_scene("c_joint_pd", "kp = 20.0\nkd = 1.0"),
+    );
+    let out = dir.join("out");
+    let ran = forcelab(&[
+        "run".as_ref(),
+        scene.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+        "--quiet".as_ref(),
+        "--plugin".as_ref(),
+        ABI_1_2.as_ref(),
+        "--ticks".as_ref(),
+        "30".as_ref(),
+    ]);
+    assert!(
+        ran.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ran.stderr)
+    );
+    let m = read_manifest(&out);
+    assert_eq!(
+        m["plugin"]["abi"], "1.2",
+        "the plugin given on the command line ran"
+    );
+    assert_eq!(read_summary(&out)["control_ticks"], 30);
 }

@@ -68,6 +68,13 @@ pub struct RunArgs {
     /// PATH; without it, or without this flag, the built-in encoder is used.
     #[arg(long)]
     pub ffmpeg: bool,
+    /// Run this controller plugin (a path, or a name searched as the scene's is) instead of
+    /// the scene's controller.plugin; manifest.json names the plugin run.
+    #[arg(long, value_name = "LIB")]
+    pub plugin: Option<String>,
+    /// Run only the first N control ticks (the scene's duration cut to N control periods).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub ticks: Option<u64>,
     /// How the simulation is run.
     #[command(flatten)]
     pub supervision: Supervision,

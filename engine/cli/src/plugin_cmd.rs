@@ -116,41 +116,41 @@ impl Drop for Workspace {
     }
 }
 
-/// Writes the scene to run into `ws`: the given scene with its plugin replaced (and its
-/// duration cut to `ticks` when given), or the synthetic DD Arm II press.
-fn scene_file(
+/// What `forcelab run` runs for a check: the given scene itself, with `--plugin LIB` (and
+/// `--ticks`), so that every error cites the user's file and line; or the synthetic DD Arm II
+/// press written into `ws` (cut to `ticks` when given).
+struct RunTarget {
+    scene: PathBuf,
+    args: Vec<std::ffi::OsString>,
+}
+
+fn run_target(
     ws: &Workspace,
     lib: &Path,
     scene: Option<&Path>,
     ticks: Option<u32>,
-) -> Result<PathBuf> {
+) -> Result<RunTarget> {
+    if let Some(scene) = scene {
+        let mut args = vec!["--plugin".into(), lib.as_os_str().to_owned()];
+        if let Some(ticks) = ticks {
+            args.extend(["--ticks".into(), ticks.to_string().into()]);
+        }
+        return Ok(RunTarget {
+            scene: scene.to_path_buf(),
+            args,
+        });
+    }
     let lib_value = toml::Value::String(lib.to_string_lossy().into_owned());
-    let text = match scene {
-        Some(scene) => {
-            let mut settings = vec![("controller.plugin", lib_value)];
-            if let Some(ticks) = ticks {
-                let rate = scene_rate_hz(scene)?;
-                settings.push(("duration_s", toml::Value::Float(f64::from(ticks) / rate)));
-            }
-            forcelab_sweep::scene_with(scene, &settings)?
-        }
-        None => {
-            let urdf = ws.dir.join("dd_arm_ii.urdf");
-            std::fs::write(&urdf, DD_ARM_II_URDF)
-                .with_context(|| format!("cannot write {}", urdf.display()))?;
-            synthetic_scene(&lib_value, ticks.unwrap_or(1))
-        }
-    };
+    let urdf = ws.dir.join("dd_arm_ii.urdf");
+    std::fs::write(&urdf, DD_ARM_II_URDF)
+        .with_context(|| format!("cannot write {}", urdf.display()))?;
     let path = ws.dir.join("scene.toml");
+    let text = synthetic_scene(&lib_value, ticks.unwrap_or(1));
     std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(path)
-}
-
-/// The control rate of a scene, Hz.
-fn scene_rate_hz(scene: &Path) -> Result<f64> {
-    let text = forcelab_files::read_text(scene, forcelab_files::Cap::SCENE)?;
-    let parsed = forcelab_scene::parse_scene(&text, scene)?;
-    Ok(parsed.timing.control_rate_hz)
+    Ok(RunTarget {
+        scene: path,
+        args: Vec::new(),
+    })
 }
 
 /// The synthetic scene: the DD Arm II, tool down, with its F/T sensor joint, over the
@@ -204,11 +204,12 @@ value = 10.0
 
 /// Runs `forcelab run SCENE --out DIR` as a child process; returns its exit status and
 /// stderr.
-fn run_scene(scene: &Path, out: &Path, timeout_s: f64) -> Result<(Option<i32>, String)> {
+fn run_scene(target: &RunTarget, out: &Path, timeout_s: f64) -> Result<(Option<i32>, String)> {
     let exe = std::env::current_exe().context("cannot find the forcelab executable")?;
     let output = Command::new(exe)
         .arg("run")
-        .arg(scene)
+        .arg(&target.scene)
+        .args(&target.args)
         .arg("--out")
         .arg(out)
         .arg("--quiet")
@@ -232,9 +233,9 @@ fn info(args: &InfoArgs) -> Result<ExitCode> {
     let path = resolve(&args.lib)?;
     let descriptor = inspect_plugin(&path)?;
     let ws = Workspace::new(None)?;
-    let scene = scene_file(&ws, &path, args.scene.as_deref(), Some(1))?;
+    let target = run_target(&ws, &path, args.scene.as_deref(), Some(1))?;
     let out = ws.dir.join("out");
-    let (_, stderr) = run_scene(&scene, &out, 30.0)?;
+    let (_, stderr) = run_scene(&target, &out, 30.0)?;
     let plugin = read_json(&out.join("manifest.json")).and_then(|m| m.get("plugin").cloned());
     if args.json {
         let value = match plugin {
@@ -361,9 +362,9 @@ fn check(args: &CheckArgs) -> Result<ExitCode> {
     }
     let path = resolve(&args.lib)?;
     let ws = Workspace::new(args.out.as_deref())?;
-    let scene = scene_file(&ws, &path, args.scene.as_deref(), Some(args.ticks))?;
+    let target = run_target(&ws, &path, args.scene.as_deref(), Some(args.ticks))?;
     let out = ws.dir.join("out");
-    let (code, stderr) = run_scene(&scene, &out, args.timeout)?;
+    let (code, stderr) = run_scene(&target, &out, args.timeout)?;
     let summary = read_json(&out.join("summary.json"));
     let findings = findings(code, &stderr, summary.as_ref(), args.ticks);
     println!(

@@ -27,9 +27,17 @@ pub fn execute(job: Job, watch: &mut Watch) -> ExitClass {
 
 /// Loads the scene, reports the start, and does the job.
 fn run_job(job: Job, watch: &mut Watch) -> Result<()> {
-    let scene = forcelab_scene::load_scene(job.scene())?;
+    let mut scene = forcelab_scene::load_scene(job.scene())?;
     match job {
         Job::Run(a) => {
+            // The scene's file stays the one cited in every error; only these two change.
+            if let Some(plugin) = &a.plugin {
+                scene.controller.plugin.clone_from(plugin);
+            }
+            if let Some(ticks) = a.ticks {
+                let period_s = scene.timing.control_period_s;
+                scene.duration_s = scene.duration_s.min(ticks as f64 * period_s);
+            }
             let options = RunOptions {
                 out_dir: a.out.clone(),
                 search: None,
