@@ -24,7 +24,7 @@ pub struct StepView<'p> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Interruption {
     /// A signal asked the run to stop: its name (`SIGINT`, `SIGTERM`, `SIGHUP`), or what else
-    /// asked. The run ends with [`RunError::Interrupted`], status `interrupted`.
+    /// asked. The run ends with [`crate::RunError::Interrupted`], status `interrupted`.
     Signal(String),
     /// A wall-clock limit of the caller's was reached: which (e.g. `--timeout 5 s`). The run
     /// ends with [`crate::RunError::Timeout`], status `timeout`.
