@@ -8,7 +8,7 @@
 //!
 //! # What is estimated
 //! - `velocity_lag_s`: the lag L ≥ 0 (0…[`MAX_LAG_S`]) that maximises the cross-correlation
-//!   r(L) = mean over k of m̃[k]·ṽ[k − L] of the measured velocity m (the plugin channel of
+//!   `r(L) = mean over k of m̃[k]·ṽ[k − L]` of the measured velocity m (the plugin channel of
 //!   role `FL_ROLE_AXIS_VELOCITY`, e.g. `explicit_force`'s `ctl_MezXVel_m_s`) and the true one
 //!   v (`true_tool_vel_m_s`), both linearly detrended,
 //!   refined by a parabola through the peak and its neighbours.
