@@ -118,6 +118,7 @@ fn plugin_info_prints_declarations_channels_and_roles() {
     );
     for words in [
         "c_joint_pd 0.1.0  (controller ABI 1.3",
+        "parameters (fixed for the run: no set_param):",
         "kp [N*m/rad]  number (default 200.0, >= 0)",
         "joint stiffness",
         "q_err_0 [rad]",

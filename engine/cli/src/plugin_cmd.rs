@@ -283,7 +283,11 @@ fn descriptor_text(d: &PluginDescriptorReport) -> String {
         ),
         Some(params) if params.is_empty() => s.push_str("parameters: none (any scene parameter is an error)\n"),
         Some(params) => {
-            s.push_str("parameters:\n");
+            s.push_str(if d.set_param {
+                "parameters (a program may change them between ticks: set_param, ABI 1.3):\n"
+            } else {
+                "parameters (fixed for the run: no set_param):\n"
+            });
             for p in params {
                 let default = match (&p.default, p.required) {
                     (_, true) => "required".to_string(),

@@ -82,6 +82,8 @@ pub struct PluginDescriptorReport {
     /// The declared parameters; null when the plugin declares none (ABI 1.0/1.1 or a null
     /// table: the scene's parameters are then passed on unchecked).
     pub params: Option<Vec<DeclaredParam>>,
+    /// Whether declared parameters may change between ticks (ABI 1.3 `set_param`).
+    pub set_param: bool,
 }
 
 impl PluginDescriptorReport {
@@ -98,6 +100,7 @@ impl PluginDescriptorReport {
             params: library
                 .declared_params()
                 .map(|list| list.iter().map(DeclaredParam::of).collect()),
+            set_param: d.set_param.is_some(),
         }
     }
 }

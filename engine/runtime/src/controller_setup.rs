@@ -56,6 +56,7 @@ pub(crate) fn open_controller(
             abi: "FMI 3.0".into(),
             descriptor_size: 0,
             params: None,
+            set_param: false,
         };
         let params = scene.controller.params.clone();
         (
@@ -127,6 +128,7 @@ pub(crate) fn given_controller(
         abi: "library".into(),
         descriptor_size: 0,
         params: None,
+        set_param: false,
     };
     let report = PluginReport::of(descriptor, &scene.controller.params, &instance);
     let identity = PluginIdentity {
