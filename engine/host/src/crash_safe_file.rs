@@ -7,6 +7,10 @@
 //! It lives in the host because it exists for the plugin boundary: a plugin shares the
 //! process, and what the process wrote must outlive it.
 //!
+//! A thread of its own syncs the file to the disk (`fdatasync`, which writes back the map's
+//! dirty pages too) every [`SYNC_INTERVAL`], so a power cut loses at most that much and a slow
+//! disk never stalls the writer (a sync under heavy I/O can take seconds).
+//!
 //! The file grows in chunks, each written as zeros through the file (not the map) before it is
 //! mapped: a full disk is an `ENOSPC` error of that write, never a `SIGBUS` in the map. Until
 //! [`CrashSafeFile::trim`] (and on drop) the file ends in the unwritten zeros of its last
@@ -17,9 +21,15 @@ use std::fs::{File, OpenOptions};
 use std::io;
 use std::os::unix::fs::FileExt;
 use std::path::Path;
+use std::sync::mpsc::{channel, RecvTimeoutError, Sender};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+/// How often the background thread syncs the file to the disk.
+pub const SYNC_INTERVAL: Duration = Duration::from_millis(250);
 
 /// The first chunk a file grows by, bytes; later ones double, up to [`MAX_CHUNK_BYTES`].
-const MIN_CHUNK_BYTES: u64 = 1 << 20;
+const MIN_CHUNK_BYTES: u64 = 1 << 16;
 
 /// The largest chunk a file grows by, bytes.
 const MAX_CHUNK_BYTES: u64 = 64 << 20;
@@ -36,6 +46,10 @@ pub struct CrashSafeFile {
     len: u64,
     /// The file's length: written bytes, then zeros.
     capacity: u64,
+    /// Dropped to stop the syncing thread.
+    _stop_syncing: Option<Sender<()>>,
+    /// The first error of a background sync, reported by [`CrashSafeFile::sync`].
+    sync_error: Arc<Mutex<Option<String>>>,
 }
 
 impl CrashSafeFile {
@@ -47,11 +61,18 @@ impl CrashSafeFile {
             .create(true)
             .truncate(true)
             .open(path)?;
+        let sync_error = Arc::new(Mutex::new(None));
+        let stop = file
+            .try_clone()
+            .ok()
+            .map(|clone| sync_every_interval(clone, sync_error.clone()));
         Ok(Self {
             file,
             map: None,
             len: 0,
             capacity: 0,
+            _stop_syncing: stop,
+            sync_error,
         })
     }
 
@@ -59,7 +80,7 @@ impl CrashSafeFile {
     /// bytes written before as they were).
     pub fn write_all(&mut self, bytes: &[u8]) -> io::Result<()> {
         let end = self.len + bytes.len() as u64;
-        if end > self.capacity || self.map.is_none() {
+        if end > self.capacity || (self.map.is_none() && end > 0) {
             self.grow(end)?;
         }
         let map = self
@@ -88,8 +109,13 @@ impl CrashSafeFile {
         self.map.as_ref().map_or(&[][..], |m| &m[..len])
     }
 
-    /// Syncs what is written to the disk (`msync`), as `fdatasync` would.
+    /// Syncs what is written to the disk now (`msync`, as `fdatasync` would); an error of an
+    /// earlier background sync is returned here.
     pub fn sync(&self) -> io::Result<()> {
+        let earlier = self.sync_error.lock().ok().and_then(|mut e| e.take());
+        if let Some(e) = earlier {
+            return Err(io::Error::other(e));
+        }
         match &self.map {
             Some(map) => map.flush(),
             None => self.file.sync_data(),
@@ -112,31 +138,43 @@ impl CrashSafeFile {
     }
 
     /// Grows the file (zeros through the file) to hold at least `end` bytes and maps it whole.
+    /// When the disk fills first, the file keeps the zeros that were written (mapped, so the
+    /// bytes that fit are still written) and the error is returned if `end` does not fit.
     fn grow(&mut self, end: u64) -> io::Result<()> {
         let chunk = self.capacity.clamp(MIN_CHUNK_BYTES, MAX_CHUNK_BYTES);
         let target = end.max(self.capacity + chunk);
         self.map = None;
         let mut at = self.capacity;
+        let mut failed = None;
         while at < target {
             let n = usize::try_from(target - at)
                 .unwrap_or(ZEROS.len())
                 .min(ZEROS.len());
             if let Err(e) = self.file.write_all_at(&ZEROS[..n], at) {
-                // Give back what was reserved, keep what was written; the map stays off, so
-                // that no write reaches space the disk may not have.
-                let _ = self.file.set_len(self.capacity.max(self.len));
-                return Err(e);
+                failed = Some(e);
+                break;
             }
             at += n as u64;
         }
-        self.capacity = target;
-        // SAFETY: the file is this process's own, created by `create` and open read-write;
-        // every byte of the mapped length was written above, so the disk holds it and no
-        // access faults. Only this struct changes the file's length, after dropping the map;
-        // another process that truncated it would be outside forcelab's contract (the
-        // supervising process reads the log only after this one has exited).
-        self.map = Some(unsafe { MmapMut::map_mut(&self.file)? });
-        Ok(())
+        if failed.is_some() {
+            // A block written in part is given back: the file ends at the last whole block
+            // (best effort: the write's error is the one to report).
+            let _ = self.file.set_len(at);
+        }
+        self.capacity = at;
+        if self.capacity > 0 {
+            // SAFETY: the file is this process's own, created by `create` and open
+            // read-write; every byte of the mapped length was written above (or before), so
+            // the disk holds it and no access faults. Only this struct changes the file's
+            // length, after dropping the map; another process that truncated it would be
+            // outside forcelab's contract (the supervising process reads the log only after
+            // this one has exited).
+            self.map = Some(unsafe { MmapMut::map_mut(&self.file)? });
+        }
+        match failed {
+            Some(e) if end > self.capacity => Err(e),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -145,6 +183,22 @@ impl Drop for CrashSafeFile {
         // Best effort: a file left with zeros after its last line reads as whole lines.
         let _ = self.trim();
     }
+}
+
+/// Starts the thread that syncs `file` every [`SYNC_INTERVAL`] until the returned sender is
+/// dropped; the first error goes to `error`.
+fn sync_every_interval(file: File, error: Arc<Mutex<Option<String>>>) -> Sender<()> {
+    let (stop, stopped) = channel::<()>();
+    std::thread::spawn(move || {
+        while let Err(RecvTimeoutError::Timeout) = stopped.recv_timeout(SYNC_INTERVAL) {
+            if let Err(e) = file.sync_data() {
+                if let Ok(mut slot) = error.lock() {
+                    slot.get_or_insert_with(|| e.to_string());
+                }
+            }
+        }
+    });
+    stop
 }
 
 /// An offset as an index of the map.

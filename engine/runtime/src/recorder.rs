@@ -1,24 +1,21 @@
 //! The recorder: channels declared up front (name, unit), then one CSV row per control tick,
 //! streamed to disk. Each value is written in Rust's shortest round-trip digits, plain
 //! (`0.25`) or, for magnitudes below 1e-6 or from 1e21 on, with an exponent (`4.2e-39`), so the
-//! //! same run gives the same bytes and a number never takes 40 digits. Rows are written whole: a
+//! same run gives the same bytes and a number never takes 40 digits. Rows are written whole: a
 //! row is formatted in full before it goes to the file.
 //!
 //! Every row is the operating system's as soon as it is written (a shared map of the file,
 //! [`CrashSafeFile`], no system call per row): a plugin that crashes, aborts, exits or is
 //! killed in a step loses no row of a tick it returned from. The file is synced to the disk
-//! (`fdatasync`) at least every [`SYNC_INTERVAL_S`] of wall time and at every end of a run, so a
-//! power cut loses at most that much.
+//! (`fdatasync`, by a thread of its own) every 0.25 s of wall time
+//! ([`forcelab_host::crash_safe_file::SYNC_INTERVAL`]) and at every end of a run, so a power
+//! cut loses at most that much.
 
 use crate::error::RunError;
 use forcelab_host::CrashSafeFile;
 use forcelab_metrics::{Channel, Layout, Row};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
-
-/// Longest wall time between two syncs of `log.csv` to the disk while a run goes, s.
-pub const SYNC_INTERVAL_S: f64 = 0.25;
 
 /// Room that cutting a log back after a full disk frees for the files written after it
 /// (`summary.json`, about 1.5 KiB), bytes: the rows of the log's last 64 KiB are dropped.
@@ -90,6 +87,7 @@ impl CsvRecorder {
     }
 
     /// Syncs what is written to the disk.
+    #[cfg(test)]
     pub fn sync(&mut self) -> std::io::Result<()> {
         let Some(out) = self.out.as_ref() else {
             return Err(closed());
@@ -166,7 +164,6 @@ pub struct RunLog {
     pub row: Row,
     csv: CsvRecorder,
     path: PathBuf,
-    last_sync: Instant,
 }
 
 impl RunLog {
@@ -179,26 +176,19 @@ impl RunLog {
             layout,
             csv,
             path,
-            last_sync: Instant::now(),
         })
     }
 
-    /// Appends the row as it stands (the kernel's at once); syncs when the last sync is
-    /// [`SYNC_INTERVAL_S`] old.
+    /// Appends the row as it stands (the kernel's at once; synced to the disk in the
+    /// background).
     pub fn write_row(&mut self) -> Result<(), RunError> {
         self.csv
             .write_row(self.row.values())
-            .map_err(|e| RunError::io(&self.path, e))?;
-        if self.last_sync.elapsed() >= Duration::from_secs_f64(SYNC_INTERVAL_S) {
-            self.last_sync = Instant::now();
-            self.csv.sync().map_err(|e| RunError::io(&self.path, e))?;
-        }
-        Ok(())
+            .map_err(|e| RunError::io(&self.path, e))
     }
 
     /// Syncs the file to the disk and ends it at its last row (the end of a run).
     pub fn flush(&mut self) -> Result<(), RunError> {
-        self.last_sync = Instant::now();
         self.csv.close().map_err(|e| RunError::io(&self.path, e))
     }
 }
