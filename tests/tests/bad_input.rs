@@ -676,7 +676,11 @@ fn devices_and_directories_as_inputs_are_refused_at_once() {
     );
     let stderr = assert_refused(
         forcelab_within(&[os("check"), path.as_os_str()], 60),
-        &["cannot read the URDF file: it is a directory, not a regular file"],
+        &[
+            "scene.toml:",
+            "`robot.urdf`",
+            "cannot read the URDF file: it is a directory, not a regular file",
+        ],
     );
     assert_eq!(stderr.matches("directory").count(), 1, "{stderr}");
     // A plugin path that is a directory or a device: refused at `controller.plugin`'s line.

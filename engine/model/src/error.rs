@@ -80,6 +80,36 @@ pub enum ModelError {
         /// The moving joint whose child the link is.
         joint: String,
     },
+    /// The joint-space mass matrix at the start pose is singular along a joint: the moving
+    /// links without mass (see [`ModelError::MissingInertial`]) carry nothing the links beyond
+    /// them make up for in that direction.
+    #[error(
+        "{loc}: joint \"{joint}\" moves no mass in some direction at the start pose (0 clamped \
+         into the joint limits): the joint-space mass matrix is singular there; the moving links \
+         without mass are {massless}: give them an <inertial>"
+    )]
+    SingularMassMatrix {
+        /// Where (the joint's line).
+        loc: Location,
+        /// The joint along which the matrix is singular.
+        joint: String,
+        /// The moving links without mass, quoted and comma-separated.
+        massless: String,
+    },
+    /// A link the scene makes a contact link (`robot.contact_links`) lost a malformed
+    /// `<collision>`, which the loader skips for other links.
+    #[error(
+        "{loc}: link \"{link}\" is one of the scene's contact links (robot.contact_links), \
+         whose contact depends on its <collision>, and that <collision> cannot be read: {reason}"
+    )]
+    ContactCollision {
+        /// Where (the line of the element at fault).
+        loc: Location,
+        /// The contact link.
+        link: String,
+        /// What is wrong, as the loader's warning says it.
+        reason: String,
+    },
     /// A link's mass is zero, negative or not finite.
     #[error("{loc}: link \"{link}\" has mass {mass_kg} kg; the mass must be positive and finite")]
     NonPositiveMass {

@@ -188,6 +188,19 @@ impl RobotModel {
         self.joints.iter().filter(|j| j.dof.is_some())
     }
 
+    /// The start pose when a scene gives none: per coordinate, 0 clamped into its joint's
+    /// limits (rad or m).
+    pub fn zero_clamped_q(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.dof];
+        for joint in self.moving_joints() {
+            if let Some(v) = joint.dof.and_then(|d| q.get_mut(d)) {
+                // max/min rather than clamp: no panic on a hand-made joint with lower > upper.
+                *v = 0.0_f64.max(joint.lower).min(joint.upper);
+            }
+        }
+        q
+    }
+
     /// The `<mimic>` followers, in joint order.
     pub fn mimic_followers(&self) -> impl Iterator<Item = &Joint> {
         self.joints.iter().filter(|j| j.mimic.is_some())

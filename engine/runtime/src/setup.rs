@@ -3,7 +3,7 @@
 //! against the robot, reporting the scene key and line.
 
 use crate::error::RunError;
-use forcelab_model::{parse_urdf, JointKind, LoadOptions, ModelError, RobotModel};
+use forcelab_model::{parse_urdf, JointKind, LoadOptions, LoadedModel, ModelError, RobotModel};
 use forcelab_plant::{EnvironmentConfig, PlantConfig, SensorJointConfig};
 use forcelab_scene::Scene;
 use forcelab_sdk::{CommandKind, RobotInfo};
@@ -63,13 +63,17 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         balance_inertia: scene.robot.balance_inertia,
     };
     let path = &scene.robot.urdf;
+    // A URDF that cannot be read (missing, a directory, a device) is cited at the key that
+    // named it.
     let text = forcelab_files::read_text(path, forcelab_files::Cap::URDF).map_err(|error| {
-        ModelError::Io {
+        let e = ModelError::Io {
             file: path.clone(),
             error,
-        }
+        };
+        mismatch(scene, "robot.urdf", e.to_string())
     })?;
     let loaded = parse_urdf(&text, path, &opts)?;
+    check_contact_collisions(scene, &loaded)?;
     let mut model = loaded.model;
     model.gravity_m_s2 = Vector3::from(scene.robot.gravity_m_s2);
     let mut scene_warnings = Vec::new();
@@ -99,6 +103,22 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         robot,
         sensor_link,
     })
+}
+
+/// Each of `robot.contact_links` kept every `<collision>` of its URDF: the loader skips a
+/// malformed one with a warning, but a contact link's contact depends on it. The error is at the
+/// scene key and names the URDF file and line.
+fn check_contact_collisions(scene: &Scene, loaded: &LoadedModel) -> Result<(), RunError> {
+    for (i, link) in scene.robot.contact_links.iter().enumerate() {
+        if let Err(e) = loaded.check_contact_links(std::slice::from_ref(link)) {
+            return Err(mismatch(
+                scene,
+                &format!("robot.contact_links[{i}]"),
+                e.to_string(),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The scene error at `key_path` (its line and column as the scene reader found them).
@@ -183,16 +203,19 @@ fn check_followers(scene: &Scene, model: &RobotModel, q: &[f64]) -> Result<(), R
     Ok(())
 }
 
-/// `robot.initial_q` per dof, each within its joint's URDF limits: a start beyond them makes
-/// the plant's limit constraint throw the joint back at the first physics step. With
-/// `robot.clamp_initial_q` such a start is clamped into the limits and a warning added to
-/// `warnings`.
+/// `robot.initial_q` per dof. A joint the scene gives no start starts at 0 clamped into its
+/// URDF limits (as Pinocchio's and MuJoCo's neutral poses do), with one warning, at
+/// `robot.initial_q`, listing the joints moved and where they start. A start the scene gives
+/// must be within the limits: beyond them the plant's limit constraint would throw the joint
+/// back at the first physics step. With `robot.clamp_initial_q` such a start is clamped into
+/// the limits too, with a warning at its key. Warnings go to `warnings`.
 fn initial_q(
     scene: &Scene,
     model: &RobotModel,
     warnings: &mut Vec<String>,
 ) -> Result<Vec<f64>, RunError> {
     let mut q = per_dof(scene, model, "robot.initial_q", &scene.robot.initial_q)?;
+    let mut moved = Vec::new();
     for joint in model.moving_joints() {
         let Some(value) = joint.dof.and_then(|i| q.get_mut(i)) else {
             continue;
@@ -205,23 +228,33 @@ fn initial_q(
         } else {
             "rad"
         };
+        // max/min: the limits are ordered (the loader checks), and this cannot panic.
+        let clamped = value.max(joint.lower).min(joint.upper);
+        if !scene.robot.initial_q.contains_key(&joint.name) {
+            *value = clamped;
+            moved.push(format!("`{}` at {clamped} {unit}", joint.name));
+            continue;
+        }
         let key = format!("robot.initial_q.{}", joint.name);
-        let given = if scene.robot.initial_q.contains_key(&joint.name) {
-            "".to_string()
-        } else {
-            " (the default, 0)".to_string()
-        };
         let outside = format!(
-            "joint `{}` starts at {value} {unit}{given}, outside its URDF limits [{}, {}] {unit}",
+            "joint `{}` starts at {value} {unit}, outside its URDF limits [{}, {}] {unit}",
             joint.name, joint.lower, joint.upper
         );
         if !scene.robot.clamp_initial_q {
             let hint = "; set `robot.clamp_initial_q = true` to clamp it into them";
             return Err(mismatch(scene, &key, format!("{outside}{hint}")));
         }
-        *value = value.clamp(joint.lower, joint.upper);
+        *value = clamped;
         let e = scene.error_at(&key, format!("{outside}; clamped to {value} {unit}"));
         warnings.push(e.to_string());
+    }
+    if !moved.is_empty() {
+        let message = format!(
+            "no start given for {} joint(s) whose 0 is outside their URDF limits; they start at 0 clamped into them: {}",
+            moved.len(),
+            moved.join(", ")
+        );
+        warnings.push(scene.error_at("robot.initial_q", message).to_string());
     }
     check_followers(scene, model, &q)?;
     Ok(q)
@@ -417,6 +450,107 @@ mod tests {
             "{message}"
         );
         prepare(&gripper_scene("inside", 0.02, 0.015, "")).expect("follower at 35 mm");
+    }
+
+    /// `tests/fixtures/urdf/start_and_contact.urdf` (j1 in [-3.07, -0.07], j2 in [0.1, 1], j3
+    /// in [-1, 1]; malformed collisions on `l2` and `tool`) with `robot` the extra `[robot]`
+    /// lines and `q` the `[robot.initial_q]` ones; the scene sits in `scenes/`.
+    fn arm_scene(robot: &str, q: &str) -> Scene {
+        let text = format!(
+            "name = \"x\"\nduration_s = 0.1\n[timing]\ncontrol_rate_hz = 100.0\n[robot]\n\
+             urdf = \"../tests/fixtures/urdf/start_and_contact.urdf\"\n{robot}\n\
+             [robot.initial_q]\n{q}\n[controller]\nplugin = \"p\"\n"
+        );
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/x.toml");
+        forcelab_scene::parse_scene(&text, &path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn joints_without_a_start_begin_at_zero_clamped_into_their_limits_with_one_warning() {
+        let prepared = prepare(&arm_scene("", "")).expect("loads by default");
+        assert_eq!(prepared.plant.initial_q, [-0.07, 0.1, 0.0]);
+        let warnings = prepared.all_warnings();
+        let start: Vec<&String> = warnings
+            .iter()
+            .filter(|w| w.contains("start at 0 clamped"))
+            .collect();
+        assert_eq!(
+            start.len(),
+            1,
+            "one warning for all joints moved: {warnings:?}"
+        );
+        assert!(
+            start[0].contains("x.toml:")
+                && start[0].contains("`robot.initial_q`")
+                && start[0].contains("`j1` at -0.07 rad, `j2` at 0.1 rad")
+                && !start[0].contains("`j3`"),
+            "{}",
+            start[0]
+        );
+        // A start the scene gives is kept; only the joints without one are moved.
+        let prepared = prepare(&arm_scene("", "j1 = -1.0")).expect("loads");
+        assert_eq!(prepared.plant.initial_q, [-1.0, 0.1, 0.0]);
+        let warnings = prepared.all_warnings().join("\n");
+        assert!(warnings.contains("for 1 joint(s)") && warnings.contains("`j2` at 0.1 rad"));
+        assert!(!warnings.contains("`j1` at"), "{warnings}");
+        // Every joint given within its limits: no such warning.
+        let prepared = prepare(&arm_scene("", "j1 = -1.0\nj2 = 0.5")).expect("loads");
+        let warnings = prepared.all_warnings().join("\n");
+        assert!(!warnings.contains("clamped"), "{warnings}");
+    }
+
+    #[test]
+    fn a_given_start_outside_the_limits_stays_an_error_unless_clamped_on_request() {
+        let message = prepare(&arm_scene("", "j2 = 0.0"))
+            .expect_err("given outside")
+            .to_string();
+        assert!(message.contains("x.toml:9:"), "{message}");
+        assert!(
+            message.contains("joint `j2` starts at 0 rad, outside its URDF limits [0.1, 1] rad")
+                && message.contains("robot.clamp_initial_q = true"),
+            "{message}"
+        );
+        let prepared = prepare(&arm_scene("clamp_initial_q = true", "j2 = 0.0")).expect("clamped");
+        assert_eq!(prepared.plant.initial_q, [-0.07, 0.1, 0.0]);
+        let warnings = prepared.all_warnings().join("\n");
+        assert!(
+            warnings.contains("`robot.initial_q.j2`") && warnings.contains("clamped to 0.1 rad"),
+            "{warnings}"
+        );
+    }
+
+    #[test]
+    fn a_contact_link_that_lost_its_collision_is_an_error_at_its_key_and_urdf_line() {
+        // Not a contact link: the malformed <collision> (and <visual>) are skipped with warnings.
+        let prepared = prepare(&arm_scene("contact_links = [\"l1\"]", "")).expect("loads");
+        let warnings = prepared.all_warnings().join("\n");
+        assert!(
+            warnings.contains("start_and_contact.urdf:17:")
+                && warnings.contains("start_and_contact.urdf:28:")
+                && warnings.contains("that <visual> on line 23 is skipped"),
+            "{warnings}"
+        );
+        let message = prepare(&arm_scene("contact_links = [\"tool\"]", ""))
+            .expect_err("the contact link lost its collision")
+            .to_string();
+        assert!(
+            message.contains("x.toml:7:"),
+            "the scene key's line: {message}"
+        );
+        assert!(
+            message.contains("start_and_contact.urdf:28:")
+                && message.contains("link \"tool\" is one of the scene's contact links")
+                && message.contains("rpy is not 3 numbers"),
+            "{message}"
+        );
+        // The second contact link is named by its own index.
+        let message = prepare(&arm_scene("contact_links = [\"l1\", \"l2\"]", ""))
+            .expect_err("l2 lost its collision")
+            .to_string();
+        assert!(
+            message.contains("start_and_contact.urdf:17:") && message.contains("link \"l2\""),
+            "{message}"
+        );
     }
 
     #[test]

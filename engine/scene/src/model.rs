@@ -110,7 +110,8 @@ pub struct RobotSpec {
     pub urdf: PathBuf,
     /// Directories searched for `package://` URIs, resolved against the scene directory.
     pub package_paths: Vec<PathBuf>,
-    /// Initial joint positions by joint name (rad or m); missing joints start at 0.
+    /// Initial joint positions by joint name (rad or m); missing joints start at 0 clamped into
+    /// their URDF limits (with one warning listing those moved).
     pub initial_q: BTreeMap<String, f64>,
     /// Initial joint velocities by joint name (rad/s or m/s); missing joints start at 0.
     pub initial_qd: BTreeMap<String, f64>,
@@ -123,10 +124,11 @@ pub struct RobotSpec {
     /// Whether the plant applies URDF `<dynamics>` damping and friction.
     pub joint_dynamics: bool,
     /// Repair URDF inertias that violate the triangle inequality beyond the loader's tolerance
-    /// (MuJoCo's `balanceinertia`); off: they are errors.
+    /// (MuJoCo's `balanceinertia`); off: they are errors on a link moved by a moving joint (a
+    /// welded link's is judged with the merged body it becomes).
     pub balance_inertia: bool,
-    /// Clamp initial joint positions outside the URDF limits into them (with a warning);
-    /// off: such a start is an error.
+    /// Clamp the initial joint positions the scene gives outside the URDF limits into them
+    /// (with a warning); off: such a start is an error.
     pub clamp_initial_q: bool,
     /// The fixed joint made into a compliant 6-axis force/torque sensor, if any (the plant's
     /// configuration of it, read straight from `[robot.sensor]`).

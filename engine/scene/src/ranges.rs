@@ -24,7 +24,7 @@ pub(crate) const MIN_PHYSICS_DT_S: f64 = 1e-7;
 /// `robot.gravity_m_s2`, each component: |g| ≤ 1000 m/s².
 pub(crate) const GRAVITY_M_S2: Bounds = Bounds::within(1e3);
 /// `robot.initial_q.*`: |q| ≤ 1000 rad or m (and within the joint's URDF limits, checked by
-/// the runtime).
+/// the runtime, which starts a joint without one at 0 clamped into its limits).
 pub(crate) const INITIAL_Q: Bounds = Bounds::within(1e3);
 /// `robot.initial_qd.*`: |q̇| ≤ 1000 rad/s or m/s (and ≤ `safety.max_joint_speed_rad_s`).
 pub(crate) const INITIAL_QD: Bounds = Bounds::within(1e3);

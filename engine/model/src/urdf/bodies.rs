@@ -1,31 +1,34 @@
 //! The rigid bodies of a model: each moving link with everything welded to it by fixed joints
-//! (sensor, camera, flange and contact frames, massless or not). Mass properties are checked on
-//! these merged bodies, as the dynamics and the plant see them, not link by link: a zero-mass
-//! or zero-inertia frame on a fixed joint loads; a moving body with no mass, or whose inertia is
-//! not that of a rigid body, is an error. The body welded to the world (the root's) may have any
-//! mass: it never moves.
+//! (sensor, camera, flange and contact frames, massless or not), and the body welded to the
+//! world (the root with its welded links). Mass properties are checked on these merged bodies,
+//! as the dynamics and the plant see them, not link by link (MuJoCo's `fusestatic` does the
+//! same): a zero-mass or zero-inertia frame on a fixed joint loads, and so does a welded link
+//! whose own inertia is unphysical when the merged body is physical. The checks themselves are
+//! in [`super::mass`].
 
 use crate::robot::{Joint, JointKind, Link};
 use crate::spatial::SpatialInertia;
 use nalgebra::{Isometry3, Matrix3};
 
-/// A moving body: its head link (moved by a moving joint), that joint, and the sum of the mass
-/// properties of its links about the head link's frame origin.
+/// A rigid body: its head link (the root, or a link moved by a moving joint), that joint, and
+/// the sum of the mass properties of its links.
 pub(crate) struct Body {
     /// Index of the head link.
     pub link: usize,
-    /// Index of the moving joint whose child the head link is.
-    pub joint: usize,
+    /// Index of the moving joint whose child the head link is (`None` for the world body).
+    pub joint: Option<usize>,
     /// Links welded into it, head first.
     pub members: Vec<usize>,
     /// The merged mass, kg.
     pub mass_kg: f64,
-    /// The merged inertia about the merged centre of mass, head link axes, kg·m².
+    /// The merged inertia about the merged centre of mass (about the head link's origin when
+    /// massless), head link axes, kg·m².
     pub inertia_kg_m2: Matrix3<f64>,
 }
 
-/// The moving bodies of a tree whose `links` are in topological order (parents first).
-pub(crate) fn moving_bodies(links: &[Link], joints: &[Joint]) -> Vec<Body> {
+/// Every body of a tree whose `links` are in topological order (parents first): the world body
+/// (head link 0) first, then the moving bodies in link order.
+pub(crate) fn bodies(links: &[Link], joints: &[Joint]) -> Vec<Body> {
     let n = links.len();
     // For each link: the head of its body and its pose in the head's frame.
     let mut head: Vec<usize> = (0..n).collect();
@@ -45,24 +48,36 @@ pub(crate) fn moving_bodies(links: &[Link], joints: &[Joint]) -> Vec<Body> {
         merged[head[l]] = merged[head[l]].add(&own);
         members[head[l]].push(l);
     }
-    links
-        .iter()
-        .enumerate()
-        .filter_map(|(l, link)| {
-            let j = link.parent_joint?;
-            (joints[j].kind != JointKind::Fixed).then(|| {
-                let body = &merged[l];
-                let (m, c) = (body.m, body.h / body.m.max(f64::MIN_POSITIVE));
-                // Back from the frame origin to the centre of mass (parallel-axis theorem).
-                let s = c.cross_matrix();
-                Body {
-                    link: l,
-                    joint: j,
-                    members: std::mem::take(&mut members[l]),
-                    mass_kg: m,
-                    inertia_kg_m2: body.i + s * s * m,
-                }
-            })
+    (0..n)
+        .filter(|&l| head[l] == l)
+        .map(|l| {
+            let body = &merged[l];
+            let (m, c) = (body.m, body.h / body.m.max(f64::MIN_POSITIVE));
+            // Back from the frame origin to the centre of mass (parallel-axis theorem).
+            let s = c.cross_matrix();
+            Body {
+                link: l,
+                joint: links[l].parent_joint,
+                members: std::mem::take(&mut members[l]),
+                mass_kg: m,
+                inertia_kg_m2: body.i + s * s * m,
+            }
         })
         .collect()
+}
+
+/// For each link, the total mass of it and every link below it, kg.
+pub(crate) fn subtree_masses(links: &[Link], joints: &[Joint]) -> Vec<f64> {
+    let mut mass: Vec<f64> = links
+        .iter()
+        .map(|l| l.inertial.map_or(0.0, |i| i.mass_kg))
+        .collect();
+    // Children come after their parents: sum from the leaves up.
+    for l in (0..links.len()).rev() {
+        if let Some(j) = links[l].parent_joint {
+            let parent = joints[j].parent;
+            mass[parent] += mass[l];
+        }
+    }
+    mass
 }

@@ -5,7 +5,9 @@
 //!
 //! Checked here, each error at the follower's line: the leader exists and moves, the two move
 //! alike (both rotational or both prismatic), multiplier and offset are finite, and there is no
-//! cycle. A chain (a follower of a follower) is resolved to its first independent joint.
+//! cycle. A chain (a follower of a follower) is resolved to its first independent joint. A
+//! `<mimic>` on a fixed joint (which has no position to couple) is ignored, with a warning
+//! naming the joint and its line.
 
 use crate::error::{Location, ModelError};
 use crate::robot::{Joint, JointKind, Mimic};
@@ -44,6 +46,16 @@ pub(super) fn couple(
     let mut direct: Vec<Option<Direct>> = vec![None; joints.len()];
     for (i, source) in sources.iter().enumerate() {
         let Some(mimic) = &source.mimic else { continue };
+        if joints[i].kind == JointKind::Fixed {
+            // Nothing to couple: a fixed joint has no position (Talos's published files).
+            warnings.push(format!(
+                "{}: joint \"{}\" is fixed; its <mimic> of \"{}\" is ignored",
+                loc(i),
+                names[i],
+                mimic.joint
+            ));
+            continue;
+        }
         direct[i] = Some(check(joints, &index, i, mimic).map_err(|what| invalid(i, what))?);
     }
     let resolved = (0..joints.len())
@@ -107,9 +119,6 @@ fn check(
     }
     let prismatic = |k: JointKind| k == JointKind::Prismatic;
     let (kind, leader_kind) = (joints[i].kind, joints[leader].kind);
-    if kind == JointKind::Fixed {
-        return Err("a fixed joint cannot <mimic> another".to_owned());
-    }
     if leader_kind == JointKind::Fixed {
         return Err(format!("its <mimic> leader \"{name}\" is a fixed joint"));
     }

@@ -1,9 +1,27 @@
 //! URDF loader: urdf-rs for the values, a raw-text scan for line numbers and for what urdf-rs
 //! silently defaults (a missing `<axis>`, `<inertial>` or `<limit>` attribute).
 //!
-//! Inertias are taken exactly as written; nothing is recomputed from geometry.
+//! Published files load as Pinocchio and MuJoCo load them, with a warning for each thing taken
+//! on trust (each naming the file, line and element):
+//!
+//! - Inertias are taken as written; nothing is recomputed from geometry. Principal moments
+//!   negative by rounding noise ([`NOISE_RELATIVE`] of the largest, or [`NOISE_ABSOLUTE_KG_M2`])
+//!   are zero. A link welded by fixed joints is checked as part of the merged body it becomes
+//!   (MuJoCo's `fusestatic`): its own unphysical inertia is a warning when the merged body is
+//!   physical, an error when it is not. A moving link without mass is accepted when the
+//!   joint-space mass matrix at the start pose (0 clamped into the limits) is positive
+//!   definite, with a placeholder mass the physics engine needs ([`PLACEHOLDER_FRACTION`] of
+//!   what it moves); an error naming the joint otherwise. The rules are in `mass.rs`.
+//! - A `<mimic>` on a fixed joint is ignored.
+//! - A malformed optional element (a `<visual>`, a `<collision>`, a `<material>`) is skipped;
+//!   the skipped collisions are listed per link in [`LoadedModel::skipped_collisions`], so that
+//!   the caller can refuse a link whose contact depends on one
+//!   ([`LoadedModel::check_contact_links`]).
+//! - Joint limits are kept as written; where a scene gives no start, the runtime starts at
+//!   [`RobotModel::zero_clamped_q`].
 
 mod bodies;
+mod mass;
 mod mesh_file;
 mod mimic;
 mod residual;
@@ -13,12 +31,17 @@ mod tests;
 mod validate;
 
 use crate::error::{Location, ModelError};
-use crate::robot::{Geometry, Inertial, Joint, JointKind, Link, RobotModel, Shape};
-use nalgebra::{Isometry3, Matrix3, Translation3, Unit, UnitQuaternion, Vector3};
+use crate::robot::{Geometry, Joint, JointKind, Link, RobotModel, Shape};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use scan::RawElement;
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+
+pub use mass::{
+    MASS_MATRIX_TOLERANCE, MIN_PLACEHOLDER_KG, NOISE_ABSOLUTE_KG_M2, NOISE_RELATIVE,
+    PLACEHOLDER_FRACTION, PLACEHOLDER_RADIUS_M, POINT_MASS_RADIUS_M, TRIANGLE_TOLERANCE,
+};
 
 /// How to resolve file references in a URDF.
 #[derive(Debug, Clone, Default)]
@@ -28,14 +51,11 @@ pub struct LoadOptions {
     /// Repair a link inertia that violates the triangle inequality by more than
     /// [`TRIANGLE_TOLERANCE`] (the scene's `robot.balance_inertia`, like MuJoCo's
     /// `balanceinertia`): the two smaller principal moments are raised equally until the
-    /// largest equals their sum, with a warning saying by how much. Off: such a link is an error.
+    /// largest equals their sum, with a warning saying by how much. Off: such a link is an error
+    /// when a moving joint moves it; a welded link's is judged with the merged body it becomes
+    /// (a warning when that body is physical).
     pub balance_inertia: bool,
 }
-
-/// How much (relative to the sum of the two smaller ones) the largest principal moment of a
-/// link may exceed the sum of the other two and still load as written, with a warning: CAD
-/// exports round their inertias.
-pub const TRIANGLE_TOLERANCE: f64 = 1e-3;
 
 /// A loaded robot and the non-fatal problems found on the way.
 #[derive(Debug, Clone)]
@@ -44,6 +64,39 @@ pub struct LoadedModel {
     pub model: RobotModel,
     /// Human-readable warnings, each naming the file, line and element.
     pub warnings: Vec<String>,
+    /// The `<collision>` elements left out (malformed, or a shape forcelab lacks), each also a
+    /// warning: fatal for a link the scene makes a contact link ([`Self::check_contact_links`]).
+    pub skipped_collisions: Vec<SkippedCollision>,
+}
+
+/// A `<collision>` the loader left out, with where and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SkippedCollision {
+    /// The link it belongs to.
+    pub link: String,
+    /// Where: the line of the element at fault.
+    pub loc: Location,
+    /// Why, as the warning says it.
+    pub reason: String,
+}
+
+impl LoadedModel {
+    /// Checks that no link of `contact_links` lost a `<collision>`: the contact depends on it.
+    /// The error is at the skipped element's line.
+    pub fn check_contact_links(&self, contact_links: &[String]) -> Result<(), ModelError> {
+        let lost = self
+            .skipped_collisions
+            .iter()
+            .find(|s| contact_links.contains(&s.link));
+        match lost {
+            None => Ok(()),
+            Some(s) => Err(ModelError::ContactCollision {
+                loc: s.loc.clone(),
+                link: s.link.clone(),
+                reason: s.reason.clone(),
+            }),
+        }
+    }
 }
 
 /// Reads and loads the URDF file at `path` (a regular file of at most
@@ -74,6 +127,13 @@ pub fn parse_urdf(text: &str, path: &Path, opts: &LoadOptions) -> Result<LoadedM
     let mut builder = Builder::new(path, opts, root, &checked.skipped, &robot)?;
     for (line, message) in checked.warnings {
         builder.warn(Some(line), message);
+    }
+    for (link, line, reason) in checked.skipped_collisions {
+        builder.skipped_collisions.push(SkippedCollision {
+            link,
+            loc: builder.loc(Some(line)),
+            reason,
+        });
     }
     builder.build()
 }
@@ -150,80 +210,6 @@ const MAX_INERTIA_KG_M2: f64 = 1e6;
 /// Largest `<dynamics>` damping (N·m·s/rad or N·s/m) and friction (N·m or N) accepted.
 const MAX_JOINT_DYNAMICS: f64 = 1e6;
 
-/// Checks that `i` can be a link's share of a body's inertia: finite, within bounds, positive
-/// semi-definite (a point mass or a zero inertia on a welded frame is fine).
-fn check_link_inertia(i: &Matrix3<f64>) -> Result<(), String> {
-    check_entries(i)?;
-    let e = moments(i);
-    let tolerance = 1e-12 * e[2].abs().max(f64::MIN_POSITIVE);
-    if e[0] < -tolerance {
-        return Err(format!(
-            "{} include a negative one (not positive definite, nor semi-definite)",
-            describe(&e)
-        ));
-    }
-    Ok(())
-}
-
-/// The principal moments of `i`, ascending, kg·m².
-fn moments(i: &Matrix3<f64>) -> [f64; 3] {
-    let mut e: Vec<f64> = i.symmetric_eigen().eigenvalues.iter().copied().collect();
-    e.sort_by(f64::total_cmp);
-    [e[0], e[1], e[2]]
-}
-
-/// `principal moments a, b, c kg·m²`.
-fn describe(e: &[f64; 3]) -> String {
-    format!(
-        "principal moments {:.4e}, {:.4e}, {:.4e} kg·m²",
-        e[0], e[1], e[2]
-    )
-}
-
-/// Finite entries within [`MAX_INERTIA_KG_M2`].
-fn check_entries(i: &Matrix3<f64>) -> Result<(), String> {
-    if i.iter().any(|v| !v.is_finite()) {
-        return Err("it has non-finite entries".to_owned());
-    }
-    if i.iter().any(|v| v.abs() > MAX_INERTIA_KG_M2) {
-        return Err(format!(
-            "an entry exceeds {MAX_INERTIA_KG_M2:e} kg·m² in magnitude"
-        ));
-    }
-    Ok(())
-}
-
-/// By how much the largest principal moment of `e` exceeds the sum of the other two, relative
-/// to that sum (≤ 0 when the triangle inequality holds; 0 for an all-zero inertia).
-fn triangle_excess(e: &[f64; 3]) -> f64 {
-    let sum = e[0] + e[1];
-    if sum > 0.0 {
-        (e[2] - sum) / sum
-    } else {
-        0.0
-    }
-}
-
-/// Checks that `i` is a rigid body's inertia: finite, positive definite, triangle inequality
-/// (within [`TRIANGLE_TOLERANCE`]).
-fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
-    check_entries(i)?;
-    let e = moments(i);
-    if e[0] <= 0.0 {
-        return Err(format!(
-            "{} are not all positive (not positive definite)",
-            describe(&e)
-        ));
-    }
-    if triangle_excess(&e) > TRIANGLE_TOLERANCE {
-        return Err(format!(
-            "{} violate the triangle inequality (the largest exceeds the sum of the other two)",
-            describe(&e)
-        ));
-    }
-    Ok(())
-}
-
 /// State of one load: the inputs and the warnings collected so far.
 struct Builder<'a> {
     path: &'a Path,
@@ -236,6 +222,10 @@ struct Builder<'a> {
     raw_shapes: Vec<Option<Shapes<'a>>>,
     link_index: HashMap<&'a str, usize>,
     warnings: Vec<String>,
+    /// The skipped `<collision>` elements, by link.
+    skipped_collisions: Vec<SkippedCollision>,
+    /// Welded links whose own inertia is unphysical, judged with their merged body.
+    deferred: Vec<mass::Deferred>,
 }
 
 /// The raw `<visual>` and `<collision>` elements of a link, in urdf-rs's order.
@@ -301,6 +291,8 @@ impl<'a> Builder<'a> {
             raw_joints: align(top_level(raw, "joint"), robot.joints.len()),
             link_index: HashMap::new(),
             warnings: Vec::new(),
+            skipped_collisions: Vec::new(),
+            deferred: Vec::new(),
         };
         for (i, link) in robot.links.iter().enumerate() {
             if b.link_index.insert(link.name.as_str(), i).is_some() {
@@ -379,8 +371,8 @@ impl<'a> Builder<'a> {
             .collect();
         let lines: Vec<_> = order.joints.iter().map(|&j| self.joint_line(j)).collect();
         let dof = mimic::couple(self.path, &sources, &lines, &mut joints, &mut self.warnings)?;
-        self.check_bodies(&order, &links, &joints)?;
-        let model = RobotModel {
+        let massless = self.check_bodies(&order, &links, &joints)?;
+        let mut model = RobotModel {
             name: self.robot.name.clone(),
             source: self.path.to_path_buf(),
             links,
@@ -388,53 +380,12 @@ impl<'a> Builder<'a> {
             dof,
             gravity_m_s2: Vector3::new(0.0, 0.0, -9.81),
         };
+        self.check_massless(&order, &mut model, &massless)?;
         Ok(LoadedModel {
             model,
             warnings: self.warnings,
+            skipped_collisions: self.skipped_collisions,
         })
-    }
-
-    /// Checks every moving body (a moving link with the links welded to it): a mass, and the
-    /// inertia of a rigid body. Errors name the body's moving link, its joint and its line.
-    fn check_bodies(
-        &self,
-        order: &Order,
-        links: &[Link],
-        joints: &[Joint],
-    ) -> Result<(), ModelError> {
-        for body in bodies::moving_bodies(links, joints) {
-            let old = order.links[body.link];
-            let (name, loc) = (links[body.link].name.clone(), self.loc(self.link_line(old)));
-            let welded: Vec<&str> = body.members[1..]
-                .iter()
-                .map(|&l| links[l].name.as_str())
-                .collect();
-            let with = match welded.is_empty() {
-                true => String::new(),
-                false => format!(" (with the links welded to it: {})", welded.join(", ")),
-            };
-            let massless = body.members.iter().all(|&l| links[l].inertial.is_none());
-            if massless {
-                return Err(ModelError::MissingInertial {
-                    loc,
-                    link: name,
-                    joint: joints[body.joint].name.clone(),
-                });
-            }
-            if body.mass_kg.is_nan() || body.mass_kg <= 0.0 {
-                return Err(ModelError::NonPositiveMass {
-                    loc,
-                    link: name,
-                    mass_kg: body.mass_kg,
-                });
-            }
-            check_inertia(&body.inertia_kg_m2).map_err(|reason| ModelError::InvalidInertia {
-                loc,
-                link: name,
-                reason: format!("{reason}{with}"),
-            })?;
-        }
-        Ok(())
     }
 
     /// Checks the tree (known links, one parent each, one root, no cycle) and orders it
@@ -608,101 +559,6 @@ impl<'a> Builder<'a> {
         })
     }
 
-    /// The `<inertial>` of link `i`, validated; a zero-mass, zero-inertia block on a link that no
-    /// moving joint moves is taken as a massless frame (with a warning).
-    fn inertial(&mut self, i: usize, moving: bool) -> Result<Option<Inertial>, ModelError> {
-        let src = &self.robot.links[i];
-        let (line, name) = (self.link_line(i), src.name.clone());
-        let (m, t) = (src.inertial.mass.value, &src.inertial.inertia);
-        let tensor = Matrix3::new(
-            t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
-        );
-        if m == 0.0 && tensor == Matrix3::zeros() {
-            if !moving {
-                self.warn(
-                    line,
-                    format!(
-                        "link \"{name}\" has a zero-mass <inertial>; taken as a massless frame"
-                    ),
-                );
-            }
-            return Ok(None);
-        }
-        if m > MAX_MASS_KG && m.is_finite() {
-            let what = format!("its mass {m:e} kg exceeds {MAX_MASS_KG:e} kg");
-            return Err(self.invalid("link", &name, line, &what));
-        }
-        // Zero is fine for a link: the mass is checked on the body it is welded into.
-        if !(m >= 0.0 && m.is_finite()) {
-            return Err(ModelError::NonPositiveMass {
-                loc: self.loc(line),
-                link: name,
-                mass_kg: m,
-            });
-        }
-        let origin = &src.inertial.origin;
-        let loc = self.loc(line);
-        let invalid = |reason: String| ModelError::InvalidInertia {
-            loc: loc.clone(),
-            link: name.clone(),
-            reason,
-        };
-        if !pose_is_finite(origin) {
-            return Err(invalid("the <inertial><origin> is not finite".to_owned()));
-        }
-        check_link_inertia(&tensor).map_err(invalid)?;
-        let (rpy_in, xyz) = (origin.rpy, origin.xyz);
-        let tensor = self.triangle(i, tensor).map_err(invalid)?;
-        let r = rpy(&rpy_in).to_rotation_matrix();
-        Ok(Some(Inertial {
-            mass_kg: m,
-            com_m: Vector3::new(xyz[0], xyz[1], xyz[2]),
-            inertia_kg_m2: r * tensor * r.transpose(),
-        }))
-    }
-
-    /// `tensor` of link `i` if it satisfies the triangle inequality; within
-    /// [`TRIANGLE_TOLERANCE`] as written, with a warning; beyond it repaired (with
-    /// `balance_inertia`, and a warning saying by how much) or an error naming the scene key.
-    fn triangle(&mut self, i: usize, tensor: Matrix3<f64>) -> Result<Matrix3<f64>, String> {
-        let eigen = tensor.symmetric_eigen();
-        let e = moments(&tensor);
-        let excess = triangle_excess(&e);
-        if excess <= 1e-9 {
-            return Ok(tensor);
-        }
-        let (line, name) = (self.link_line(i), self.robot.links[i].name.clone());
-        let violation = format!(
-            "{} violate the triangle inequality: the largest exceeds the sum of the other two by {excess:.3e} of it",
-            describe(&e)
-        );
-        if excess <= TRIANGLE_TOLERANCE {
-            self.warn(
-                line,
-                format!("link \"{name}\": {violation}, within the {TRIANGLE_TOLERANCE:e} tolerated; used as written"),
-            );
-            return Ok(tensor);
-        }
-        if !self.opts.balance_inertia {
-            return Err(format!(
-                "{violation}, more than the {TRIANGLE_TOLERANCE:e} tolerated; set `robot.balance_inertia = true` in the scene to repair it"
-            ));
-        }
-        // Raise the two smaller moments by half the deficit each, along their own axes.
-        let deficit = e[2] - (e[0] + e[1]);
-        let mut order: Vec<usize> = (0..3).collect();
-        order.sort_by(|&a, &b| eigen.eigenvalues[a].total_cmp(&eigen.eigenvalues[b]));
-        let raise = order[..2].iter().fold(Matrix3::zeros(), |acc, &k| {
-            let v = eigen.eigenvectors.column(k);
-            acc + v * v.transpose() * (deficit / 2.0)
-        });
-        self.warn(
-            line,
-            format!("link \"{name}\": {violation}; repaired (robot.balance_inertia): the two smaller principal moments raised by {:.4e} kg·m² each", deficit / 2.0),
-        );
-        Ok(tensor + raise)
-    }
-
     /// The colour of a visual: its own `<color>` or that of the named top-level `<material>`.
     fn rgba(&self, material: Option<&urdf_rs::Material>) -> Option<[f64; 4]> {
         let m = material?;
@@ -750,10 +606,15 @@ impl<'a> Builder<'a> {
                 }
             }
             urdf_rs::Geometry::Capsule { .. } => {
-                self.warn(
-                    line,
-                    format!("link \"{name}\": capsule geometry is not supported; skipped"),
-                );
+                let reason = format!("link \"{name}\": capsule geometry is not supported; skipped");
+                if !site.visual {
+                    self.skipped_collisions.push(SkippedCollision {
+                        link: name.clone(),
+                        loc: self.loc(line),
+                        reason: reason.clone(),
+                    });
+                }
+                self.warn(line, reason);
                 return Ok(None);
             }
         };

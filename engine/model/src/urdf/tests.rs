@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::robot::JointKind;
+use nalgebra::Matrix3;
 
 fn parse(text: &str) -> Result<LoadedModel, ModelError> {
     parse_urdf(text, Path::new("robots/x.urdf"), &LoadOptions::default())
@@ -512,18 +513,22 @@ fn mass_properties_are_checked_on_the_merged_bodies() {
     let massive_c = format!("<link name=\"c\">{INERTIAL}</link>");
     let bare_b = "<link name=\"b\"/>";
     assert!(parse(&with_welded(bare_b, &format!("{massive_c}\n{WELD_C}"))).is_ok());
-    // A moving body that is only a point mass is not a rigid body.
+    // A moving body that is only a point mass (as Pinocchio loads it) gets the inertia of its
+    // mass at POINT_MASS_RADIUS_M, with a warning: the physics engine inverts it.
     let point_b = r#"<link name="b"><inertial><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#;
+    let loaded = parse(&two_links(point_b, &revolute(""))).expect("a point mass loads");
     assert_mentions(
-        &err(&two_links(point_b, &revolute(""))),
-        &["robots/x.urdf:3", "link \"b\"", "not positive definite"],
+        &loaded.warnings.join("\n"),
+        &[
+            "robots/x.urdf:3",
+            "link \"b\"",
+            "1 kg point mass",
+            "1.000e-6 kg·m²",
+        ],
     );
-    // Nor is a body of a point mass and a massless frame: the message names the welded links.
+    let b = &loaded.model.links[loaded.model.link_index("b").expect("b")];
+    assert_eq!(b.inertial.map(|i| i.inertia_kg_m2[(0, 0)]), Some(1e-6));
     let frame_c = "<link name=\"c\"/>";
-    assert_mentions(
-        &err(&with_welded(point_b, &format!("{frame_c}\n{WELD_C}"))),
-        &["link \"b\"", "welded to it: c"],
-    );
     // A moving body with no mass anywhere is still a missing <inertial>, naming the joint.
     assert_mentions(
         &err(&with_welded(bare_b, &format!("{frame_c}\n{WELD_C}"))),

@@ -24,12 +24,20 @@ pub(crate) struct Checked {
     pub skipped: Vec<Range<usize>>,
     /// (line, message) of each warning.
     pub warnings: Vec<(usize, String)>,
+    /// (link, line, message) of each skipped `<collision>`: a contact link needs its own.
+    pub skipped_collisions: Vec<(String, usize, String)>,
 }
 
 impl Checked {
     /// Skips the optional element `el` (called `what` in the warning) when `result` found a
-    /// problem that is not fatal; passes a fatal one on.
-    fn optional(&mut self, el: &RawElement, what: &str, result: Check) -> Check {
+    /// problem that is not fatal, and returns the warning's (line, message); passes a fatal one
+    /// on.
+    fn optional(
+        &mut self,
+        el: &RawElement,
+        what: &str,
+        result: Check,
+    ) -> Result<Option<(usize, String)>, Issue> {
         match result {
             Err(issue) if !issue.fatal => {
                 self.skipped.push(el.start..el.end);
@@ -37,10 +45,11 @@ impl Checked {
                     "{}: {}; {what} on line {} is skipped",
                     issue.element, issue.problem, el.line
                 );
-                self.warnings.push((issue.line, message));
-                Ok(())
+                self.warnings.push((issue.line, message.clone()));
+                Ok(Some((issue.line, message)))
             }
-            other => other,
+            Err(issue) => Err(issue),
+            Ok(()) => Ok(None),
         }
     }
 }
@@ -122,7 +131,7 @@ pub(crate) fn check(path: &Path, root: &RawElement) -> Result<Checked, ModelErro
             }
             "material" => {
                 let r = material(el, "");
-                c.optional(el, "that <material>", r)
+                c.optional(el, "that <material>", r).map(|_| ())
             }
             _ => Ok(()),
         };
@@ -275,7 +284,9 @@ fn link(el: &RawElement, c: &mut Checked) -> Check {
     }
     for v in el.children_named("collision") {
         let r = collision(v, &collision_of);
-        c.optional(v, "that <collision>", r)?;
+        if let Some((line, message)) = c.optional(v, "that <collision>", r)? {
+            c.skipped_collisions.push((name.to_owned(), line, message));
+        }
     }
     Ok(())
 }
