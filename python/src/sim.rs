@@ -6,8 +6,8 @@ use crate::errors::{run_error, RunError};
 use crate::scene::{scene_arg, Scene};
 use crate::values::param_of_python;
 use forcelab_runtime::{
-    run_scene, GivenController, Interruption, Manifest, PluginSearch, RunObserver, RunOptions,
-    RunReport, Simulation as EngineSimulation,
+    run_scene_with, Interruption, Manifest, PluginSearch, RunObserver, RunOptions,
+    Simulation as EngineSimulation,
 };
 use forcelab_scene::Scene as EngineScene;
 use pyo3::exceptions::{PyKeyError, PyKeyboardInterrupt};
@@ -112,36 +112,6 @@ impl RunObserver for PyObserver {
     }
 }
 
-/// [`run_scene`] with a controller a program gave: the same open, steps and finish.
-fn run_given(
-    scene: &EngineScene,
-    options: &RunOptions,
-    controller: GivenController,
-    observer: &mut dyn RunObserver,
-) -> Result<RunReport, forcelab_runtime::RunError> {
-    let mut sim = EngineSimulation::open_with(scene.clone(), options, Some(controller))?;
-    for warning in &sim.manifest().warnings {
-        observer.warning(warning);
-    }
-    observer.started(sim.manifest());
-    let mut result = Ok(());
-    loop {
-        match sim.step_observed(observer) {
-            Ok(true) => {}
-            Ok(false) => break,
-            Err(e) => {
-                result = Err(e);
-                break;
-            }
-        }
-    }
-    let finished = sim.finish_observed(observer);
-    match (result, finished) {
-        (Ok(()), finished) => finished,
-        (Err(error), _) => Err(error),
-    }
-}
-
 /// The error of a run that could not start, with the Python controller's exception (if it
 /// raised one) as its cause.
 fn start_error(py: Python<'_>, e: &forcelab_runtime::RunError, cause: Option<PyErr>) -> PyErr {
@@ -192,10 +162,8 @@ pub fn run(
     let failure = controller.as_ref().map(|c| c.failure.clone());
     let (result, observer) = py.detach(move || {
         let mut observer = PyObserver::new(progress);
-        let result = match controller {
-            None => run_scene(&scene, &options, &mut observer),
-            Some(c) => run_given(&scene, &options, c.into_given(), &mut observer),
-        };
+        let given = controller.map(PyController::into_given);
+        let result = run_scene_with(&scene, &options, given, &mut observer);
         (result, observer)
     });
     let cause = failure.as_ref().and_then(take);

@@ -58,7 +58,7 @@ pub use options::{
     DEFAULT_STEP_DEADLINE_PERIODS,
 };
 pub use outputs::{write_json, Manifest};
-pub use run::{check_scene, run_scene, SceneCheck};
+pub use run::{check_scene, run_scene, run_scene_with, SceneCheck};
 pub use run_plot::{plot_log, plot_run};
 pub use setup::{prepare, Prepared};
 pub use simulation::Simulation;

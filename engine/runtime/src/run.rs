@@ -4,7 +4,7 @@
 use crate::controller_setup::open_controller;
 use crate::error::{with_later, RunError};
 use crate::observer::RunObserver;
-use crate::options::{RunOptions, RunReport};
+use crate::options::{GivenController, RunOptions, RunReport};
 use crate::preflight::{build_devices, build_plant};
 use crate::setup::prepare;
 use crate::simulation::{failed_start, make_out_dir, tick_count, Simulation};
@@ -21,8 +21,19 @@ pub fn run_scene(
     options: &RunOptions,
     observer: &mut dyn RunObserver,
 ) -> Result<RunReport, RunError> {
+    run_scene_with(scene, options, None, observer)
+}
+
+/// [`run_scene`] with `controller` (when given) instead of the scene's plugin, as
+/// [`Simulation::open_with`] takes it.
+pub fn run_scene_with(
+    scene: &Scene,
+    options: &RunOptions,
+    controller: Option<GivenController>,
+    observer: &mut dyn RunObserver,
+) -> Result<RunReport, RunError> {
     let out_dir = make_out_dir(scene, options)?;
-    let mut sim = match Simulation::open_in(scene.clone(), out_dir, options, None) {
+    let mut sim = match Simulation::open_in(scene.clone(), out_dir, options, controller) {
         Ok(sim) => sim,
         Err(error) => {
             observer.finished(&failed_start(&error));
