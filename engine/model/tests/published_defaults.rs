@@ -191,7 +191,8 @@ fn a_welded_links_unphysical_inertia_is_a_warning_when_its_merged_body_is_physic
             "into the body of \"arm\", whose merged inertia is",
         ],
     );
-    // A welded link breaking the triangle inequality beyond its tolerance: the same.
+    // A welded link breaking the triangle inequality beyond its tolerance: used as written,
+    // as on a moving link, with the warning naming the key that repairs it.
     let lopsided = link(
         "antenna",
         &inertial(0.1, "0 0 0", [0.001, 0.001, 0.01], 0.0),
@@ -199,7 +200,12 @@ fn a_welded_links_unphysical_inertia_is_a_warning_when_its_merged_body_is_physic
     let text = text.replace(&antenna(), &lopsided);
     assert_mentions(
         warning(&loads(&text), "link \"antenna\""),
-        &["pub.urdf:4:", "triangle inequality", "loaded as part of it"],
+        &[
+            "pub.urdf:4:",
+            "triangle inequality",
+            "used as written",
+            "robot.balance_inertia = true",
+        ],
     );
 }
 

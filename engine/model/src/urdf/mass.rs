@@ -1,20 +1,23 @@
 //! Mass properties, as Pinocchio and MuJoCo load published files:
 //!
-//! - **Each link's `<inertial>`** is taken as written, with four exceptions. Principal moments
+//! - **Each link's `<inertial>`** is taken as written, with these exceptions. Principal moments
 //!   negative by no more than [`NOISE_RELATIVE`] of the largest (or [`NOISE_ABSOLUTE_KG_M2`])
 //!   are rounding noise: set to zero, with a warning. A link moved by a moving joint whose
 //!   moments are all noise (iCub's `r_upper_leg`: 2.175 kg with 0, 4.5e-34, 4.1e-18 kg·m²) is a
 //!   point mass; the physics engine inverts each link's rotational inertia, so it is given that
 //!   of its mass at [`POINT_MASS_RADIUS_M`] about each axis, with a warning (for iCub's thigh,
-//!   4e-5 of what its mass at its 0.16 m lever adds about the hip). A link welded by fixed joints (or the
-//!   root) whose own inertia is clearly unphysical (a negative moment, or the triangle
-//!   inequality broken beyond [`TRIANGLE_TOLERANCE`] without `balance_inertia`) is judged with
+//!   4e-5 of what its mass at its 0.16 m lever adds about the hip). Moments that break the
+//!   triangle inequality (no rigid body has them: Allegro's finger links, Romeo's) are used as
+//!   written, as Pinocchio uses them, with a warning giving by how much and, beyond
+//!   [`TRIANGLE_TOLERANCE`], the scene key that repairs them (`balance_inertia`, as MuJoCo's
+//!   `balanceinertia`); the dynamics stay well posed, as the inertia is positive definite. A
+//!   link welded by fixed joints (or the root) with a clearly negative moment is judged with
 //!   the body it is welded into, as MuJoCo's `fusestatic` does. The same on a link moved by a
 //!   moving joint is an error naming the link and its line.
 //! - **Each body** (a moving link with what is welded to it, or the world's) is checked merged:
-//!   a welded link's unphysical inertia is a warning naming it when the merged body is physical
-//!   (positive semi-definite, triangle inequality within its tolerance; positive definite for a
-//!   moving body with mass), an error naming it when the merged body is not.
+//!   a welded link's negative moment is a warning naming it when the merged body is physical
+//!   (positive semi-definite; positive definite for a moving body with mass), an error naming
+//!   it when the merged body is not.
 //! - **A moving body without mass** (no `<inertial>`, or zero mass: the intermediate link of a
 //!   ball-like hip between two revolute joints) is accepted, with a warning, when the
 //!   joint-space mass matrix at the start pose (0 clamped into each joint's limits) is positive
@@ -34,8 +37,8 @@ use crate::robot::{Inertial, Link, RobotModel};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 /// How much (relative to the sum of the two smaller ones) the largest principal moment of a
-/// link may exceed the sum of the other two and still load as written, with a warning: CAD
-/// exports round their inertias.
+/// link may exceed the sum of the other two as CAD rounding: beyond it, the warning names
+/// `balance_inertia`, the scene key that repairs it.
 pub const TRIANGLE_TOLERANCE: f64 = 1e-3;
 
 /// A negative principal moment of at most this fraction of the largest one is rounding noise:
@@ -82,8 +85,8 @@ pub(super) struct Massless {
     has_inertial: bool,
 }
 
-/// Checks that `i` is a moving rigid body's inertia: finite, positive definite, triangle
-/// inequality (within [`TRIANGLE_TOLERANCE`]).
+/// Checks that `i` is a moving rigid body's inertia: finite and positive definite (the triangle
+/// inequality is each link's warning, see [`TRIANGLE_TOLERANCE`]).
 fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
     check_entries(i)?;
     let e = moments(i);
@@ -93,26 +96,16 @@ fn check_inertia(i: &Matrix3<f64>) -> Result<(), String> {
             describe(&e)
         ));
     }
-    check_triangle(&e)
+    Ok(())
 }
 
-/// Checks that `i` is the inertia of a body that need not rotate (the world's): finite,
-/// positive semi-definite within rounding, triangle inequality within [`TRIANGLE_TOLERANCE`].
+/// Checks that `i` is the inertia of a body that need not rotate (the world's): finite and
+/// positive semi-definite within rounding.
 fn check_semi_definite(i: &Matrix3<f64>) -> Result<(), String> {
     check_entries(i)?;
     let e = moments(i);
     if e[0] < -noise(&e) {
         return Err(negative(&e));
-    }
-    check_triangle(&e)
-}
-
-fn check_triangle(e: &[f64; 3]) -> Result<(), String> {
-    if triangle_excess(e) > TRIANGLE_TOLERANCE {
-        return Err(format!(
-            "{} violate the triangle inequality (the largest exceeds the sum of the other two)",
-            describe(e)
-        ));
     }
     Ok(())
 }
@@ -264,7 +257,7 @@ impl Builder<'_> {
             Ok(clean) if moving && m > 0.0 && moments(&clean)[2] <= NOISE_ABSOLUTE_KG_M2 => {
                 self.point_mass(i, m, &clean)
             }
-            Ok(clean) => self.triangle(i, clean, !moving).map_err(invalid)?,
+            Ok(clean) => self.triangle(i, clean),
             Err(reason) if !moving => {
                 self.deferred.push(Deferred { link: i, reason });
                 tensor
@@ -315,21 +308,15 @@ impl Builder<'_> {
         Ok(axes * Matrix3::from_diagonal(&clamped) * axes.transpose())
     }
 
-    /// `tensor` of link `i` if it satisfies the triangle inequality; within
-    /// [`TRIANGLE_TOLERANCE`] as written, with a warning; beyond it repaired (with
-    /// `balance_inertia`, and a warning saying by how much), left to its merged body (a
-    /// `welded` link) or an error naming the scene key.
-    fn triangle(
-        &mut self,
-        i: usize,
-        tensor: Matrix3<f64>,
-        welded: bool,
-    ) -> Result<Matrix3<f64>, String> {
+    /// `tensor` of link `i` if it satisfies the triangle inequality; otherwise as written with a
+    /// warning (within [`TRIANGLE_TOLERANCE`], CAD rounding; beyond it, naming the scene key
+    /// that repairs it), or repaired with `balance_inertia` and a warning saying by how much.
+    fn triangle(&mut self, i: usize, tensor: Matrix3<f64>) -> Matrix3<f64> {
         let eigen = tensor.symmetric_eigen();
         let e = moments(&tensor);
         let excess = triangle_excess(&e);
         if excess <= 1e-9 {
-            return Ok(tensor);
+            return tensor;
         }
         let (line, name) = (self.link_line(i), self.robot.links[i].name.clone());
         let violation = format!(
@@ -341,20 +328,14 @@ impl Builder<'_> {
                 line,
                 format!("link \"{name}\": {violation}, within the {TRIANGLE_TOLERANCE:e} tolerated; used as written"),
             );
-            return Ok(tensor);
+            return tensor;
         }
         if !self.opts.balance_inertia {
-            let beyond = format!("{violation}, more than the {TRIANGLE_TOLERANCE:e} tolerated");
-            if welded {
-                self.deferred.push(Deferred {
-                    link: i,
-                    reason: beyond,
-                });
-                return Ok(tensor);
-            }
-            return Err(format!(
-                "{beyond}; set `robot.balance_inertia = true` in the scene to repair it"
-            ));
+            self.warn(
+                line,
+                format!("link \"{name}\": {violation}, more than the {TRIANGLE_TOLERANCE:e} tolerated: no rigid body has these moments; used as written, as Pinocchio does (set `robot.balance_inertia = true` in the scene to repair it, as MuJoCo's `balanceinertia` does)"),
+            );
+            return tensor;
         }
         // Raise the two smaller moments by half the deficit each, along their own axes.
         let deficit = e[2] - (e[0] + e[1]);
@@ -368,7 +349,7 @@ impl Builder<'_> {
             line,
             format!("link \"{name}\": {violation}; repaired (robot.balance_inertia): the two smaller principal moments raised by {:.4e} kg·m² each", deficit / 2.0),
         );
-        Ok(tensor + raise)
+        tensor + raise
     }
 
     /// Checks every body merged (see the module docs) and returns the moving bodies without

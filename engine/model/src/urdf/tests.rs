@@ -277,8 +277,8 @@ fn invalid_inertias_are_errors() {
             "positive definite",
         ),
         (
-            r#"ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5""#,
-            "triangle inequality",
+            r#"ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0""#,
+            "positive definite",
         ),
     ] {
         let child = link_b().replace(
@@ -551,12 +551,17 @@ fn the_triangle_inequality_has_a_tolerance_and_a_repair() {
         &loaded.warnings.join("\n"),
         &["link \"b\"", "5.000e-4", "used as written"],
     );
-    // 50 % over: an error that names the scene key.
+    // 50 % over: as written (as Pinocchio), with a warning that names the scene key.
+    let loaded = parse(&two_links(&link(0.3), &revolute(""))).expect("as written");
+    let b = &loaded.model.links[loaded.model.link_index("b").expect("b")];
+    assert_eq!(b.inertial.map(|i| i.inertia_kg_m2[(2, 2)]), Some(0.3));
     assert_mentions(
-        &err(&two_links(&link(0.3), &revolute(""))),
+        &loaded.warnings.join("\n"),
         &[
-            "robots/x.urdf:3",
-            "triangle inequality",
+            "x.urdf:3",
+            "link \"b\"",
+            "5.000e-1",
+            "used as written",
             "robot.balance_inertia = true",
         ],
     );
