@@ -4,7 +4,7 @@
 //! status, `summary.json`'s status and error text, that `log.csv` parses with every row whole,
 //! and that `plot.png` exists. Covered: a segfault in `create` (run and check) and in `step`,
 //! abort, `exit(0)`, `exit(3)`, a C++ exception, a stack overflow, a 100 GB allocation, a hung
-//! step (`controller.max_step_ms`, `--timeout`), a slow step, the wall-clock limits
+//! step (`controller.max_step_ms`, `--timeout`), a `create` that never returns, a slow step, the wall-clock limits
 //! (`--timeout`, `safety.max_wall_s`), SIGINT and SIGTERM sent to a real run, a second SIGINT
 //! while a step hangs, the exit statuses of errors and bad input, and `--in-process`.
 //!
@@ -242,6 +242,29 @@ fn a_100_gb_allocation_is_a_crash() {
         "",
         &["SIGABRT", "memory allocation of 100000000000 bytes failed"],
     );
+}
+
+#[test]
+fn a_create_that_never_returns_is_stopped_at_the_setup_deadline() {
+    let dir = TempDir::new("hang_create");
+    let text = scene(1.0, "", "mode = \"hang\"\nin_create = true", "");
+    let started = Instant::now();
+    let ran = run(&dir, &text, &[]);
+    let waited = started.elapsed();
+    assert_eq!(ran.code, Some(4), "{}", ran.stderr);
+    // 30 s (SETUP_DEADLINE_MIN, above the default 10 s step deadline) + the 1 s grace.
+    assert!(waited >= Duration::from_secs(31), "{waited:?}");
+    let summary = read_summary(&ran.out);
+    assert_eq!(summary["status"], "timeout");
+    let error = summary["error"].as_str().unwrap_or_default();
+    for part in [
+        "controller `test_faults`",
+        "did not finish the run's setup",
+        "within 30 s",
+        "SIGKILL",
+    ] {
+        assert!(error.contains(part), "`{part}` not in: {error}");
+    }
 }
 
 #[test]

@@ -20,6 +20,8 @@
 //! - `recorder`: the rows of `log.csv` and the CSV writer.
 //! - `outputs`: `manifest.json`, and writing JSON files whole.
 //! - `run_plot`: `plot.png` of a run, from its `log.csv` and `manifest.json`.
+//! - `log_repair`: a dead run's `log.csv` cut to its last whole row ([`repair_log`]) and
+//!   counted, for the `summary.json` its supervisor writes.
 //! - `error`: [`RunError`].
 
 #![forbid(unsafe_code)]
@@ -29,6 +31,7 @@ mod budget;
 mod controller_setup;
 mod error;
 mod events;
+mod log_repair;
 mod nominal;
 mod observer;
 mod options;
@@ -52,6 +55,7 @@ pub use forcelab_host::{
 pub use forcelab_metrics::{
     Channel, ForceMetrics, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
 };
+pub use log_repair::{count_rows, repair_log};
 pub use observer::{Interruption, Quiet, RunObserver, StepView};
 pub use options::{
     output_dir, GivenController, RunOptions, RunReport, StepDeadline, DEFAULT_STEP_DEADLINE_MIN_S,

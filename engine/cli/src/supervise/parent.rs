@@ -105,9 +105,21 @@ impl Seen {
     }
 }
 
+/// The shortest time the run's setup (URDF, plant, the plugin's `create`) may take before the
+/// parent kills a child that has not started its ticks: the larger of this and the step
+/// deadline, + [`STEP_GRACE`].
+pub const SETUP_DEADLINE_MIN: Duration = Duration::from_secs(30);
+
 /// Why the parent killed the child.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Kill {
+    /// The run's setup (the plugin's `create` among it) did not end within its deadline.
+    Setup {
+        /// Time since the start report, s.
+        waited_s: f64,
+        /// The deadline, s (without the grace).
+        limit_s: f64,
+    },
     /// No tick was reported for longer than the step deadline allows.
     Step {
         /// Time since the last report, s.
@@ -296,6 +308,19 @@ impl Supervisor {
                 return Some(Kill::Step {
                     waited_s: waited.as_secs_f64(),
                     deadline: start.step_deadline_source.clone(),
+                });
+            }
+        }
+        if let (Some(start), None, Some(last)) = (&seen.start, seen.running_at, seen.last_report_at)
+        {
+            let limit = Duration::try_from_secs_f64(start.step_deadline_s)
+                .unwrap_or(Duration::MAX)
+                .max(SETUP_DEADLINE_MIN);
+            let waited = now.saturating_duration_since(last);
+            if waited > limit.saturating_add(STEP_GRACE) {
+                return Some(Kill::Setup {
+                    waited_s: waited.as_secs_f64(),
+                    limit_s: limit.as_secs_f64(),
                 });
             }
         }

@@ -7,10 +7,8 @@ use super::exit::{signal_meaning, signal_name, ExitClass};
 use super::parent::{End, Kill, SIGNAL_GRACE, STEP_GRACE, WALL_GRACE};
 use crate::jobs::Job;
 use anyhow::{Context, Result};
-use forcelab_runtime::plot_run;
+use forcelab_runtime::{count_rows, plot_run, repair_log};
 use forcelab_runtime::{write_json, Summary};
-use std::fs::OpenOptions;
-use std::io::{Read, Seek, SeekFrom, Write};
 use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
 use std::process::ExitCode;
@@ -75,6 +73,16 @@ fn what_happened(end: &End) -> (ExitClass, String) {
             format!(
                 "{} did not return from step: no tick reported for {waited_s:.2} s \
                  ({deadline} + {} s grace); killed with SIGKILL",
+                plugin(end),
+                STEP_GRACE.as_secs_f64()
+            ),
+        ),
+        Some(Kill::Setup { waited_s, limit_s }) => (
+            ExitClass::Timeout,
+            format!(
+                "{} did not finish the run's setup (its create, or the URDF and plant before \
+                 it) within {limit_s} s + {} s grace: nothing reported for {waited_s:.2} s; \
+                 killed with SIGKILL",
                 plugin(end),
                 STEP_GRACE.as_secs_f64()
             ),
@@ -213,22 +221,6 @@ fn repaired_rows(dir: &Path) -> Option<u64> {
     }
 }
 
-/// The rows of a whole `log.csv` at `path`: its lines after the header.
-fn count_rows(path: &Path) -> Result<u64> {
-    let mut file =
-        std::fs::File::open(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let mut buf = vec![0u8; 1 << 16];
-    let mut lines = 0u64;
-    loop {
-        let n = file.read(&mut buf)?;
-        if n == 0 {
-            break;
-        }
-        lines += buf[..n].iter().filter(|&&b| b == b'\n').count() as u64;
-    }
-    Ok(lines.saturating_sub(1))
-}
-
 /// `summary.json`: the child's, when it had written it, with the status and error of this
 /// end; otherwise what the parent knows: status, error, the ticks the log's `rows` hold
 /// (else the last reported) and their simulated time, wall time; every other key empty.
@@ -272,122 +264,4 @@ fn write_summary(
         ..Summary::default()
     };
     Ok(write_json(&path, &summary)?)
-}
-
-/// Cuts `log.csv` in `dir` after its last newline, so that a row being written when the child
-/// died goes; a log without a whole header line gets the header from `manifest.json`.
-/// Returns whether there is a `log.csv`.
-pub fn repair_log(dir: &Path) -> Result<bool> {
-    let path = dir.join("log.csv");
-    let mut file = match OpenOptions::new().read(true).write(true).open(&path) {
-        Ok(file) => file,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
-        Err(e) => return Err(e).with_context(|| format!("cannot open {}", path.display())),
-    };
-    let len = file.metadata()?.len();
-    let keep = end_of_last_line(&mut file, len)?;
-    if keep < len {
-        file.set_len(keep)?;
-    }
-    if keep == 0 {
-        if let Some(header) = manifest_header(dir) {
-            file.seek(SeekFrom::Start(0))?;
-            file.write_all(header.as_bytes())?;
-        }
-    }
-    file.sync_all()?;
-    Ok(true)
-}
-
-/// The offset just past the last `\n` of the first `len` bytes of `file` (0 if none), read
-/// backwards in blocks.
-fn end_of_last_line(file: &mut std::fs::File, len: u64) -> std::io::Result<u64> {
-    const BLOCK: u64 = 1 << 16;
-    let mut buf = vec![0u8; BLOCK as usize];
-    let mut end = len;
-    while end > 0 {
-        let start = end.saturating_sub(BLOCK);
-        let chunk = &mut buf[..usize::try_from(end - start).unwrap_or(0)];
-        file.seek(SeekFrom::Start(start))?;
-        file.read_exact(chunk)?;
-        if let Some(i) = chunk.iter().rposition(|&b| b == b'\n') {
-            return Ok(start + i as u64 + 1);
-        }
-        end = start;
-    }
-    Ok(0)
-}
-
-/// The header line of `log.csv` from the channels of `manifest.json` in `dir`, if it is there.
-fn manifest_header(dir: &Path) -> Option<String> {
-    // Without a readable manifest the log stays empty: nothing else says what its columns are.
-    let text = std::fs::read_to_string(dir.join("manifest.json")).ok()?;
-    let manifest: serde_json::Value = serde_json::from_str(&text).ok()?;
-    let names: Vec<&str> = manifest
-        .get("channels")?
-        .as_array()?
-        .iter()
-        .filter_map(|c| c.get("name")?.as_str())
-        .collect();
-    (!names.is_empty()).then(|| names.join(",") + "\n")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn dir(name: &str) -> std::path::PathBuf {
-        let dir =
-            std::env::temp_dir().join(format!("forcelab-repair-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    #[test]
-    fn a_torn_row_goes_and_whole_rows_stay() {
-        let dir = dir("torn");
-        let log = dir.join("log.csv");
-        std::fs::write(&log, "time_s,x_m\n0,1\n0.001,2\n0.002,3.1").unwrap();
-        assert!(repair_log(&dir).unwrap());
-        assert_eq!(
-            std::fs::read_to_string(&log).unwrap(),
-            "time_s,x_m\n0,1\n0.001,2\n"
-        );
-        // Whole already: unchanged.
-        assert!(repair_log(&dir).unwrap());
-        assert_eq!(
-            std::fs::read_to_string(&log).unwrap(),
-            "time_s,x_m\n0,1\n0.001,2\n"
-        );
-        std::fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn a_log_without_its_header_gets_the_manifests() {
-        let dir = dir("header");
-        let log = dir.join("log.csv");
-        std::fs::write(&log, "time_s,x").unwrap();
-        std::fs::write(
-            dir.join("manifest.json"),
-            r#"{"channels":[{"name":"time_s","unit":"s"},{"name":"x_m","unit":"m"}]}"#,
-        )
-        .unwrap();
-        assert!(repair_log(&dir).unwrap());
-        assert_eq!(std::fs::read_to_string(&log).unwrap(), "time_s,x_m\n");
-        std::fs::remove_file(&log).unwrap();
-        assert!(!repair_log(&dir).unwrap(), "no log, nothing made up");
-        std::fs::remove_dir_all(dir).unwrap();
-    }
-
-    #[test]
-    fn the_last_line_is_found_across_blocks() {
-        let dir = dir("blocks");
-        let log = dir.join("log.csv");
-        let mut text = "h\n".to_string();
-        text.push_str(&"7".repeat(200_000));
-        std::fs::write(&log, &text).unwrap();
-        assert!(repair_log(&dir).unwrap());
-        assert_eq!(std::fs::read_to_string(&log).unwrap(), "h\n");
-        std::fs::remove_dir_all(dir).unwrap();
-    }
 }
