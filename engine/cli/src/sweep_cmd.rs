@@ -5,16 +5,16 @@
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use forcelab_sweep::{
-    is_complete, load_sweep, merge_records, record_files, write_outputs, Outputs, Shard, Sweep,
-    SweepRecord, SweepRow, Variant,
+    load_sweep, merge_records, record_files, write_outputs, Finished, Outputs, Shard, Sweep,
+    SweepObserver, SweepRow, SweepRun, VariantRunner,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{mpsc, Arc};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// `forcelab sweep`.
@@ -83,22 +83,6 @@ Exit status:
      outputs could not be written
   2  bad input: the sweep file or its base scene (nothing ran)";
 
-/// One variant to run: its index among the selected rows, scene and output directory.
-struct Job {
-    row: usize,
-    scene: PathBuf,
-    dir: PathBuf,
-}
-
-/// What a finished `forcelab run` left.
-struct Finished {
-    row: usize,
-    dir: PathBuf,
-    code: Option<i32>,
-    stderr: String,
-    wall_s: f64,
-}
-
 /// `forcelab sweep` and `forcelab sweep merge`.
 pub fn sweep(args: &SweepArgs) -> ExitCode {
     if let Some(SweepAction::Merge { dirs, out }) = &args.action {
@@ -127,56 +111,55 @@ pub fn sweep(args: &SweepArgs) -> ExitCode {
 
 /// Runs the selected variants; `Ok(true)` when all of them ended `ok`.
 fn run_sweep(sweep: &Sweep, args: &SweepArgs) -> Result<bool> {
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = sweep
-            .file
-            .file_stem()
-            .map(PathBuf::from)
-            .unwrap_or_default();
-        Path::new("out").join(stem)
-    });
-    let selected: Vec<&Variant> = match args.shard {
-        Some(shard) => shard.select(&sweep.variants),
-        None => sweep.variants.iter().collect(),
+    let settings = SweepRun {
+        out: args
+            .out
+            .clone()
+            .unwrap_or_else(|| SweepRun::default_out(sweep)),
+        jobs: args
+            .jobs
+            .map(NonZeroUsize::get)
+            .or_else(|| {
+                std::thread::available_parallelism()
+                    .ok()
+                    .map(NonZeroUsize::get)
+            })
+            .unwrap_or(1),
+        shard: args.shard,
+        resume: args.resume,
     };
-    let mut rows = Vec::with_capacity(selected.len());
-    let mut jobs = Vec::new();
-    let mut skipped = 0usize;
-    for variant in selected {
-        let dir = out.join("runs").join(&variant.id);
-        std::fs::create_dir_all(&dir)
-            .with_context(|| format!("cannot create {}", dir.display()))?;
-        let (row, job, resumed) = prepare(sweep, variant, &dir, args.resume)?;
-        skipped += usize::from(resumed);
-        if let Some(job) = job {
-            jobs.push(Job {
-                row: rows.len(),
-                ..job
-            });
-        }
-        rows.push(row);
+    let runner = ProcessRunner {
+        exe: std::env::current_exe().context("cannot find the forcelab binary")?,
+        timeout: args.timeout,
+    };
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in signal_hook::consts::TERM_SIGNALS {
+        // The children get the terminal's signal too and stop with status `interrupted`;
+        // this process stops starting new ones and writes sweep.csv.
+        signal_hook::flag::register(*signal, Arc::clone(&stop))
+            .context("cannot install the signal handlers")?;
     }
-    let total = jobs.len();
-    run_pool(jobs, &mut rows, args)?;
-    let record = SweepRecord::new(sweep, args.shard, &rows);
-    let stem = match args.shard {
-        Some(s) => format!("sweep.shard-{}-of-{}", s.index, s.count),
-        None => "sweep".to_string(),
+    let mut observer = Progress {
+        bar: None,
+        quiet: args.quiet,
+        stop,
     };
-    let outputs = write_outputs(&out, &stem, &record)
-        .with_context(|| format!("cannot write the sweep's outputs in {}", out.display()))?;
-    let plotted = report_plot(&outputs);
-    let c = &record.counts;
+    let report = forcelab_sweep::run_sweep(sweep, &settings, &runner, &mut observer)?;
+    if let Some(bar) = &observer.bar {
+        bar.finish_and_clear();
+    }
+    let plotted = report_plot(&report.outputs);
+    let c = &report.record.counts;
     say!(
         "{}: {} variants: {} ran, {} skipped; {} ok, {} invalid, {} failed; {}",
         sweep.file.display(),
         c.variants,
-        total,
-        skipped,
+        report.ran,
+        report.skipped,
         c.ok,
         c.invalid,
         c.failed,
-        outputs.csv.display()
+        report.outputs.csv.display()
     );
     Ok(c.ok == c.variants && plotted)
 }
@@ -259,270 +242,76 @@ fn merge(dirs: &[PathBuf], out: Option<&Path>) -> ExitCode {
     }
 }
 
-/// Writes the variant's resolved scene into `dir`; returns its row (final when it is
-/// invalid or skipped), the job to run, if any, and whether `--resume` skipped it.
-fn prepare(
-    sweep: &Sweep,
-    variant: &Variant,
-    dir: &Path,
-    resume: bool,
-) -> Result<(SweepRow, Option<Job>, bool)> {
-    let scene = dir.join("scene.toml");
-    let mut row = SweepRow {
-        variant: variant.clone(),
-        status: String::new(),
-        error: String::new(),
-        run_wall_s: None,
-        summary: serde_json::Map::new(),
-    };
-    let text = match sweep.resolve(variant, &scene) {
-        Ok(text) => text,
-        Err(e) => {
-            // The refused text is still written, so that `forcelab check` can show why.
-            if let Ok(text) = sweep.resolve_unchecked(variant) {
-                write_scene(&scene, &text)?;
-            }
-            remove_outputs(dir);
-            row.status = "invalid".into();
-            row.error = e.to_string();
-            return Ok((row, None, false));
-        }
-    };
-    if resume && is_complete(dir, &text) {
-        read_summary(dir, &mut row);
-        read_outcome(dir, &mut row);
-        return Ok((row, None, true));
-    }
-    write_scene(&scene, &text)?;
-    // A row left by an earlier run must not outlive the run that replaces it (absent is what
-    // is wanted; one that cannot be removed is rewritten when this run ends).
-    let _ = std::fs::remove_file(dir.join(OUTCOME_FILE));
-    let job = Job {
-        row: 0,
-        scene,
-        dir: dir.to_path_buf(),
-    };
-    Ok((row, Some(job), false))
+/// Runs each variant as `forcelab run SCENE --out DIR --quiet` (supervised, so a crashing
+/// plugin ends only its variant).
+struct ProcessRunner {
+    exe: PathBuf,
+    timeout: Option<f64>,
 }
 
-/// Writes `text` to `path`.
-fn write_scene(path: &Path, text: &str) -> Result<()> {
-    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Removes the outputs an earlier run left in `dir` (the variant is now invalid).
-fn remove_outputs(dir: &Path) {
-    for name in [
-        "log.csv",
-        "summary.json",
-        "manifest.json",
-        "plot.png",
-        OUTCOME_FILE,
-    ] {
-        // A file that is not there is what is wanted; one that cannot be removed leaves a
-        // stale output beside the `invalid` row, which sweep.csv still states.
-        let _ = std::fs::remove_file(dir.join(name));
-    }
-}
-
-/// Runs `jobs` on `--jobs` worker threads, filling their rows as they finish.
-fn run_pool(jobs: Vec<Job>, rows: &mut [SweepRow], args: &SweepArgs) -> Result<()> {
-    let workers = args
-        .jobs
-        .map(NonZeroUsize::get)
-        .or_else(|| {
-            std::thread::available_parallelism()
-                .ok()
-                .map(NonZeroUsize::get)
-        })
-        .unwrap_or(1)
-        .min(jobs.len().max(1));
-    let exe = std::env::current_exe().context("cannot find the forcelab binary")?;
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in signal_hook::consts::TERM_SIGNALS {
-        // The children get the terminal's signal too and stop with status `interrupted`;
-        // this process stops starting new ones and writes sweep.csv.
-        signal_hook::flag::register(*signal, Arc::clone(&stop))
-            .context("cannot install the signal handlers")?;
-    }
-    let bar = progress_bar(jobs.len(), args.quiet);
-    let next = AtomicUsize::new(0);
-    let (tx, rx) = mpsc::channel::<Finished>();
-    let (mut done, mut failed) = (0usize, 0usize);
-    std::thread::scope(|scope| {
-        for _ in 0..workers {
-            let tx = tx.clone();
-            let (jobs, next, stop, exe) = (&jobs, &next, &stop, &exe);
-            scope.spawn(move || {
-                while !stop.load(Ordering::Relaxed) {
-                    let Some(job) = jobs.get(next.fetch_add(1, Ordering::Relaxed)) else {
-                        break;
-                    };
-                    if tx.send(run_one(exe, job, args.timeout)).is_err() {
-                        break;
-                    }
-                }
-            });
+impl VariantRunner for ProcessRunner {
+    fn run(&self, scene: &Path, dir: &Path) -> Finished {
+        let start = Instant::now();
+        let mut command = Command::new(&self.exe);
+        command
+            .arg("run")
+            .arg(scene)
+            .arg("--out")
+            .arg(dir)
+            .arg("--quiet")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped());
+        if let Some(t) = self.timeout {
+            command.arg("--timeout").arg(t.to_string());
         }
-        drop(tx);
-        for finished in rx {
-            let row = &mut rows[finished.row];
-            fill_row(row, &finished.dir, &finished);
-            if let Err(e) = write_outcome(&finished.dir, row) {
-                eprintln!("warning: {e:#} (--resume will read the row from summary.json)");
-            }
-            done += 1;
-            failed += usize::from(row.status != "ok");
-            if let Some(bar) = &bar {
-                bar.set_message(format!("{done} finished, {failed} failed"));
-                bar.inc(1);
-            }
-        }
-    });
-    if let Some(bar) = &bar {
-        bar.finish_and_clear();
-    }
-    for job in &jobs {
-        let row = &mut rows[job.row];
-        if row.status.is_empty() {
-            row.status = "interrupted".into();
-            row.error = "not run: the sweep was interrupted".into();
+        let (code, stderr) = match command.output() {
+            Ok(o) => (
+                o.status.code(),
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+            ),
+            Err(e) => (None, format!("cannot start {}: {e}", self.exe.display())),
+        };
+        Finished {
+            code,
+            stderr,
+            wall_s: start.elapsed().as_secs_f64(),
         }
     }
-    Ok(())
 }
 
-/// The sweep's bar, on a terminal only.
-fn progress_bar(len: usize, quiet: bool) -> Option<ProgressBar> {
-    (!quiet && std::io::stderr().is_terminal()).then(|| {
-        let bar = ProgressBar::new(len as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} variants  {msg}  {elapsed} [{eta} left]",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        bar.set_message("0 finished, 0 failed");
-        bar
-    })
+/// The sweep's bar (on a terminal only, made at the first finished variant) and the signal
+/// flag.
+struct Progress {
+    bar: Option<ProgressBar>,
+    quiet: bool,
+    stop: Arc<AtomicBool>,
 }
 
-/// Runs `forcelab run SCENE --out DIR --quiet` for `job` and waits for it.
-fn run_one(exe: &Path, job: &Job, timeout: Option<f64>) -> Finished {
-    let start = Instant::now();
-    let mut command = Command::new(exe);
-    command
-        .arg("run")
-        .arg(&job.scene)
-        .arg("--out")
-        .arg(&job.dir)
-        .arg("--quiet")
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped());
-    if let Some(t) = timeout {
-        command.arg("--timeout").arg(t.to_string());
-    }
-    let (code, stderr) = match command.output() {
-        Ok(o) => (
-            o.status.code(),
-            String::from_utf8_lossy(&o.stderr).into_owned(),
-        ),
-        Err(e) => (None, format!("cannot start {}: {e}", exe.display())),
-    };
-    Finished {
-        row: job.row,
-        dir: job.dir.clone(),
-        code,
-        stderr,
-        wall_s: start.elapsed().as_secs_f64(),
-    }
-}
-
-/// The row of a finished variant, from its `summary.json` or, without one, its exit status
-/// and last words.
-fn fill_row(row: &mut SweepRow, dir: &Path, finished: &Finished) {
-    row.run_wall_s = Some(finished.wall_s);
-    read_summary(dir, row);
-    let last_words = || {
-        finished
-            .stderr
-            .lines()
-            .rev()
-            .find(|l| !l.trim().is_empty())
-            .map(|l| l.trim().trim_start_matches("error: ").to_string())
-            .unwrap_or_default()
-    };
-    if row.status.is_empty() {
-        row.status = match finished.code {
-            Some(2) => "invalid",
-            Some(3) => "crashed",
-            Some(4) => "timeout",
-            _ => "error",
+impl SweepObserver for Progress {
+    fn finished(&mut self, _row: &SweepRow, done: usize, failed: usize, total: usize) {
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return;
         }
-        .into();
-        row.error = last_words();
-    } else if row.status != "ok" && row.error.is_empty() {
-        row.error = last_words();
+        let bar = self.bar.get_or_insert_with(|| {
+            let bar = ProgressBar::new(total as u64);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{bar:40} {pos}/{len} variants  {msg}  {elapsed} [{eta} left]",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar()),
+            );
+            bar
+        });
+        bar.set_message(format!("{done} finished, {failed} failed"));
+        bar.set_position(done as u64);
     }
-    if finished.code == Some(2) {
-        // Bad input found by the run rather than the scene reader (a joint outside its URDF
-        // limits, parameters the plugin refused): the variant is invalid too.
-        row.status = "invalid".into();
+
+    fn warning(&mut self, message: &str) {
+        eprintln!("warning: {message}");
     }
-}
 
-/// Fills the row's status, error and summary from `dir/summary.json`, if it is there.
-fn read_summary(dir: &Path, row: &mut SweepRow) {
-    let Ok(bytes) = std::fs::read(dir.join("summary.json")) else {
-        return;
-    };
-    let Ok(serde_json::Value::Object(summary)) = serde_json::from_slice(&bytes) else {
-        return;
-    };
-    let text = |key: &str| {
-        summary
-            .get(key)
-            .and_then(|v| v.as_str())
-            .unwrap_or_default()
-    };
-    row.status = text("status").to_string();
-    row.error = text("error").to_string();
-    row.summary = summary;
-}
-
-/// The file beside a variant's outputs that keeps its row's status, error and wall time for
-/// `--resume` (`summary.json` alone does not say that a run refused its input).
-const OUTCOME_FILE: &str = "sweep_row.json";
-
-/// Writes the row's status, error and `run_wall_s` to `dir/sweep_row.json`.
-fn write_outcome(dir: &Path, row: &SweepRow) -> Result<()> {
-    let outcome = serde_json::json!({
-        "id": row.variant.id,
-        "status": row.status,
-        "error": row.error,
-        "run_wall_s": row.run_wall_s,
-    });
-    let path = dir.join(OUTCOME_FILE);
-    std::fs::write(&path, format!("{outcome:#}\n"))
-        .with_context(|| format!("cannot write {}", path.display()))
-}
-
-/// Reads back what [`write_outcome`] wrote, if it is there.
-fn read_outcome(dir: &Path, row: &mut SweepRow) {
-    let Ok(bytes) = std::fs::read(dir.join(OUTCOME_FILE)) else {
-        return;
-    };
-    let Ok(outcome) = serde_json::from_slice::<serde_json::Value>(&bytes) else {
-        return;
-    };
-    if let Some(status) = outcome.get("status").and_then(|v| v.as_str()) {
-        row.status = status.to_string();
+    fn should_stop(&mut self) -> bool {
+        self.stop.load(Ordering::Relaxed)
     }
-    if let Some(error) = outcome.get("error").and_then(|v| v.as_str()) {
-        row.error = error.to_string();
-    }
-    row.run_wall_s = outcome
-        .get("run_wall_s")
-        .and_then(serde_json::Value::as_f64);
 }

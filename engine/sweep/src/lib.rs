@@ -6,8 +6,9 @@
 //! skip ([`is_complete`]), and writes the results ([`write_outputs`]): `sweep.csv`,
 //! `sweep.parquet` and the record `sweep.json` ([`SweepRecord`]) from one typed [`Table`],
 //! and `sweep.png` as `[plot]` asks ([`PlotSpec`]). [`merge_records`] joins shards' records.
-//! Running the variants is the command line's business (`forcelab sweep`). The format is
-//! documented in `scenes/SWEEPS.md`.
+//! [`run_sweep`] runs the variants on a pool of workers with a caller's [`VariantRunner`]
+//! (`forcelab sweep` starts `forcelab run` processes; the Python package `python -m forcelab
+//! run`). The format is documented in `scenes/SWEEPS.md`.
 
 #![forbid(unsafe_code)]
 
@@ -23,6 +24,7 @@ mod record;
 mod resolve;
 mod resume;
 mod row;
+mod run;
 mod shard;
 mod table;
 
@@ -42,5 +44,9 @@ pub use record::{
 pub use resolve::scene_with;
 pub use resume::{is_complete, sha256_hex};
 pub use row::SweepRow;
+pub use run::{
+    run_sweep, Finished, SweepObserver, SweepReport, SweepRun, VariantRunner, OUTCOME_FILE,
+    POLL_INTERVAL,
+};
 pub use shard::Shard;
 pub use table::{Cells, Column, Table, WALL_COLUMNS};
