@@ -32,7 +32,7 @@ class JointPd(forcelab.Controller):
         return [self.kp * error - self.kd * qd], [error]
 
 
-def main() -> None:
+def main() -> int:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else REPO / "out" / "python_pd"
     scene = REPO / "scenes" / "demo" / "beam_tap.toml"
     result = forcelab.run(scene, out=out / "whole", controller=JointPd())
@@ -43,9 +43,17 @@ def main() -> None:
     print(f"t = {sim.time_s:.3f} s: contact force {sim.channels['true_contact_force_n']:.2f} N")
     sim.set_reference("q_beam_joint", -0.5)
     sim.run_until(2.0)
-    print(f"t = {sim.time_s:.3f} s: contact force {sim.channels['true_contact_force_n']:.2f} N")
-    print(f"stepped run: {sim.finish().status}")
+    released_n = sim.channels["true_contact_force_n"]
+    print(f"t = {sim.time_s:.3f} s: contact force {released_n:.2f} N")
+    stepped = sim.finish()
+    print(f"stepped run: {stepped.status}")
+    # The beam pressed the block, then let go once its reference went back.
+    pressed = result.summary["peak_contact_force_n"] > 1.0
+    if result.ok and stepped.ok and pressed and released_n == 0.0:
+        print("ok")
+        return 0
+    return 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

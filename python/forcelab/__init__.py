@@ -20,6 +20,7 @@ from . import _forcelab
 from ._forcelab import (
     Error,
     Inputs,
+    Model,
     PluginError,
     RunError,
     Scene,
@@ -36,6 +37,7 @@ __all__ = [
     "Controller",
     "Error",
     "Inputs",
+    "Model",
     "PluginError",
     "Result",
     "RunError",
@@ -47,6 +49,8 @@ __all__ = [
     "plugin_search_dirs",
     "read_log",
     "run",
+    "sweep",
+    "SweepResult",
 ]
 
 
@@ -128,14 +132,28 @@ class Result:
 class Controller:
     """A controller written in Python: derive from it and define ``step``.
 
-    ``declare()`` returns ``{"channels": [(name, unit, role), ...]}`` (or ``None``): the log
-    channels it writes (column ``ctl_<name>_<unit>``-style names as a plugin's), each role
-    one of ``none``, ``regime``, ``axis_force``, ``filtered_force``, ``axis_velocity``.
-    ``init(config)`` gets the scene's ``params``, ``joints``, ``references``,
-    ``control_period_s``, ``duration_s`` and ``seed``. ``step(inputs)`` gets an
-    :class:`Inputs` and returns one command per joint, or ``(commands, channels)`` with the
-    channels as a dict by name or a sequence in declared order. An exception in ``step`` ends
-    the run with status ``error`` and its traceback in ``summary.json``.
+    ``declare()`` returns ``{"channels": [...], "params": [...]}`` (or ``None``), as a plugin
+    declares them (ABI 1.2). ``channels``: the log channels it writes, each
+    ``(name, unit, role)`` (columns ``ctl_<name>_<unit>`` as a plugin's), the role one of
+    ``none``, ``regime``, ``axis_force``, ``filtered_force``, ``axis_velocity``. ``params``:
+    dicts with ``name`` and optional ``kind`` (``number``, the default; ``bool``, ``string``,
+    ``number_array``, ``per_joint``, ``number_or_array``), ``unit``, ``doc``, ``min``, ``max``,
+    ``min_exclusive``, ``max_exclusive``, ``default`` and ``required``: the scene's
+    ``[controller.params]`` is checked against them (an unknown name, a wrong kind or a value
+    out of range is a :class:`SceneError` at its line) and completed with the defaults, and
+    :meth:`Simulation.set_param` checks a change the same way before calling ``set_param``.
+
+    ``init(config)`` gets ``params``, ``joints``, ``references``, ``control_period_s``,
+    ``duration_s``, ``seed`` and ``model`` (a :class:`Model`: the nominal model's Jacobian,
+    gravity, mass matrix, link pose and inverse dynamics). ``step(inputs)`` gets an
+    :class:`Inputs` (``inputs.model`` too) and returns one command per joint, or
+    ``(commands, channels)`` with the channels as a dict by name or a sequence in declared
+    order. An exception in ``step`` ends the run with status ``error`` and its traceback in
+    ``summary.json``.
+
+    A scene names a Python controller with ``controller.python = "module:Class"`` (the module
+    looked up from the scene's directory first); ``forcelab.run`` and :class:`Simulation`
+    then make one with ``Class()``.
     """
 
     name: Optional[str] = None
@@ -144,7 +162,8 @@ class Controller:
     """Its version in ``manifest.json``."""
 
     def declare(self) -> Optional[Dict[str, Any]]:
-        """The log channels it writes: ``{"channels": [...]}``; none by default."""
+        """Its log channels and parameters: ``{"channels": [...], "params": [...]}``; none by
+        default."""
         return None
 
     def init(self, config: Dict[str, Any]) -> None:
@@ -155,8 +174,9 @@ class Controller:
         raise NotImplementedError(f"{type(self).__name__}.step")
 
 
-def _progress_bar() -> Callable[[float, float], None]:
-    """A progress display: tqdm when installed, else a line on stderr."""
+def _progress_bar(unit: str = "s sim") -> Callable[[float, float], None]:
+    """A progress display: tqdm when installed (in a terminal or Jupyter), else a line on
+    standard error when it is a terminal, else nothing."""
     try:
         from tqdm.auto import tqdm  # type: ignore[import-not-found]
     except ImportError:
@@ -167,7 +187,7 @@ def _progress_bar() -> Callable[[float, float], None]:
         def show(t: float, duration: float) -> None:
             nonlocal bar
             if bar is None:
-                bar = tqdm(total=round(duration, 6), unit="s sim")
+                bar = tqdm(total=round(duration, 6), unit=unit)
             bar.n = round(min(t, duration), 6)
             bar.refresh()
             if t >= duration:
@@ -177,22 +197,36 @@ def _progress_bar() -> Callable[[float, float], None]:
 
     def show_line(t: float, duration: float) -> None:
         end = "\n" if t >= duration else "\r"
-        sys.stderr.write(f"forcelab: {t:.3f} / {duration:.3f} s{end}")
+        sys.stderr.write(f"forcelab: {t:.3f} / {duration:.3f} {unit}{end}")
         sys.stderr.flush()
 
-    return show_line
+    def silent(t: float, duration: float) -> None:
+        pass
+
+    return show_line if sys.stderr is not None and sys.stderr.isatty() else silent
+
+
+def _progress_callback(
+    progress: Union[bool, Callable[[float, float], None]], unit: str
+) -> Optional[Callable[[float, float], None]]:
+    if progress is True:
+        return _progress_bar(unit)
+    if callable(progress):
+        return progress
+    return None
 
 
 def run(
     scene_or_path: Union[Scene, str, os.PathLike],
     out: Optional[Union[str, os.PathLike]] = None,
     controller: Optional[Controller] = None,
-    progress: Union[bool, Callable[[float, float], None]] = False,
+    progress: Union[bool, Callable[[float, float], None]] = True,
 ) -> Result:
     """Runs a scene (a :class:`Scene` or a path) to its end, as ``forcelab run`` does, and
     returns its :class:`Result`. ``out`` overrides the output directory (default: the
-    scene's ``output.dir``, else ``out/<name>``); ``controller`` replaces the scene's plugin;
-    ``progress`` shows a bar (tqdm when installed) or calls a ``f(t_s, duration_s)``.
+    scene's ``output.dir``, else ``out/<name>``); ``controller`` replaces the scene's
+    controller; ``progress`` shows a bar (tqdm when installed, in a terminal or Jupyter;
+    else a line on a terminal), or calls a ``f(t_s, duration_s)``; ``False`` for none.
 
     The GIL is released while Rust runs. A run that could not start raises the
     :class:`Error` subclass; one that stopped at an error returns with that status. Ctrl-C
@@ -200,13 +234,7 @@ def run(
     ``KeyboardInterrupt``."""
     if isinstance(scene_or_path, (str, os.PathLike)):
         scene_or_path = os.fspath(scene_or_path)
-    callback: Optional[Callable[[float, float], None]]
-    if progress is True:
-        callback = _progress_bar()
-    elif callable(progress):
-        callback = progress
-    else:
-        callback = None
+    callback = _progress_callback(progress, "s")
     out_dir = _forcelab.run(
         scene_or_path,
         None if out is None else os.fspath(out),
@@ -214,3 +242,115 @@ def run(
         callback,
     )
     return Result(out_dir)
+
+
+def _columns(rows: Sequence[Sequence[str]], names: Sequence[str]) -> Dict[str, Any]:
+    """CSV cells by column: ``float64`` arrays where every cell is a number (an empty cell
+    is NaN), else arrays of strings."""
+    import numpy as np
+
+    table: Dict[str, Any] = {}
+    for i, name in enumerate(names):
+        cells = [row[i] if i < len(row) else "" for row in rows]
+        try:
+            table[name] = np.array(
+                [float(c) if c != "" else float("nan") for c in cells], dtype=np.float64
+            )
+        except ValueError:
+            table[name] = np.array(cells, dtype=str)
+    return table
+
+
+class SweepResult:
+    """The outputs of a sweep in ``out_dir``: ``record`` (``sweep.json`` as a dict),
+    ``table`` (``sweep.csv`` as numpy arrays by column: numbers as ``float64``, the rest as
+    strings), ``runs`` (each variant's :class:`Result` by id)."""
+
+    def __init__(self, out_dir: Union[str, os.PathLike]) -> None:
+        """The sweep whose outputs are in ``out_dir``."""
+        import csv
+        import json
+
+        self.out_dir: Path = Path(out_dir)
+        """The directory of ``sweep.csv``, ``sweep.parquet``, ``sweep.json``, ``runs/``."""
+        with open(self.out_dir / "sweep.json", encoding="utf-8") as f:
+            self.record: Dict[str, Any] = json.load(f)
+            """``sweep.json`` as a dict."""
+        with open(self.out_dir / "sweep.csv", encoding="utf-8", newline="") as f:
+            reader = csv.reader(f)
+            names = next(reader, [])
+            rows = list(reader)
+        self.table: Dict[str, Any] = _columns(rows, names)
+        """``sweep.csv`` as arrays by column name, in column order."""
+
+    @property
+    def counts(self) -> Dict[str, int]:
+        """Variants by outcome: ``variants``, ``ok``, ``invalid``, ``failed``."""
+        return dict(self.record.get("counts", {}))
+
+    @property
+    def ok(self) -> bool:
+        """Whether every variant ended ``ok``."""
+        c = self.counts
+        return c.get("ok") == c.get("variants")
+
+    @property
+    def runs(self) -> Dict[str, "Result"]:
+        """Each variant that left a ``summary.json``, as a :class:`Result` by variant id."""
+        runs: Dict[str, Result] = {}
+        for vid in self.table.get("id", []):
+            d = self.out_dir / "runs" / str(vid)
+            if (d / "summary.json").is_file():
+                runs[str(vid)] = Result(d)
+        return runs
+
+    def to_pandas(self) -> Any:
+        """``table`` as a ``pandas.DataFrame`` (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.table, copy=False)
+
+    def to_polars(self) -> Any:
+        """``table`` as a ``polars.DataFrame`` (needs polars)."""
+        import polars as pl
+
+        return pl.DataFrame(self.table)
+
+    def __repr__(self) -> str:
+        return f"SweepResult(counts={self.counts!r}, out_dir={str(self.out_dir)!r})"
+
+
+def sweep(
+    sweep_or_path: Union[str, os.PathLike],
+    jobs: Optional[int] = None,
+    out: Optional[Union[str, os.PathLike]] = None,
+    resume: bool = False,
+    timeout: Optional[float] = None,
+    progress: Union[bool, Callable[[float, float], None]] = True,
+) -> SweepResult:
+    """Runs the sweep file at ``sweep_or_path`` (format: ``scenes/SWEEPS.md``) as
+    ``forcelab sweep`` does, writing the same ``sweep.csv``, ``sweep.parquet``,
+    ``sweep.json``, ``sweep.png`` and ``runs/<id>/``, and returns its :class:`SweepResult`.
+
+    Each variant runs in its own process (``python -m forcelab run``, this interpreter), so
+    a plugin that crashes ends only its variant (status ``crashed``), and a scene may name a
+    Python controller (``controller.python``). ``jobs``: variants at once (default: the
+    number of cores); ``out``: the output directory (default ``out/<sweep file name>``);
+    ``resume``: skip variants whose outputs are complete and whose scene is unchanged;
+    ``timeout``: each variant's wall-clock limit, s (status ``timeout``); ``progress``: a bar,
+    or a ``f(done, total)``. A sweep file that cannot be used raises :class:`SceneError`.
+    Ctrl-C starts no new variant, writes the outputs, then raises ``KeyboardInterrupt``."""
+    if not isinstance(sweep_or_path, (str, os.PathLike)):
+        raise TypeError("sweep() takes the path of a sweep file")
+    if jobs is not None and jobs < 1:
+        raise ValueError("jobs must be at least 1")
+    out_dir = _forcelab.sweep(
+        os.fspath(sweep_or_path),
+        sys.executable,
+        None if out is None else os.fspath(out),
+        jobs,
+        resume,
+        timeout,
+        _progress_callback(progress, "variants"),
+    )
+    return SweepResult(out_dir)

@@ -10,6 +10,7 @@ import numpy.typing as npt
 from ._forcelab import (
     Error as Error,
     Inputs as Inputs,
+    Model as Model,
     PluginError as PluginError,
     RunError as RunError,
     Scene as Scene,
@@ -64,7 +65,7 @@ class Controller:
     version: str
     """Its version in ``manifest.json``."""
     def declare(self) -> Optional[Dict[str, Any]]:
-        """The log channels it writes: ``{"channels": [(name, unit, role), ...]}``."""
+        """Its log channels and parameters: ``{"channels": [...], "params": [...]}``."""
     def init(self, config: Dict[str, Any]) -> None:
         """Called once before the first tick with the run's configuration."""
     def step(self, inputs: Inputs) -> Any:
@@ -74,6 +75,41 @@ def run(
     scene_or_path: Union[Scene, str, os.PathLike[str]],
     out: Optional[Union[str, os.PathLike[str]]] = None,
     controller: Optional[Controller] = None,
-    progress: Union[bool, Callable[[float, float], None]] = False,
+    progress: Union[bool, Callable[[float, float], None]] = True,
 ) -> Result:
     """Runs a scene to its end as ``forcelab run`` does and returns its ``Result``."""
+
+class SweepResult:
+    """The outputs of a sweep."""
+
+    out_dir: Path
+    """The directory of ``sweep.csv``, ``sweep.parquet``, ``sweep.json``, ``runs/``."""
+    record: Dict[str, Any]
+    """``sweep.json`` as a dict."""
+    table: Dict[str, npt.NDArray[Any]]
+    """``sweep.csv`` by column: ``float64`` where every cell is a number, else strings."""
+    def __init__(self, out_dir: Union[str, os.PathLike[str]]) -> None:
+        """The sweep whose outputs are in ``out_dir``."""
+    @property
+    def counts(self) -> Dict[str, int]:
+        """Variants by outcome: ``variants``, ``ok``, ``invalid``, ``failed``."""
+    @property
+    def ok(self) -> bool:
+        """Whether every variant ended ``ok``."""
+    @property
+    def runs(self) -> Dict[str, Result]:
+        """Each variant's ``Result`` by variant id."""
+    def to_pandas(self) -> Any:
+        """``table`` as a ``pandas.DataFrame``."""
+    def to_polars(self) -> Any:
+        """``table`` as a ``polars.DataFrame``."""
+
+def sweep(
+    sweep_or_path: Union[str, os.PathLike[str]],
+    jobs: Optional[int] = None,
+    out: Optional[Union[str, os.PathLike[str]]] = None,
+    resume: bool = False,
+    timeout: Optional[float] = None,
+    progress: Union[bool, Callable[[float, float], None]] = True,
+) -> SweepResult:
+    """Runs a sweep file as ``forcelab sweep`` does (each variant its own process)."""

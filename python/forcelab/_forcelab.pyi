@@ -2,7 +2,10 @@
 
 import os
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
 
 from . import Controller
 
@@ -93,6 +96,35 @@ class Inputs:
     @property
     def references(self) -> Dict[str, float]:
         """Reference channel values at the tick, by name."""
+    @property
+    def model(self) -> "Model":
+        """The nominal model's kinematics and dynamics."""
+
+class Model:
+    """The controller's nominal model (``[model_error]`` applied), on joint vectors in the
+    order of ``config["joints"]``; arrays are numpy ``float64``."""
+
+    @property
+    def dof(self) -> int:
+        """Joints (degrees of freedom) of the model."""
+    @property
+    def link_names(self) -> List[str]:
+        """Link names, by index."""
+    def jacobian(self, q: Sequence[float], link: Union[str, int, None] = None) -> npt.NDArray[np.float64]:
+        """Geometric Jacobian (6 × dof, rows vx vy vz wx wy wz in the root frame) of ``link``
+        (default the scene's ``robot.tool_link``, else the last link) at ``q``."""
+    def link_pose(self, q: Sequence[float], link: Union[str, int, None] = None) -> npt.NDArray[np.float64]:
+        """Pose of ``link``'s frame in the root frame, a 4 × 4 homogeneous transform (m)."""
+    def mass_matrix(self, q: Sequence[float]) -> npt.NDArray[np.float64]:
+        """Joint-space mass matrix D(q), dof × dof."""
+    def gravity(self, q: Sequence[float]) -> npt.NDArray[np.float64]:
+        """Gravity torques g(q), N·m or N."""
+    def coriolis(self, q: Sequence[float], qd: Sequence[float]) -> npt.NDArray[np.float64]:
+        """Coriolis and centripetal torques h(q, qd) without gravity."""
+    def inverse_dynamics(
+        self, q: Sequence[float], qd: Sequence[float], qdd: Sequence[float]
+    ) -> npt.NDArray[np.float64]:
+        """τ = D(q)·qdd + h(q, qd) + g(q) by recursive Newton–Euler; no friction."""
 
 class Simulation:
     """A run advanced by its caller, one control tick at a time."""
@@ -151,6 +183,18 @@ def run(
     progress: Optional[Callable[[float, float], None]] = None,
 ) -> Path:
     """Runs a scene to its end (GIL released); returns its output directory."""
+
+def sweep(
+    sweep: str,
+    python: str,
+    out: Optional[str] = None,
+    jobs: Optional[int] = None,
+    resume: bool = False,
+    timeout_s: Optional[float] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> Path:
+    """Runs a sweep file, each variant by ``python -m forcelab run``; returns its output
+    directory."""
 
 def plugin_search_dirs(scene: Union[Scene, str, os.PathLike[str]]) -> List[Path]:
     """The directories searched for the scene's plugin, in order."""

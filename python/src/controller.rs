@@ -1,10 +1,15 @@
 //! Python controllers: an object of a `forcelab.Controller` subclass driven as a
 //! [`ControllerBackend`], called into Python (with the GIL) at every control tick.
 
+use crate::declare::declared;
+use crate::errors::scene_error;
+use crate::model::Model;
 use crate::values::python_of_param;
+use forcelab_host::declared_params::{check_change, checked_params};
+use forcelab_host::ServiceUse;
 use forcelab_runtime::{ControllerBackend, GivenController, HostError, Measurement, StepOutcome};
 use forcelab_scene::Scene as EngineScene;
-use forcelab_sdk::{Channel, ChannelRole, ParamValue};
+use forcelab_sdk::{Channel, CommandKind, DeclView, ParamValue};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -39,6 +44,9 @@ pub struct Inputs {
     /// Reference channel values at the tick, by name.
     #[pyo3(get)]
     references: Py<PyDict>,
+    /// The nominal model's kinematics and dynamics (`forcelab.Model`).
+    #[pyo3(get)]
+    model: Py<Model>,
 }
 
 #[pymethods]
@@ -57,61 +65,15 @@ pub struct PyController {
     name: String,
     version: String,
     channels: Vec<Channel>,
+    /// The eq. 27 windows behind its axis-velocity channel, as it declares them.
+    velocity_windows: Vec<f64>,
+    /// The parameters it declares (`None`: none, and `set_param` is its own to check).
+    params: Option<Vec<DeclView>>,
+    n_joints: usize,
     references: Vec<String>,
+    model: Py<Model>,
     /// The Python exception that ended the run, for the caller to chain.
     pub failure: Arc<Mutex<Option<PyErr>>>,
-}
-
-fn role_of(name: &str) -> PyResult<ChannelRole> {
-    Ok(match name {
-        "" | "none" => ChannelRole::None,
-        "regime" => ChannelRole::Regime,
-        "axis_force" => ChannelRole::AxisForce,
-        "filtered_force" => ChannelRole::FilteredForce,
-        "axis_velocity" => ChannelRole::AxisVelocity,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "unknown channel role `{other}` (none, regime, axis_force, filtered_force, axis_velocity)"
-            )))
-        }
-    })
-}
-
-/// One declared channel: `{"name", "unit", "role"}` or `(name, unit[, role])`.
-fn channel_of(item: &Bound<'_, PyAny>) -> PyResult<Channel> {
-    let (name, unit, role): (String, String, String) = if let Ok(d) = item.cast::<PyDict>() {
-        let get = |k: &str| -> PyResult<Option<String>> {
-            d.get_item(k)?.map(|v| v.extract::<String>()).transpose()
-        };
-        (
-            get("name")?.ok_or_else(|| PyValueError::new_err("a channel needs a `name`"))?,
-            get("unit")?.unwrap_or_default(),
-            get("role")?.unwrap_or_default(),
-        )
-    } else {
-        let t: Vec<String> = item.extract()?;
-        match t.as_slice() {
-            [n, u] => (n.clone(), u.clone(), String::new()),
-            [n, u, r] => (n.clone(), u.clone(), r.clone()),
-            _ => {
-                return Err(PyTypeError::new_err(
-                    "a channel is (name, unit) or (name, unit, role)",
-                ))
-            }
-        }
-    };
-    let valid_name =
-        !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if !valid_name {
-        return Err(PyValueError::new_err(format!(
-            "channel name `{name}`: a channel name is made of [A-Za-z0-9_]"
-        )));
-    }
-    Ok(Channel {
-        name,
-        unit,
-        role: role_of(&role)?,
-    })
 }
 
 impl PyController {
@@ -127,23 +89,19 @@ impl PyController {
             Ok(v) if !v.is_none() => v.str()?.extract()?,
             _ => "0".into(),
         };
-        let declared = object.call_method0("declare")?;
-        let mut channels = Vec::new();
-        if !declared.is_none() {
-            let d = declared.cast::<PyDict>().map_err(|_| {
-                PyTypeError::new_err("declare() returns a dict (`channels`, `params`) or None")
-            })?;
-            if let Some(list) = d.get_item("channels")? {
-                for item in list.try_iter()? {
-                    channels.push(channel_of(&item?)?);
-                }
-            }
-        }
+        let declared = declared(&object.call_method0("declare")?)?;
         let prepared =
             forcelab_runtime::prepare(scene).map_err(|e| crate::errors::run_error(&e))?;
+        let n_joints = prepared.robot.joint_names.len();
+        let checked = checked_params(scene, declared.params.as_deref(), &name, n_joints)
+            .map_err(|e| scene_error(&e))?;
+        let model = Py::new(
+            py,
+            Model::new(prepared.nominal.clone(), scene.robot.tool_link.as_deref()),
+        )?;
         let config = PyDict::new(py);
         let params = PyDict::new(py);
-        for (k, v) in &scene.controller.params {
+        for (k, v) in &checked {
             params.set_item(k, python_of_param(py, v)?)?;
         }
         config.set_item("params", params)?;
@@ -152,13 +110,31 @@ impl PyController {
         config.set_item("control_period_s", scene.timing.control_period_s)?;
         config.set_item("duration_s", scene.duration_s)?;
         config.set_item("seed", scene.seed)?;
+        config.set_item("model", model.clone_ref(py))?;
+        let robot = &prepared.robot;
+        let link_name = |i: Option<usize>| i.and_then(|i| robot.link_names.get(i).cloned());
+        config.set_item("tool_link", link_name(robot.tool_link))?;
+        config.set_item("sensor_link", link_name(robot.sensor_link))?;
+        config.set_item("q_min", robot.q_min.clone())?;
+        config.set_item("q_max", robot.q_max.clone())?;
+        config.set_item("effort_max", robot.effort_max.clone())?;
+        config.set_item("velocity_max", robot.velocity_max.clone())?;
+        let command = match robot.command_kind {
+            CommandKind::JointTorque => "torque",
+            CommandKind::JointRate => "rate",
+        };
+        config.set_item("command", command)?;
         object.call_method1("init", (config,))?;
         Ok(Self {
             object: object.unbind(),
             name,
             version,
-            channels,
+            channels: declared.channels,
+            velocity_windows: declared.velocity_windows,
+            params: declared.params,
+            n_joints,
             references: prepared.references,
+            model,
             failure: Arc::new(Mutex::new(None)),
         })
     }
@@ -208,6 +184,7 @@ impl PyController {
             gauges: input.gauges.map(|g| g.to_vec()),
             qd_est: input.qd_est.map(<[f64]>::to_vec),
             references: references.unbind(),
+            model: self.model.clone_ref(py),
         };
         let out = self.object.bind(py).call_method1("step", (inputs,))?;
         let (cmd, chans) = match out.cast::<PyTuple>() {
@@ -269,6 +246,14 @@ impl ControllerBackend for PyController {
         &self.channels
     }
 
+    fn velocity_windows(&self) -> &[f64] {
+        &self.velocity_windows
+    }
+
+    fn take_service_charges(&self) -> ServiceUse {
+        self.model.get().take_use()
+    }
+
     fn step(
         &mut self,
         input: &Measurement<'_>,
@@ -295,6 +280,16 @@ impl ControllerBackend for PyController {
                 name: name.to_string(),
                 reason,
             };
+            if self.params.is_some() {
+                check_change(
+                    self.params.as_deref(),
+                    name,
+                    value,
+                    &self.name,
+                    self.n_joints,
+                )
+                .map_err(&refused)?;
+            }
             let object = self.object.bind(py);
             if !object.hasattr("set_param").unwrap_or(false) {
                 return Err(refused("the controller has no set_param method".into()));
@@ -306,4 +301,49 @@ impl ControllerBackend for PyController {
                 .map_err(|e| refused(e.to_string()))
         })
     }
+}
+
+/// The controller a scene names with `controller.python = "module:Class"`: the module imported
+/// (the scene's directory first on `sys.path`) and the class instantiated without arguments;
+/// `None` when the scene names a plugin. A failure is a `SceneError` at `controller.python`
+/// with the Python exception as its cause.
+pub fn scene_controller<'py>(
+    py: Python<'py>,
+    scene: &EngineScene,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let Some(class) = &scene.controller.python else {
+        return Ok(None);
+    };
+    let located = |what: String, cause: PyErr| {
+        let err = scene_error(&scene.error_at("controller.python", what));
+        err.set_cause(py, Some(cause));
+        err
+    };
+    let dir = std::fs::canonicalize(&scene.dir).unwrap_or_else(|_| scene.dir.clone());
+    let dir = dir.to_string_lossy().into_owned();
+    let path = py.import("sys")?.getattr("path")?;
+    if !path.contains(&dir)? {
+        path.call_method1("insert", (0, &dir))?;
+    }
+    let module = py
+        .import("importlib")?
+        .call_method1("import_module", (&class.module,))
+        .map_err(|e| {
+            let what = format!(
+                "cannot import module `{}` (looked up from {dir} and sys.path): {e}",
+                class.module
+            );
+            located(what, e)
+        })?;
+    let object = module
+        .getattr(class.class.as_str())
+        .and_then(|c| c.call0())
+        .map_err(|e| {
+            let what = format!(
+                "cannot make a `{}` of module `{}`: {e}",
+                class.class, class.module
+            );
+            located(what, e)
+        })?;
+    Ok(Some(object))
 }

@@ -6,10 +6,13 @@
 #![forbid(unsafe_code)]
 
 mod controller;
+mod declare;
 mod errors;
 mod log;
+mod model;
 mod scene;
 mod sim;
+mod sweep;
 mod values;
 
 use pyo3::prelude::*;
@@ -27,7 +30,9 @@ fn _forcelab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::Scene>()?;
     m.add_class::<sim::Simulation>()?;
     m.add_class::<controller::Inputs>()?;
+    m.add_class::<model::Model>()?;
     m.add_function(wrap_pyfunction!(sim::run, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sim::plugin_search_dirs, m)?)?;
     m.add_function(wrap_pyfunction!(log::read_log, m)?)?;
     Ok(())

@@ -140,10 +140,14 @@ impl Scene {
         self.__getitem__(py, key).is_ok()
     }
 
-    /// The scene's text as TOML: the file as read when nothing was set, else the file with
-    /// the values set and its relative paths made absolute (it runs from any directory).
-    fn to_toml(&self) -> String {
-        self.scene.text.clone()
+    /// The scene's text as TOML: the file with the values set and its relative paths made
+    /// absolute, so that it runs from any directory.
+    fn to_toml(&self) -> PyResult<String> {
+        if !self.settings.is_empty() {
+            return Ok(self.scene.text.clone());
+        }
+        forcelab_sweep::scene_with(&self.path, &[])
+            .map_err(|e| PyErr::new::<SceneError, _>(e.to_string()))
     }
 
     /// A copy, to change apart from this one.

@@ -1,7 +1,7 @@
 //! Runs from Python: `forcelab.run` (a whole run, the GIL released while Rust works) and
 //! `forcelab.Simulation` (a run advanced by its caller), on the runtime's library API.
 
-use crate::controller::PyController;
+use crate::controller::{scene_controller, PyController};
 use crate::errors::{run_error, RunError};
 use crate::scene::{scene_arg, Scene};
 use crate::values::param_of_python;
@@ -25,17 +25,25 @@ const PYTHON_CHECK_PERIOD: Duration = Duration::from_millis(50);
 /// holds a `Cargo.toml` (the checkout's own build). The Python interpreter's directory, which
 /// `PluginSearch::standard` would add for a binary, holds no plugins.
 pub fn plugin_search(scene: &EngineScene) -> PluginSearch {
+    plugin_search_from(&[scene.dir.as_path()])
+}
+
+/// The search of [`plugin_search`] for scenes in each of `scene_dirs`.
+pub fn plugin_search_from(scene_dirs: &[&Path]) -> PluginSearch {
     let mut dirs: Vec<PathBuf> = std::env::var_os("FORCELAB_PLUGIN_PATH")
         .map(|v| std::env::split_paths(&v).collect())
         .unwrap_or_default();
-    dirs.push(scene.dir.clone());
-    let dir = std::fs::canonicalize(&scene.dir).unwrap_or_else(|_| scene.dir.clone());
-    if let Some(root) = dir
-        .ancestors()
-        .find(|a| a.join("Cargo.toml").is_file() && a.join("target").join("release").is_dir())
-    {
-        dirs.push(root.join("target").join("release"));
+    for scene_dir in scene_dirs {
+        dirs.push(scene_dir.to_path_buf());
+        let dir = std::fs::canonicalize(scene_dir).unwrap_or_else(|_| scene_dir.to_path_buf());
+        if let Some(root) = dir
+            .ancestors()
+            .find(|a| a.join("Cargo.toml").is_file() && a.join("target").join("release").is_dir())
+        {
+            dirs.push(root.join("target").join("release"));
+        }
     }
+    dirs.dedup();
     PluginSearch { dirs }
 }
 
@@ -126,7 +134,7 @@ fn take(slot: &Arc<Mutex<Option<PyErr>>>) -> Option<PyErr> {
     slot.lock().ok().and_then(|mut s| s.take())
 }
 
-fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+pub(crate) fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
     if warnings.is_empty() {
         return Ok(());
     }
@@ -156,6 +164,10 @@ pub fn run(
     let scene = scene_arg(scene)?.scene;
     let options = options(&scene, out);
     let out_dir = forcelab_runtime::output_dir(&scene, &options);
+    let controller = match controller {
+        Some(c) => Some(c),
+        None => scene_controller(py, &scene)?,
+    };
     let controller = controller
         .map(|c| PyController::new(py, c, &scene))
         .transpose()?;
@@ -237,6 +249,10 @@ impl Simulation {
         let scene: Scene = scene_arg(scene)?;
         let scene = scene.scene;
         let options = options(&scene, out);
+        let controller = match controller {
+            Some(c) => Some(c),
+            None => scene_controller(py, &scene)?,
+        };
         let controller = controller
             .map(|c| PyController::new(py, c, &scene))
             .transpose()?;

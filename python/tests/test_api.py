@@ -5,9 +5,9 @@ from pathlib import Path
 
 import forcelab
 
-PUBLIC = ["Controller", "Error", "Inputs", "PluginError", "Result", "RunError", "Scene",
-          "SceneError", "Simulation", "UrdfError", "load_scene", "plugin_search_dirs",
-          "read_log", "run"]
+PUBLIC = ["Controller", "Error", "Inputs", "Model", "PluginError", "Result", "RunError", "Scene",
+          "SceneError", "Simulation", "SweepResult", "UrdfError", "load_scene",
+          "plugin_search_dirs", "read_log", "run", "sweep"]
 
 
 def test_every_public_name_is_exported_and_documented():

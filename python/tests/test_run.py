@@ -1,10 +1,12 @@
 """forcelab.run: the outputs, the log as arrays, byte-identical to the CLI, the errors."""
 
 import subprocess
+import sys
 import threading
 import time
 
 import numpy as np
+
 import pytest
 
 import forcelab
@@ -82,8 +84,14 @@ def test_progress_callback_is_called(beam_tap, tmp_path):
     assert seen and seen[-1] == (pytest.approx(2.0), 2.0)
 
 
-def test_progress_bar_shows(beam_tap, tmp_path, capsys):
-    forcelab.run(beam_tap, out=tmp_path, progress=True)
+def test_progress_bar_shows_on_a_terminal_only(beam_tap, tmp_path, capsys, monkeypatch):
+    forcelab.run(beam_tap, out=tmp_path / "a")
+    try:
+        import tqdm  # noqa: F401
+    except ImportError:
+        assert capsys.readouterr().err == ""
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    forcelab.run(beam_tap, out=tmp_path / "b")
     err = capsys.readouterr().err
     try:
         import tqdm  # noqa: F401

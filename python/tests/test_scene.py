@@ -26,8 +26,10 @@ def test_load_scene_reads_the_file(arm_press):
     assert "timing.no_such_key" not in scene
     with pytest.raises(KeyError):
         scene["no.such.key"]
-    # Nothing set: the text is the file's.
-    assert scene.to_toml() == arm_press.read_text()
+    # Nothing set: the file's text, its relative paths made absolute (it runs from anywhere).
+    text = scene.to_toml()
+    assert str(arm_press.parents[2] / "robots" / "dd_arm_ii" / "dd_arm_ii.urdf") in text
+    assert 'name = "arm_press"' in text and "kp_nm_rad" in text
 
 
 def test_setting_a_dotted_key_is_validated_and_kept(arm_press):

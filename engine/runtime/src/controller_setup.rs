@@ -34,6 +34,17 @@ pub(crate) fn open_controller(
     prepared: &Prepared,
     search: &PluginSearch,
 ) -> Result<(ControllerInstance, PluginIdentity), RunError> {
+    if let Some(class) = &scene.controller.python {
+        return Err(RunError::Scene(scene.error_at(
+            "controller.python",
+            format!(
+                "`{}:{}` is a Python controller, run by the Python package: \
+                 `python -m forcelab run SCENE` or `forcelab.run(SCENE)` (the forcelab binary \
+                 has no Python interpreter)",
+                class.module, class.class
+            ),
+        )));
+    }
     // A plugin not found, or a path that is no file, is cited at the key that named it.
     let path = search
         .resolve(&scene.controller.plugin)

@@ -35,7 +35,7 @@ pub use forcelab_sdk::{CommandKind, ParamValue};
 pub use locations::Locations;
 pub use model::{
     ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping, Material,
-    OutputSpec, Preset, Reference, RobotSpec, Safety, Scene, Timing,
+    OutputSpec, Preset, PythonClass, Reference, RobotSpec, Safety, Scene, Timing,
 };
 pub use profile::Profile;
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};

@@ -236,8 +236,12 @@ pub struct EnvironmentSpec {
 /// Which controller plugin to load and what it is given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControllerSpec {
-    /// A plugin name (searched by the runtime) or a path (relative ones resolved against the scene directory).
+    /// A plugin name (searched by the runtime) or a path (relative ones resolved against the
+    /// scene directory); empty when `python` names the controller.
     pub plugin: String,
+    /// `controller.python`: a Python controller class, `module:Class` (the module looked up
+    /// from the scene's directory), run by the Python package `forcelab`; exclusive with `plugin`.
+    pub python: Option<PythonClass>,
     /// What the controller commands.
     pub command: CommandKind,
     /// Free-form parameters handed to the plugin.
@@ -248,6 +252,15 @@ pub struct ControllerSpec {
     /// `[controller.fmu]`: how an FMU's variables map to forcelab's signals (only with a
     /// `plugin` ending in `.fmu`; all defaults when the table is absent).
     pub fmu: FmuMapping,
+}
+
+/// `controller.python = "module:Class"`: a `forcelab.Controller` subclass.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PythonClass {
+    /// The module, dotted (`my_controllers.force`).
+    pub module: String,
+    /// The class in it.
+    pub class: String,
 }
 
 /// `[controller.fmu]`: the FMU variable each signal is read from or written to, by name. An

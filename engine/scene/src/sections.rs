@@ -10,7 +10,8 @@ use forcelab_sdk::{CommandKind, ParamValue};
 
 use crate::error::quote;
 use crate::model::{
-    ControllerSpec, EnvironmentSpec, FmuMapping, Material, OutputSpec, Preset, RobotSpec, Safety,
+    ControllerSpec, EnvironmentSpec, FmuMapping, Material, OutputSpec, Preset, PythonClass,
+    RobotSpec, Safety,
 };
 use crate::ranges;
 use crate::reader::{Bounds, Ctx, Field, Result, Table};
@@ -192,9 +193,20 @@ fn unit_vector(field: &Field<'_>) -> Result<[f64; 3]> {
 
 /// Reads `[controller]`.
 pub(crate) fn read_controller(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<ControllerSpec> {
-    let plugin = t.req("plugin")?.nonempty_text()?;
+    let python_field = t.opt("python");
+    let plugin =
+        match (&python_field, t.opt("plugin")) {
+            (None, Some(f)) => plugin_location(ctx, f.nonempty_text()?),
+            (Some(f), Some(_)) => return Err(f.error(
+                "`controller.plugin` and `controller.python` both name the controller; keep one",
+            )),
+            (Some(_), None) => String::new(),
+            (None, None) => plugin_location(ctx, t.req("plugin")?.nonempty_text()?),
+        };
+    let python = python_field.as_ref().map(python_class).transpose()?;
     let spec = ControllerSpec {
-        plugin: plugin_location(ctx, plugin),
+        plugin,
+        python,
         command: t
             .opt_with("command", command_kind)?
             .unwrap_or(CommandKind::JointTorque),
@@ -220,6 +232,28 @@ pub(crate) fn read_controller(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Control
         fmu: fmu.unwrap_or_default(),
         ..spec
     })
+}
+
+/// `controller.python`: `module:Class`, each part a (dotted) Python identifier.
+fn python_class(field: &Field<'_>) -> Result<PythonClass> {
+    let text = field.nonempty_text()?;
+    let identifier = |s: &str| {
+        let mut chars = s.chars();
+        chars.next().is_some_and(|c| c.is_alphabetic() || c == '_')
+            && chars.all(|c| c.is_alphanumeric() || c == '_')
+    };
+    match text.split_once(':') {
+        Some((module, class)) if module.split('.').all(identifier) && identifier(class) => {
+            Ok(PythonClass {
+                module: module.to_string(),
+                class: class.to_string(),
+            })
+        }
+        _ => Err(field.error(
+            "must be `module:Class` (a Python module, dotted, and a class in it; the module is \
+             looked up from the scene's directory)",
+        )),
+    }
 }
 
 /// Reads `[controller.fmu]`.

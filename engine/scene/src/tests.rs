@@ -1690,3 +1690,39 @@ fn coriolis_defaults_to_explicit_and_is_checked() {
     );
     assert_error(&with("1"), 6, 12, "timing.coriolis", "a string");
 }
+
+#[test]
+fn a_python_controller_is_named_by_module_and_class() {
+    let python = BASE.replace("plugin = \"joint_pd\"", "python = \"my.ctl:ForcePd\"");
+    let c = scene(&python).controller;
+    assert_eq!(
+        c.python,
+        Some(PythonClass {
+            module: "my.ctl".into(),
+            class: "ForcePd".into(),
+        })
+    );
+    assert!(c.plugin.is_empty());
+    assert_eq!(scene(BASE).controller.python, None);
+    for bad in [
+        "\"ctl\"",
+        "\"ctl:\"",
+        "\"1ctl:X\"",
+        "\"ctl:X.Y\"",
+        "\"a..b:X\"",
+    ] {
+        let text = BASE.replace("plugin = \"joint_pd\"", &format!("python = {bad}"));
+        assert_error(&text, 11, 10, "controller.python", "must be `module:Class`");
+    }
+    let both = BASE.replace(
+        "plugin = \"joint_pd\"",
+        "plugin = \"joint_pd\"\npython = \"ctl:X\"",
+    );
+    assert_error(
+        &both,
+        12,
+        10,
+        "controller.python",
+        "both name the controller",
+    );
+}
