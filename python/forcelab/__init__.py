@@ -74,12 +74,16 @@ class Result:
     """The outputs of a finished run in ``out_dir``: ``status``, ``summary`` and ``manifest``
     (the JSON files as dicts), ``log`` (``log.csv`` as numpy arrays, read on first use)."""
 
-    def __init__(self, out_dir: Union[str, os.PathLike]) -> None:
-        """The run whose outputs are in ``out_dir``."""
+    def __init__(
+        self, out_dir: Union[str, os.PathLike], video: Optional[Union[str, os.PathLike]] = None
+    ) -> None:
+        """The run whose outputs are in ``out_dir`` (and its video at ``video``, if filmed)."""
         import json
 
         self.out_dir: Path = Path(out_dir)
         """The directory of ``log.csv``, ``summary.json``, ``manifest.json``, ``plot.png``."""
+        self.video: Optional[Path] = None if video is None else Path(video)
+        """The run's video (an MP4 file or a directory of PNG frames), when ``run`` filmed it."""
         with open(self.out_dir / "summary.json", encoding="utf-8") as f:
             self.summary: Dict[str, Any] = json.load(f)
             """``summary.json`` as a dict."""
@@ -220,13 +224,18 @@ def run(
     scene_or_path: Union[Scene, str, os.PathLike],
     out: Optional[Union[str, os.PathLike]] = None,
     controller: Optional[Controller] = None,
+    video: Optional[Union[str, os.PathLike]] = None,
     progress: Union[bool, Callable[[float, float], None]] = True,
 ) -> Result:
     """Runs a scene (a :class:`Scene` or a path) to its end, as ``forcelab run`` does, and
     returns its :class:`Result`. ``out`` overrides the output directory (default: the
     scene's ``output.dir``, else ``out/<name>``); ``controller`` replaces the scene's
-    controller; ``progress`` shows a bar (tqdm when installed, in a terminal or Jupyter;
-    else a line on a terminal), or calls a ``f(t_s, duration_s)``; ``False`` for none.
+    controller; ``video`` films it as ``forcelab run --video/--frames`` does (a path ending
+    in ``.mp4``: an H.264 MP4; any other: a directory of numbered PNG frames; the scene's
+    ``[video]`` table or its defaults; rendered off-screen with wgpu, on the CPU where there is
+    no GPU), ``Result.video`` its path, a warning if it could not be made; ``progress`` shows
+    a bar (tqdm when installed, in a terminal or Jupyter; else a line on a terminal), or
+    calls a ``f(t_s, duration_s)``; ``False`` for none.
 
     The GIL is released while Rust runs. A run that could not start raises the
     :class:`Error` subclass; one that stopped at an error returns with that status. Ctrl-C
@@ -235,13 +244,14 @@ def run(
     if isinstance(scene_or_path, (str, os.PathLike)):
         scene_or_path = os.fspath(scene_or_path)
     callback = _progress_callback(progress, "s")
-    out_dir = _forcelab.run(
+    out_dir, filmed = _forcelab.run(
         scene_or_path,
         None if out is None else os.fspath(out),
         controller,
         callback,
+        None if video is None else os.fspath(video),
     )
-    return Result(out_dir)
+    return Result(out_dir, filmed)
 
 
 def _columns(rows: Sequence[Sequence[str]], names: Sequence[str]) -> Dict[str, Any]:

@@ -38,7 +38,11 @@ class Result:
     """``summary.json`` as a dict."""
     manifest: Dict[str, Any]
     """``manifest.json`` as a dict."""
-    def __init__(self, out_dir: Union[str, os.PathLike[str]]) -> None:
+    video: Optional[Path]
+    """The run's video (MP4 file or PNG frame directory), when ``run`` filmed it."""
+    def __init__(
+        self, out_dir: Union[str, os.PathLike[str]], video: Optional[Union[str, os.PathLike[str]]] = None
+    ) -> None:
         """The run whose outputs are in ``out_dir``."""
     @property
     def status(self) -> str:
@@ -75,9 +79,11 @@ def run(
     scene_or_path: Union[Scene, str, os.PathLike[str]],
     out: Optional[Union[str, os.PathLike[str]]] = None,
     controller: Optional[Controller] = None,
+    video: Optional[Union[str, os.PathLike[str]]] = None,
     progress: Union[bool, Callable[[float, float], None]] = True,
 ) -> Result:
-    """Runs a scene to its end as ``forcelab run`` does and returns its ``Result``."""
+    """Runs a scene to its end as ``forcelab run`` does (filmed to ``video`` when given) and
+    returns its ``Result``."""
 
 class SweepResult:
     """The outputs of a sweep."""

@@ -181,8 +181,10 @@ def run(
     out: Optional[str] = None,
     controller: Optional[Controller] = None,
     progress: Optional[Callable[[float, float], None]] = None,
-) -> Path:
-    """Runs a scene to its end (GIL released); returns its output directory."""
+    video: Optional[str] = None,
+) -> Tuple[Path, Optional[Path]]:
+    """Runs a scene to its end (GIL released); returns its output directory and its video's
+    path (when filmed)."""
 
 def sweep(
     sweep: str,

@@ -5,11 +5,12 @@ use crate::controller::{scene_controller, PyController};
 use crate::errors::{run_error, RunError};
 use crate::scene::{scene_arg, Scene};
 use crate::values::param_of_python;
+use forcelab_film::{VideoRecorder, VideoTarget};
 use forcelab_runtime::{
     run_scene_with, Interruption, Manifest, PluginSearch, RunObserver, RunOptions,
     Simulation as EngineSimulation,
 };
-use forcelab_scene::Scene as EngineScene;
+use forcelab_scene::{Scene as EngineScene, VideoSpec};
 use pyo3::exceptions::{PyKeyError, PyKeyboardInterrupt};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -64,6 +65,8 @@ fn options(scene: &EngineScene, out: Option<PathBuf>) -> RunOptions {
 /// at every [`PYTHON_CHECK_PERIOD`] with the GIL taken for that moment.
 struct PyObserver {
     progress: Option<Py<PyAny>>,
+    /// Films the run (`video=`).
+    video: Option<VideoRecorder>,
     last_check: Instant,
     /// The `KeyboardInterrupt` that stops the run, re-raised once its outputs are written.
     interrupt: Option<PyErr>,
@@ -75,6 +78,7 @@ impl PyObserver {
     fn new(progress: Option<Py<PyAny>>) -> Self {
         Self {
             progress,
+            video: None,
             last_check: Instant::now(),
             interrupt: None,
             started: false,
@@ -90,6 +94,12 @@ impl RunObserver for PyObserver {
 
     fn warning(&mut self, message: &str) {
         self.warnings.push(message.to_string());
+    }
+
+    fn after_step(&mut self, view: &forcelab_runtime::StepView<'_>) {
+        if let Some(video) = &mut self.video {
+            video.after_step(view);
+        }
     }
 
     fn progress(&mut self, sim_time_s: f64, duration_s: f64) {
@@ -149,21 +159,42 @@ pub(crate) fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
     Ok(())
 }
 
-/// Runs a scene to its end: `(out_dir, status)`. Raises the `forcelab.Error` subclass of a
-/// run that could not start; a run that started and stopped at an error returns (its
-/// `summary.json` says why). The GIL is released while Rust runs.
+/// Where `video=` goes (an `.mp4` file, else a directory of PNG frames) and how it is filmed:
+/// the scene's `[video]` table, or its defaults.
+fn video_of(scene: &EngineScene, path: PathBuf) -> PyResult<(VideoTarget, VideoSpec)> {
+    let spec = scene.video.clone().unwrap_or_default();
+    spec.check_frames(scene.duration_s)
+        .map_err(|e| PyErr::new::<RunError, _>(format!("video: {e}")))?;
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|e| {
+            PyErr::new::<RunError, _>(format!("video: cannot create {}: {e}", parent.display()))
+        })?;
+    }
+    let target = VideoTarget {
+        path,
+        prefer_ffmpeg: false,
+    };
+    Ok((target, spec))
+}
+
+/// Runs a scene to its end: `(out_dir, video)`, the video's path when one was made. Raises
+/// the `forcelab.Error` subclass of a run that could not start; a run that started and
+/// stopped at an error returns (its `summary.json` says why). The GIL is released while Rust
+/// runs. A video that could not be made is a warning (the run's outputs are written).
 #[pyfunction]
-#[pyo3(signature = (scene, out=None, controller=None, progress=None))]
+#[pyo3(signature = (scene, out=None, controller=None, progress=None, video=None))]
 pub fn run(
     py: Python<'_>,
     scene: &Bound<'_, PyAny>,
     out: Option<PathBuf>,
     controller: Option<Bound<'_, PyAny>>,
     progress: Option<Py<PyAny>>,
-) -> PyResult<PathBuf> {
+    video: Option<PathBuf>,
+) -> PyResult<(PathBuf, Option<PathBuf>)> {
     let scene = scene_arg(scene)?.scene;
     let options = options(&scene, out);
     let out_dir = forcelab_runtime::output_dir(&scene, &options);
+    let video = video.map(|path| video_of(&scene, path)).transpose()?;
     let controller = match controller {
         Some(c) => Some(c),
         None => scene_controller(py, &scene)?,
@@ -172,12 +203,24 @@ pub fn run(
         .map(|c| PyController::new(py, c, &scene))
         .transpose()?;
     let failure = controller.as_ref().map(|c| c.failure.clone());
-    let (result, observer) = py.detach(move || {
+    let (result, mut observer, filmed) = py.detach(move || {
         let mut observer = PyObserver::new(progress);
+        observer.video = video.map(|(target, spec)| VideoRecorder::new(&scene, spec, target));
         let given = controller.map(PyController::into_given);
         let result = run_scene_with(&scene, &options, given, &mut observer);
-        (result, observer)
+        let filmed = observer.video.take().map(VideoRecorder::finish);
+        (result, observer, filmed)
     });
+    let video_path = match filmed {
+        Some(Ok(report)) => Some(report.stats.path),
+        Some(Err(e)) => {
+            observer.warnings.push(format!(
+                "no video (the run's log, summary and plot are written): {e}"
+            ));
+            None
+        }
+        None => None,
+    };
     let cause = failure.as_ref().and_then(take);
     warn_all(py, &observer.warnings)?;
     if let Some(interrupt) = observer.interrupt {
@@ -191,9 +234,11 @@ pub fn run(
         }
     }
     match result {
-        Ok(report) => Ok(report.out_dir),
+        Ok(report) => Ok((report.out_dir, video_path)),
         // The run started and stopped at an error: its outputs say how it ended.
-        Err(_) if observer.started && out_dir.join("summary.json").is_file() => Ok(out_dir),
+        Err(_) if observer.started && out_dir.join("summary.json").is_file() => {
+            Ok((out_dir, video_path))
+        }
         Err(e) => Err(start_error(py, &e, cause)),
     }
 }

@@ -187,3 +187,22 @@ def test_a_broken_urdf_is_a_urdf_error(arm_press, tmp_path):
 def test_plugin_search_dirs(arm_press, repo):
     dirs = forcelab.plugin_search_dirs(arm_press)
     assert arm_press.parent in dirs
+
+
+def test_a_run_is_filmed_to_mp4_and_to_frames(beam_tap, tmp_path):
+    scene = forcelab.load_scene(beam_tap)
+    scene["duration_s"] = 0.5
+    plain = forcelab.run(scene, out=tmp_path / "plain", progress=False)
+    filmed = forcelab.run(scene, out=tmp_path / "mp4", video=tmp_path / "v" / "tap.mp4",
+                          progress=False)
+    assert filmed.ok and filmed.video == tmp_path / "v" / "tap.mp4"
+    data = filmed.video.read_bytes()
+    assert len(data) > 1000 and data[4:8] == b"ftyp"
+    # Filming does not change the physics.
+    assert (tmp_path / "mp4" / "log.csv").read_bytes() == (tmp_path / "plain" / "log.csv").read_bytes()
+    frames = forcelab.run(scene, out=tmp_path / "png", video=tmp_path / "frames", progress=False)
+    pngs = sorted(frames.video.glob("*.png"))
+    # 0.5 s at the default 30 frames/s.
+    assert len(pngs) == pytest.approx(15, abs=1)
+    assert pngs[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert plain.video is None

@@ -1,8 +1,9 @@
 //! The `run` and `check` subcommands.
 
 use crate::progress::{Both, Progress};
-use crate::video::{VideoOverrides, VideoRecorder, VideoReport, VideoTarget};
+use crate::video::{video_target, VideoOverrides};
 use anyhow::{bail, Context, Result};
+use forcelab_film::{VideoRecorder, VideoReport};
 use forcelab_render::RenderError;
 use forcelab_runtime::{output_dir, run_scene, RunError, RunObserver, RunOptions, RunReport};
 use forcelab_scene::Scene;
@@ -34,7 +35,7 @@ pub fn run(
     video: VideoArgs,
     watch: &mut dyn RunObserver,
 ) -> Result<()> {
-    let target = VideoTarget::new(video.video, video.frames, video.ffmpeg)?;
+    let target = video_target(video.video, video.frames, video.ffmpeg)?;
     if target.is_none() && video.overrides.any() {
         bail!("--size, --fps and --speed need --video PATH or --frames DIR");
     }
@@ -89,7 +90,13 @@ fn run_filmed(
         return (result, None);
     };
     let mut progress = Progress::frames(recorder.expected_frames(scene.duration_s), quiet);
-    recorder.set_bar(progress.bar());
+    if let Some(bar) = progress.bar() {
+        let frames = bar.clone();
+        recorder.on_frames(move |n| frames.set_position(n));
+        recorder.on_warning(move |w| bar.suspend(|| eprintln!("warning: {w}")));
+    } else {
+        recorder.on_warning(|w| eprintln!("warning: {w}"));
+    }
     let mut filmed = Both(&mut progress, &mut recorder);
     let result = run_scene(scene, options, &mut Both(&mut filmed, watch));
     progress.finish();

@@ -2,9 +2,9 @@
 //! writes one PNG image of it.
 
 use crate::progress::{Both, Progress};
-use crate::video::adapter::{render_settings, Look, TIME_SLACK};
-use crate::video::args::VideoOverrides;
+use crate::video::VideoOverrides;
 use anyhow::{bail, Context, Result};
+use forcelab_film::{render_settings, Look, TIME_SLACK};
 use forcelab_render::{write_png, RenderError, RenderSettings, Renderer};
 use forcelab_runtime::{run_scene, RunObserver, RunOptions, StepView};
 use forcelab_scene::Scene;

@@ -3,8 +3,9 @@
 
 use anyhow::{bail, Context, Result};
 use forcelab_devices::bounds::number_text;
+use forcelab_film::{is_mp4, VideoTarget};
 use forcelab_scene::{Scene, VideoSpec, MAX_DURATION_S, VIDEO_MAX_FPS, VIDEO_SIDE_PX, VIDEO_SPEED};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// The command-line overrides of the scene's `[video]` table.
 #[derive(Debug, Clone, Default)]
@@ -44,53 +45,37 @@ impl VideoOverrides {
     }
 }
 
-/// Where `forcelab run` writes its video.
-#[derive(Debug, Clone)]
-pub struct VideoTarget {
-    /// An `.mp4` file, or a directory of numbered PNG frames.
-    pub path: PathBuf,
-    /// Encode through the `ffmpeg` program when it is on PATH (MP4 only).
-    pub prefer_ffmpeg: bool,
-}
-
-impl VideoTarget {
-    /// `--video PATH` (must end in `.mp4`) or `--frames DIR`; creates the parent directory.
-    pub fn new(
-        video: Option<PathBuf>,
-        frames: Option<PathBuf>,
-        ffmpeg: bool,
-    ) -> Result<Option<Self>> {
-        let path = match (video, frames) {
-            (Some(_), Some(_)) => bail!("give either --video or --frames, not both"),
-            (Some(path), None) if !is_mp4(&path) => {
-                bail!(
-                    "--video {}: the file name must end in .mp4 (use --frames DIR for PNG frames)",
-                    path.display()
-                )
-            }
-            (Some(path), None) | (None, Some(path)) => path,
-            (None, None) => return Ok(None),
-        };
-        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-            std::fs::create_dir_all(parent)
-                .with_context(|| format!("cannot create {}", parent.display()))?;
+/// `--video PATH` (must end in `.mp4`) or `--frames DIR`, where `forcelab run` writes its
+/// video; creates the parent directory.
+pub fn video_target(
+    video: Option<PathBuf>,
+    frames: Option<PathBuf>,
+    ffmpeg: bool,
+) -> Result<Option<VideoTarget>> {
+    let path = match (video, frames) {
+        (Some(_), Some(_)) => bail!("give either --video or --frames, not both"),
+        (Some(path), None) if !is_mp4(&path) => {
+            bail!(
+                "--video {}: the file name must end in .mp4 (use --frames DIR for PNG frames)",
+                path.display()
+            )
         }
-        if ffmpeg && is_mp4(&path) && !forcelab_render::FfmpegPipe::available() {
-            eprintln!(
-                "warning: --ffmpeg: no `ffmpeg` on PATH; encoding with the built-in H.264 encoder"
-            );
-        }
-        Ok(Some(Self {
-            path,
-            prefer_ffmpeg: ffmpeg,
-        }))
+        (Some(path), None) | (None, Some(path)) => path,
+        (None, None) => return Ok(None),
+    };
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .with_context(|| format!("cannot create {}", parent.display()))?;
     }
-}
-
-/// Whether `path` names an MP4 file (by its extension, any case).
-pub(crate) fn is_mp4(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("mp4"))
+    if ffmpeg && is_mp4(&path) && !forcelab_render::FfmpegPipe::available() {
+        eprintln!(
+            "warning: --ffmpeg: no `ffmpeg` on PATH; encoding with the built-in H.264 encoder"
+        );
+    }
+    Ok(Some(VideoTarget {
+        path,
+        prefer_ffmpeg: ffmpeg,
+    }))
 }
 
 /// `--size WxH`: two even sizes within the scene format's limits.

@@ -1,12 +1,8 @@
-//! Filming runs (`forcelab run --video/--frames`): the command-line arguments ([`args`]), the
-//! scene→renderer adapter ([`adapter`], shared with `forcelab render`) and the recorder
-//! ([`recorder`]).
+//! Filming runs (`forcelab run --video/--frames`): the command-line arguments ([`args`]); the
+//! recorder and the scene→renderer adapter are `forcelab-film`'s.
 
-pub mod adapter;
 pub mod args;
-pub mod recorder;
 
 pub use args::{
-    parse_fps, parse_positive, parse_size, parse_speed, parse_time, VideoOverrides, VideoTarget,
+    parse_fps, parse_positive, parse_size, parse_speed, parse_time, video_target, VideoOverrides,
 };
-pub use recorder::{VideoRecorder, VideoReport};

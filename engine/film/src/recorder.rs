@@ -1,19 +1,18 @@
-//! [`VideoRecorder`], the observer that films `forcelab run --video/--frames`, and the
-//! [`VideoReport`] of a finished video.
+//! [`VideoRecorder`], the observer that films a run (`forcelab run --video/--frames`,
+//! `forcelab.run(video=...)`), and the [`VideoReport`] of a finished video.
 //!
 //! The simulation thread only samples instants with a [`FrameClock`] and copies poses into a
 //! [`FrameState`](forcelab_render::FrameState); a [`RenderThread`] renders and encodes them,
 //! fed through a bounded channel. The renderer is created at the first physics step, from the
 //! model and environment the run actually simulates. If that fails (no graphics adapter), the
-//! run goes on without video: its log, summary and plot are written, and the command then
-//! reports the video error.
+//! run goes on without video: its log, summary and plot are written, and [`VideoRecorder::finish`]
+//! returns the video error (a warning callback hears it at once).
 
-use crate::video::adapter::{expected_frames, render_settings, Look, Poser};
-use crate::video::args::{is_mp4, VideoTarget};
+use crate::adapter::{expected_frames, render_settings, Look, Poser};
+use crate::target::{is_mp4, VideoTarget};
 use forcelab_render::{FrameClock, RenderError, RenderThread, VideoSink, VideoStats};
 use forcelab_runtime::{RunObserver, StepView};
 use forcelab_scene::{Scene, VideoSpec};
-use indicatif::ProgressBar;
 use std::time::Instant;
 
 /// What a finished video reports.
@@ -26,6 +25,12 @@ pub struct VideoReport {
     /// Wall time from the renderer's start to the finished file, s.
     pub wall_s: f64,
 }
+
+/// A callback told the frames sent so far.
+type FramesCallback = Box<dyn FnMut(u64) + Send>;
+
+/// A callback told why there will be no video.
+type WarningCallback = Box<dyn FnMut(&str) + Send>;
 
 /// Where a recorder stands.
 enum State {
@@ -54,28 +59,36 @@ pub struct VideoRecorder {
     look: Look,
     /// Which simulated instants are frames.
     clock: FrameClock,
-    /// The progress bar counting frames, if shown.
-    bar: Option<ProgressBar>,
+    /// Told the frames sent so far, after each step that sent one.
+    on_frames: Option<FramesCallback>,
+    /// Told why there will be no video, when the renderer cannot start.
+    on_warning: Option<WarningCallback>,
     /// Where the recorder stands.
     state: State,
 }
 
 impl VideoRecorder {
-    /// A recorder for `scene` with `spec`, writing to `target`; `bar` counts frames.
+    /// A recorder for `scene` with `spec`, writing to `target`.
     pub fn new(scene: &Scene, spec: VideoSpec, target: VideoTarget) -> Self {
         Self {
             clock: FrameClock::new(spec.fps, spec.speed),
             look: Look::of(scene),
             target,
             spec,
-            bar: None,
+            on_frames: None,
+            on_warning: None,
             state: State::Pending,
         }
     }
 
-    /// Shows the frames sent on `bar`.
-    pub fn set_bar(&mut self, bar: Option<ProgressBar>) {
-        self.bar = bar;
+    /// Calls `f` with the frames sent so far (a progress display).
+    pub fn on_frames(&mut self, f: impl FnMut(u64) + Send + 'static) {
+        self.on_frames = Some(Box::new(f));
+    }
+
+    /// Calls `f` with the warning when the renderer cannot start (the run goes on).
+    pub fn on_warning(&mut self, f: impl FnMut(&str) + Send + 'static) {
+        self.on_warning = Some(Box::new(f));
     }
 
     /// Frames a run of `duration_s` simulated seconds gives.
@@ -93,10 +106,8 @@ impl VideoRecorder {
             },
             Err(e) => {
                 self.discard_output();
-                let warn = || eprintln!("warning: no video: {e}; the run goes on without it");
-                match &self.bar {
-                    Some(bar) => bar.suspend(warn),
-                    None => warn(),
+                if let Some(warn) = &mut self.on_warning {
+                    warn(&format!("no video: {e}; the run goes on without it"));
                 }
                 State::Failed(e)
             }
@@ -136,8 +147,8 @@ impl VideoRecorder {
                 return;
             }
         }
-        if let (Some(bar), Some(_)) = (&self.bar, frame) {
-            bar.set_position(self.clock.frames_emitted());
+        if let (Some(report), Some(_)) = (&mut self.on_frames, frame) {
+            report(self.clock.frames_emitted());
         }
     }
 

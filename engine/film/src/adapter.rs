@@ -10,7 +10,7 @@ use forcelab_scene::{Preset, Scene, VideoSpec};
 use nalgebra::{Isometry3, Vector3};
 
 /// Relative slack when comparing a step's time with a requested instant.
-pub(crate) const TIME_SLACK: f64 = 1e-9;
+pub const TIME_SLACK: f64 = 1e-9;
 
 /// The renderer's settings for a `[video]` table.
 pub fn render_settings(spec: &VideoSpec) -> RenderSettings {
@@ -44,7 +44,7 @@ pub fn expected_frames(duration_s: f64, spec: &VideoSpec) -> u64 {
 
 /// What the scene says about drawing: the block's colour and the link the force arrow starts at.
 #[derive(Debug, Clone)]
-pub(crate) struct Look {
+pub struct Look {
     /// The environment block's colour, RGBA.
     block_rgba: [f32; 4],
     /// The link the force arrow starts at (the tool link, else the first contact link).
@@ -53,7 +53,7 @@ pub(crate) struct Look {
 
 impl Look {
     /// The look of `scene`.
-    pub(crate) fn of(scene: &Scene) -> Self {
+    pub fn of(scene: &Scene) -> Self {
         let preset = scene.environment.as_ref().map(|e| e.preset);
         Self {
             block_rgba: block_colour(preset),
@@ -66,7 +66,7 @@ impl Look {
     }
 
     /// The scene geometry of the model and the plant's environment block.
-    pub(crate) fn geometry(&self, view: &StepView<'_>) -> Result<SceneGeometry, RenderError> {
+    pub fn geometry(&self, view: &StepView<'_>) -> Result<SceneGeometry, RenderError> {
         let block = view.plant.environment().map(|env| BlockSpec {
             // The plant's collider: thickness (size_m.z) along the body x = the normal.
             size_m: [env.size_m.z, env.size_m.x, env.size_m.y],
@@ -76,7 +76,7 @@ impl Look {
     }
 
     /// The [`Poser`] for the model of `view`.
-    pub(crate) fn poser(&self, view: &StepView<'_>) -> Poser {
+    pub fn poser(&self, view: &StepView<'_>) -> Poser {
         Poser {
             links: view.model.links.len(),
             force_link: self
@@ -99,7 +99,7 @@ fn block_colour(preset: Option<Preset>) -> [f32; 4] {
 
 /// Copies what one frame shows out of the plant.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Poser {
+pub struct Poser {
     /// Links of the model.
     links: usize,
     /// Index of the link the force arrow starts at.
@@ -108,7 +108,7 @@ pub(crate) struct Poser {
 
 impl Poser {
     /// The frame state at the step of `view`.
-    pub(crate) fn frame(&self, view: &StepView<'_>) -> FrameState {
+    pub fn frame(&self, view: &StepView<'_>) -> FrameState {
         let plant: &Plant = view.plant;
         let block_pose = plant.surface_pose();
         let point = |l| {
