@@ -11,6 +11,6 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 venv="$repo/.venv-python"
 
 bash "$repo/python/install.sh"
-"$venv/bin/python" -m pip install --quiet pytest polars scipy matplotlib
+"$venv/bin/python" -m pip install --quiet pytest pandas polars scipy matplotlib
 cd "$repo"
 exec "$venv/bin/python" -m pytest "$repo/python/tests" "$@"

@@ -93,7 +93,8 @@ impl Style {
         Style {
             font_px,
             title_px: font_px * 4 / 3,
-            y_label_area: font_px * 6,
+            // Tick labels (`-5.0e-3`) and the rotated axis title beside them, whole.
+            y_label_area: font_px * 7,
             x_label_area: font_px * 3,
             legend_w: (legend_text_w * 11 / 10 + font_px * 5).min(opts.width_px * 2 / 5),
             margin: font_px / 2 + 2,
@@ -323,6 +324,7 @@ fn draw_panel<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(area)
         .margin_top(style.margin)
         .margin_right(style.margin)
+        .margin_left(style.margin)
         .margin_bottom(if last { 0 } else { style.margin })
         .x_label_area_size(if last { style.x_label_area } else { 0 })
         .y_label_area_size(style.y_label_area)
