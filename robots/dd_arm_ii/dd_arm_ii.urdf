@@ -83,8 +83,10 @@
       <material name="arm_orange"/>
     </visual>
     <visual>
+      <!-- 4 mm longer than the link is wide, so that the motor's caps stand proud of the
+           link's sides instead of sharing their plane (z-fighting stripes in renders). -->
       <origin xyz="0.60 0 0" rpy="1.5707963 0 0"/>
-      <geometry><cylinder radius="0.12" length="0.12"/></geometry>
+      <geometry><cylinder radius="0.12" length="0.124"/></geometry>
       <material name="motor_black"/>
     </visual>
     <collision>

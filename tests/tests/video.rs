@@ -176,6 +176,13 @@ fn render_writes_a_still_of_the_requested_instant() {
         "only {:.2} % of the pixels are not background",
         share * 100.0
     );
+    // The force inset shows the trace of the steps before the instant, as a video frame does
+    // (the trace colour of forcelab-render's overlay): not one sample, which draws no line.
+    let trace = rgba
+        .chunks_exact(4)
+        .filter(|p| p[..3] == [255, 200, 40])
+        .count();
+    assert!(trace > 50, "the force inset holds {trace} trace pixels");
 }
 
 #[test]

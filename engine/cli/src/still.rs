@@ -20,6 +20,9 @@ struct Still {
     look: Look,
     /// The PNG to write.
     path: PathBuf,
+    /// The measured force (simulated time, N) at each step of the trace's window before the
+    /// image, for its force inset.
+    history: Vec<(f64, f64)>,
     /// Simulated time of the frame written and the adapter, once done.
     result: Option<Result<(f64, String), RenderError>>,
 }
@@ -29,6 +32,9 @@ impl Still {
     fn shoot(&self, view: &StepView<'_>) -> Result<(f64, String), RenderError> {
         let geometry = self.look.geometry(view)?;
         let mut renderer = Renderer::new(&geometry, &self.settings)?;
+        for &(time_s, force_n) in &self.history {
+            renderer.trace_sample(time_s, force_n);
+        }
         let frame = self.look.poser(view).frame(view);
         let rgba = renderer.render(&frame)?;
         write_png(&self.path, self.settings.width, self.settings.height, rgba)?;
@@ -38,8 +44,16 @@ impl Still {
 
 impl RunObserver for Still {
     fn after_step(&mut self, view: &StepView<'_>) {
-        if self.result.is_none() && view.time_s + TIME_SLACK * self.at_s.max(1.0) >= self.at_s {
+        if self.result.is_some() {
+            return;
+        }
+        if view.time_s + TIME_SLACK * self.at_s.max(1.0) >= self.at_s {
             self.result = Some(self.shoot(view));
+            return;
+        }
+        let window_start_s = self.at_s - self.settings.overlays.trace_window_s;
+        if view.time_s >= window_start_s && view.force_measured_n.is_finite() {
+            self.history.push((view.time_s, view.force_measured_n));
         }
     }
 
@@ -99,6 +113,7 @@ pub fn render_still(
         settings: render_settings(&overrides.apply(scene)),
         look: Look::of(scene),
         path: request.png.clone(),
+        history: Vec::new(),
         result: None,
     };
     let temp = scratch_dir(request);

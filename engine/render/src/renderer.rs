@@ -138,6 +138,13 @@ impl Renderer {
         self.settings.height
     }
 
+    /// Adds a force sample (simulated time, N) to the force trace without rendering: the
+    /// history a single image shows (a video's frames add theirs as they are rendered).
+    pub fn trace_sample(&mut self, time_s: f64, force_n: f64) {
+        self.trace
+            .push(time_s, force_n, self.settings.overlays.trace_window_s);
+    }
+
     /// Renders one frame; returns RGBA8, `width * height * 4` bytes, top row first.
     pub fn render(&mut self, state: &FrameState) -> Result<&[u8], RenderError> {
         self.collect_draws(state)?;

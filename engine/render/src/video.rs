@@ -2,7 +2,7 @@
 //! (PNG files), [`FfmpegPipe`] (the `ffmpeg` program, libx264) and the [`VideoSink`] over them.
 
 use crate::RenderError;
-use openh264::encoder::{Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod};
+use openh264::encoder::{BitRate, Encoder, EncoderConfig, FrameRate, FrameType, IntraFramePeriod};
 use openh264::formats::{RgbaSliceU8, YUVBuffer};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -62,6 +62,18 @@ pub struct Mp4Writer {
     frames: u64,
 }
 
+/// Bits per pixel per frame of the encoder's target bitrate: about what H.264's baseline
+/// profile needs for rendered scenes without visible blocks (openh264's own default, 120 kbit/s
+/// whatever the size, is 0.013 at 640×480 and 30 frames/s).
+pub const BITS_PER_PIXEL: f64 = 0.12;
+
+/// The target bitrate for `width × height` frames at `fps`, bit/s: [`BITS_PER_PIXEL`] of the
+/// pixel rate, within 0.25 to 50 Mbit/s.
+pub fn bitrate_bps(width: u32, height: u32, fps: f64) -> u32 {
+    let bps = f64::from(width) * f64::from(height) * fps * BITS_PER_PIXEL;
+    bps.clamp(250_000.0, 50_000_000.0) as u32
+}
+
 impl Mp4Writer {
     /// Creates `path` for `width × height` frames at `fps`; odd sizes are cropped to even.
     pub fn create(path: &Path, width: u32, height: u32, fps: f64) -> Result<Self, RenderError> {
@@ -72,6 +84,7 @@ impl Mp4Writer {
             )));
         }
         let config = EncoderConfig::new()
+            .bitrate(BitRate::from_bps(bitrate_bps(even.0, even.1, fps)))
             .max_frame_rate(FrameRate::from_hz(fps as f32))
             .skip_frames(false)
             .intra_frame_period(IntraFramePeriod::from_num_frames((fps * 2.0).ceil() as u32));
@@ -349,5 +362,19 @@ impl VideoSink {
             Self::Frames(w) => w.finish(),
             Self::Ffmpeg(w) => w.finish(),
         }
+    }
+}
+
+/// Unit tests of the bitrate choice.
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bitrate_grows_with_the_pixel_rate_within_its_bounds() {
+        assert_eq!(bitrate_bps(640, 480, 30.0), 1_105_920);
+        assert_eq!(bitrate_bps(1280, 720, 30.0), 3_317_760);
+        assert_eq!(bitrate_bps(16, 16, 1.0), 250_000);
+        assert_eq!(bitrate_bps(4096, 4096, 240.0), 50_000_000);
     }
 }
