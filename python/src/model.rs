@@ -98,6 +98,14 @@ impl Model {
         Ok(index)
     }
 
+    /// Checks `q` and resolves `link` for a kinematics service, noting its use.
+    fn kinematics_input(&self, q: &[f64], link: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
+        self.vector("q", q)?;
+        let link = self.link(link)?;
+        self.note(|u| u.kinematics = true);
+        Ok(link)
+    }
+
     fn with<T>(&self, f: impl FnOnce(&mut Workspace, &RobotModel) -> T) -> PyResult<T> {
         let mut w = self
             .workspace
@@ -146,9 +154,7 @@ impl Model {
         q: Vec<f64>,
         link: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.vector("q", &q)?;
-        let link = self.link(link)?;
-        self.note(|u| u.kinematics = true);
+        let link = self.kinematics_input(&q, link)?;
         let values = self.with(|w, m| {
             w.dynamics.jacobian(m, &q, link, &mut w.jacobian);
             row_major(&w.jacobian)
@@ -164,9 +170,7 @@ impl Model {
         q: Vec<f64>,
         link: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.vector("q", &q)?;
-        let link = self.link(link)?;
-        self.note(|u| u.kinematics = true);
+        let link = self.kinematics_input(&q, link)?;
         let values = self.with(|w, m| {
             let pose = w.dynamics.link_poses(m, &q).get(link).copied()?;
             let h = pose.to_homogeneous();

@@ -159,6 +159,20 @@ pub(crate) fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
     Ok(())
 }
 
+/// The run's Python controller, declared and initialised: the one given, else the one the
+/// scene names with `controller.python`; `None` for the scene's plugin.
+fn python_controller(
+    py: Python<'_>,
+    given: Option<Bound<'_, PyAny>>,
+    scene: &EngineScene,
+) -> PyResult<Option<PyController>> {
+    let object = match given {
+        Some(c) => Some(c),
+        None => scene_controller(py, scene)?,
+    };
+    object.map(|c| PyController::new(py, c, scene)).transpose()
+}
+
 /// Where `video=` goes (an `.mp4` file, else a directory of PNG frames) and how it is filmed:
 /// the scene's `[video]` table, or its defaults.
 fn video_of(scene: &EngineScene, path: PathBuf) -> PyResult<(VideoTarget, VideoSpec)> {
@@ -195,13 +209,7 @@ pub fn run(
     let options = options(&scene, out);
     let out_dir = forcelab_runtime::output_dir(&scene, &options);
     let video = video.map(|path| video_of(&scene, path)).transpose()?;
-    let controller = match controller {
-        Some(c) => Some(c),
-        None => scene_controller(py, &scene)?,
-    };
-    let controller = controller
-        .map(|c| PyController::new(py, c, &scene))
-        .transpose()?;
+    let controller = python_controller(py, controller, &scene)?;
     let failure = controller.as_ref().map(|c| c.failure.clone());
     let (result, mut observer, filmed) = py.detach(move || {
         let mut observer = PyObserver::new(progress);
@@ -294,13 +302,7 @@ impl Simulation {
         let scene: Scene = scene_arg(scene)?;
         let scene = scene.scene;
         let options = options(&scene, out);
-        let controller = match controller {
-            Some(c) => Some(c),
-            None => scene_controller(py, &scene)?,
-        };
-        let controller = controller
-            .map(|c| PyController::new(py, c, &scene))
-            .transpose()?;
+        let controller = python_controller(py, controller, &scene)?;
         let failure = controller.as_ref().map(|c| c.failure.clone());
         let given = controller.map(PyController::into_given);
         match EngineSimulation::open_with(scene, &options, given) {

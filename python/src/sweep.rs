@@ -25,17 +25,8 @@ struct PythonRunner {
 
 /// A signal's name (`SIGSEGV`), or its number.
 fn signal_name(signal: i32) -> String {
-    let name = match signal {
-        4 => "SIGILL",
-        6 => "SIGABRT",
-        7 => "SIGBUS",
-        8 => "SIGFPE",
-        9 => "SIGKILL",
-        11 => "SIGSEGV",
-        15 => "SIGTERM",
-        _ => return format!("signal {signal}"),
-    };
-    name.to_string()
+    signal_hook::low_level::signal_name(signal)
+        .map_or_else(|| format!("signal {signal}"), str::to_string)
 }
 
 /// The outputs of a variant whose process died without writing `summary.json` (a plugin
@@ -244,9 +235,7 @@ pub fn sweep(
         .map_err(|e| PyErr::new::<SceneError, _>(e.to_string()))?;
     let settings = SweepRun {
         out: out.unwrap_or_else(|| SweepRun::default_out(&file)),
-        jobs: jobs
-            .or_else(|| std::thread::available_parallelism().ok().map(usize::from))
-            .unwrap_or(1),
+        jobs: jobs.unwrap_or_else(SweepRun::default_jobs),
         shard: None,
         resume,
     };

@@ -118,13 +118,7 @@ fn run_sweep(sweep: &Sweep, args: &SweepArgs) -> Result<bool> {
             .unwrap_or_else(|| SweepRun::default_out(sweep)),
         jobs: args
             .jobs
-            .map(NonZeroUsize::get)
-            .or_else(|| {
-                std::thread::available_parallelism()
-                    .ok()
-                    .map(NonZeroUsize::get)
-            })
-            .unwrap_or(1),
+            .map_or_else(SweepRun::default_jobs, NonZeroUsize::get),
         shard: args.shard,
         resume: args.resume,
     };

@@ -90,6 +90,11 @@ impl SweepRun {
             .unwrap_or_default();
         Path::new("out").join(stem)
     }
+
+    /// The default worker count: the cores this process may use (1 when unknown).
+    pub fn default_jobs() -> usize {
+        std::thread::available_parallelism().map_or(1, usize::from)
+    }
 }
 
 /// One variant to run: its index among the selected rows, scene and output directory.
