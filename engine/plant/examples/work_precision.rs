@@ -145,6 +145,7 @@ fn run_plant(
         sensor: None,
         contact_links: Vec::new(),
         environment: None,
+        objects: Vec::new(),
     };
     let n = model.dof;
     let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);

@@ -2,6 +2,7 @@
 //! checks the plant makes of it (lengths against the model, the step, the hardening).
 
 use crate::error::PlantError;
+use crate::objects::ObjectConfig;
 use forcelab_model::RobotModel;
 use nalgebra::Vector3;
 
@@ -37,8 +38,10 @@ pub struct PlantConfig {
     pub sensor: Option<SensorJointConfig>,
     /// Links whose collision geometry may touch the environment.
     pub contact_links: Vec<String>,
-    /// The compliant environment surface, if any.
+    /// The compliant environment surface, if any (the world's object 0).
     pub environment: Option<EnvironmentConfig>,
+    /// The scene's objects, after the environment's (parents before their children).
+    pub objects: Vec<ObjectConfig>,
 }
 
 /// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`: the

@@ -11,7 +11,7 @@
 //! before every step ([`spring_segment`]): stiffness k₂ and a rest coordinate shifted so that the
 //! force is continuous at x_h, the weight preload included.
 
-use crate::config::EnvironmentConfig;
+use crate::config::{EnvironmentConfig, SpringHardening};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Rotation whose x axis is `axis` (unit).
@@ -43,30 +43,29 @@ pub fn spring_rest_m(env: &EnvironmentConfig, gravity_m_s2: &Vector3<f64>) -> f6
 }
 
 /// The linear spring in force at compression `compression_m` (m, positive pressed in):
-/// (stiffness N/m, rest coordinate m) of `−k·(q − rest)` on the joint coordinate q = −x.
-/// Up to the hardening depth (or without hardening) that is k₁ and [`spring_rest_m`]; beyond it
-/// k₂ and the rest at which k₂ gives the same force as k₁ at x_h, preload included:
+/// (stiffness N/m, rest coordinate m) of `−k·(q − rest)` on the joint coordinate q = −x, for a
+/// spring of stiffness k₁ whose rest coordinate is `rest1_m` (the weight preload,
+/// [`spring_rest_m`]). Up to the hardening depth (or without hardening) that is (k₁, rest₁);
+/// beyond it k₂ and the rest at which k₂ gives the same force as k₁ at x_h, preload included:
 /// `k₂·(x + rest₂) = k₁·rest₁ + k₁·x_h + k₂·(x − x_h)`.
 pub fn spring_segment(
-    env: &EnvironmentConfig,
-    gravity_m_s2: &Vector3<f64>,
+    k1: f64,
+    rest1_m: f64,
+    hardening: Option<SpringHardening>,
     compression_m: f64,
 ) -> (f64, f64) {
-    let k1 = env.stiffness_n_m;
-    let rest1 = spring_rest_m(env, gravity_m_s2);
-    match env.hardening {
+    match hardening {
         Some(h) if compression_m > h.depth_m && h.stiffness_n_m > 0.0 => {
             let k2 = h.stiffness_n_m;
-            (k2, (k1 * rest1 + (k1 - k2) * h.depth_m) / k2)
+            (k2, (k1 * rest1_m + (k1 - k2) * h.depth_m) / k2)
         }
-        _ => (k1, rest1),
+        _ => (k1, rest1_m),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::SpringHardening;
 
     fn sheet(hardening: Option<SpringHardening>) -> EnvironmentConfig {
         EnvironmentConfig {
@@ -84,7 +83,7 @@ mod tests {
 
     /// Spring force pushing the surface out (along +n) at compression x, the weight included.
     fn force(env: &EnvironmentConfig, g: &Vector3<f64>, x: f64) -> f64 {
-        let (k, rest) = spring_segment(env, g, x);
+        let (k, rest) = spring_segment(env.stiffness_n_m, spring_rest_m(env, g), env.hardening, x);
         -k * (-x - rest)
     }
 
@@ -118,10 +117,8 @@ mod tests {
         assert!((below - above).abs() < 1e-6, "{below} vs {above}");
         let linear = sheet(None);
         for x in [0.0, 0.002, 0.004, 0.02] {
-            assert_eq!(
-                spring_segment(&linear, &g, x),
-                (500.0, spring_rest_m(&linear, &g))
-            );
+            let rest = spring_rest_m(&linear, &g);
+            assert_eq!(spring_segment(500.0, rest, None, x), (500.0, rest));
         }
     }
 

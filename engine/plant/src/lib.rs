@@ -6,6 +6,8 @@
 //! - [`sensor`]: the compliant 6-axis F/T joint and the wrench transmitted through it.
 //! - [`environment`]: the surface body on a compliant prismatic spring-damper joint (linear, or
 //!   hardening beyond a compression).
+//! - [`objects`]: the world's objects beside the robot: shapes, mounts (fixed, compliant, free,
+//!   moving), friction and which pairs touch; `[environment]` is one of them.
 //! - [`plant`]: the [`Plant`] itself, one file per concern: building the Rapier world from the
 //!   model, stepping (joint efforts applied exactly), changing the surface between steps,
 //!   reading state and ground truth.
@@ -19,6 +21,7 @@ pub mod config;
 mod convert;
 pub mod environment;
 pub mod error;
+pub mod objects;
 pub mod plant;
 pub mod sensor;
 
@@ -27,4 +30,8 @@ pub use config::{
     DEFAULT_SUBSTEPS,
 };
 pub use error::PlantError;
-pub use plant::{ContactTruth, Plant};
+pub use objects::{
+    CompliantMount, Mount, ObjectConfig, ObjectShape, Touches, Trajectory, ENVIRONMENT_OBJECT,
+    MAX_OBJECTS,
+};
+pub use plant::{shape_mass, ContactTruth, ObjectContact, Plant};

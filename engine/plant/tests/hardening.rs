@@ -95,6 +95,7 @@ fn config(hardening: Option<SpringHardening>) -> PlantConfig {
             friction: 0.0,
             hardening,
         }),
+        objects: Vec::new(),
     }
 }
 

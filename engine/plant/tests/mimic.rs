@@ -40,6 +40,7 @@ fn config(q: [f64; 2], dt_s: f64) -> PlantConfig {
         sensor: None,
         contact_links: vec![],
         environment: None,
+        objects: Vec::new(),
     }
 }
 

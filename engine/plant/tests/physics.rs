@@ -97,6 +97,7 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
         sensor: None,
         contact_links: vec![],
         environment: None,
+        objects: Vec::new(),
     }
 }
 

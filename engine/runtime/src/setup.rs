@@ -302,6 +302,7 @@ fn plant_config(
             friction: e.friction,
             hardening: e.material.hardening,
         }),
+        objects: Vec::new(),
     })
 }
 

@@ -1,23 +1,22 @@
 //! Building the Rapier world from the model: the assembly's bodies, one multibody joint per
-//! moving (or sensor) joint, `<mimic>` couplings, the contact links' colliders, the environment's
-//! surface on its spring joint, and the initial state.
+//! moving (or sensor) joint, `<mimic>` couplings, the contact links' colliders, the world's
+//! objects (`[environment]`'s surface first), and the initial state.
 
 use super::rapier_parts::{
     axis_joint, configure_integration, contact_shape, free_joint, mass_properties,
 };
+use super::objects::{object_bit, ROBOT_BIT};
 use super::{coordinate_axis, Actuated, Environment, Follower, Plant};
 use crate::assembly::Assembly;
-use crate::config::{check_config, EnvironmentConfig, PlantConfig, SensorJointConfig};
+use crate::config::{check_config, PlantConfig, SensorJointConfig};
 use crate::convert::{pose_to_glam, vec_to_glam};
-use crate::environment::anchor_pose;
+use crate::objects::{environment_object, ObjectConfig};
 use crate::error::PlantError;
 use crate::sensor::SensorJoint;
 use forcelab_model::{JointKind, RobotModel};
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
-const TOOL_GROUP: Group = Group::GROUP_1;
-const SURFACE_GROUP: Group = Group::GROUP_2;
 
 impl Plant {
     /// Builds the plant. Inertias are taken from the model exactly; colliders carry no mass.
@@ -42,24 +41,32 @@ impl Plant {
             efforts: vec![0.0; model.dof],
             sensor: None,
             environment: None,
+            objects: Vec::with_capacity(config.objects.len() + 1),
             tool_colliders: Vec::new(),
             steps: 0,
         };
         plant.insert_joints(model, config.sensor.as_ref())?;
-        plant.insert_tool_colliders(model, config)?;
+        let objects = world_objects(config);
+        plant.insert_tool_colliders(model, config, robot_filter(&objects))?;
+        plant.insert_objects(&objects)?;
         if let Some(env) = &config.environment {
-            plant.insert_environment(env)?;
+            plant.environment = Some(Environment {
+                config: env.clone(),
+                object: 0,
+            });
+            plant.set_surface_material(env.stiffness_n_m, env.damping_n_s_m);
         }
         plant.set_initial_state(model, config);
         plant.set_coriolis_treatment(config.semi_implicit_coriolis);
         Ok(plant)
     }
 
-    /// Sets the Coriolis treatment of the robot's and the environment's multibodies.
+    /// Sets the Coriolis treatment of the robot's and the compliant objects' multibodies.
     fn set_coriolis_treatment(&mut self, semi_implicit: bool) {
         let robot = self.robot_joint;
-        let environment = self.environment.as_ref().map(|e| e.joint);
-        for handle in [robot, environment].into_iter().flatten() {
+        let objects = self.objects.iter().filter_map(|o| o.joint.map(|j| j.handle));
+        let handles: Vec<MultibodyJointHandle> = robot.into_iter().chain(objects).collect();
+        for handle in handles {
             if let Some((mb, _)) = self.world.multibody_joints.get_mut(handle) {
                 mb.set_implicit_coriolis(semi_implicit);
             }
@@ -181,13 +188,19 @@ impl Plant {
         }
     }
 
+    /// The contact links' colliders: no mass, friction and restitution 0 (a pair takes the
+    /// larger of its two, so the object's own), touching the objects of `filter`.
     fn insert_tool_colliders(
         &mut self,
         model: &RobotModel,
         config: &PlantConfig,
+        filter: u32,
     ) -> Result<(), PlantError> {
-        let groups = InteractionGroups::new(TOOL_GROUP, SURFACE_GROUP, InteractionTestMode::And);
-        let friction = config.environment.as_ref().map_or(0.0, |e| e.friction);
+        let groups = InteractionGroups::new(
+            Group::from_bits_truncate(ROBOT_BIT),
+            Group::from_bits_truncate(filter),
+            InteractionTestMode::And,
+        );
         for name in &config.contact_links {
             let l = model
                 .link_index(name)
@@ -199,7 +212,7 @@ impl Plant {
                     .0
                     .position(pose_to_glam(&pose))
                     .density(0.0)
-                    .friction(friction)
+                    .friction(0.0)
                     .restitution(0.0)
                     .collision_groups(groups)
                     .build();
@@ -211,63 +224,6 @@ impl Plant {
                 self.tool_colliders.push(h);
             }
         }
-        Ok(())
-    }
-
-    fn insert_environment(&mut self, env: &EnvironmentConfig) -> Result<(), PlantError> {
-        let anchor = anchor_pose(env);
-        let anchor_body = self
-            .world
-            .bodies
-            .insert(RigidBodyBuilder::fixed().pose(pose_to_glam(&anchor)));
-        let mprops = MassProperties::new(Vector::ZERO, env.mass_kg, Vector::splat(1e-6));
-        let surface = self.world.bodies.insert(
-            RigidBodyBuilder::dynamic()
-                .pose(pose_to_glam(&anchor))
-                .additional_mass_properties(mprops)
-                .can_sleep(false),
-        );
-        let half = env.size_m * 0.5;
-        let collider = ColliderBuilder::cuboid(half.z, half.x, half.y)
-            .position(Pose::from_translation(Vector::new(-half.z, 0.0, 0.0)))
-            .density(0.0)
-            .friction(env.friction)
-            .restitution(0.0)
-            .collision_groups(InteractionGroups::new(
-                SURFACE_GROUP,
-                TOOL_GROUP,
-                InteractionTestMode::And,
-            ))
-            .build();
-        let collider =
-            self.world
-                .colliders
-                .insert_with_parent(collider, surface, &mut self.world.bodies);
-        let joint = GenericJointBuilder::new(JointAxesMask::LOCKED_PRISMATIC_AXES)
-            .local_frame1(Pose::IDENTITY)
-            .local_frame2(Pose::IDENTITY)
-            .build();
-        let handle = self
-            .world
-            .multibody_joints
-            .insert(anchor_body, surface, joint, true)
-            .ok_or_else(|| PlantError::MultibodyRejected("environment".into()))?;
-        let (link_id, dof) = match self.world.multibody_joints.get_mut(handle) {
-            Some((mb, link_id)) => {
-                mb.forward_kinematics(&self.world.bodies, true);
-                (link_id, mb.link(link_id).map_or(0, |l| l.assembly_id()))
-            }
-            None => return Err(PlantError::MultibodyRejected("environment".into())),
-        };
-        self.environment = Some(Environment {
-            config: env.clone(),
-            joint: handle,
-            body: surface,
-            collider,
-            link_id,
-            dof,
-        });
-        self.set_surface_material(env.stiffness_n_m, env.damping_n_s_m);
         Ok(())
     }
 
@@ -367,4 +323,22 @@ fn massless(model: &RobotModel, link: usize) -> PlantError {
         .parent_joint
         .map_or_else(String::new, |j| model.joints[j].name.clone());
     PlantError::MasslessBody(model.links[link].name.clone(), joint)
+}
+
+/// The world's objects: `[environment]`'s surface first (object 0), then the scene's.
+fn world_objects(config: &PlantConfig) -> Vec<ObjectConfig> {
+    let environment = config.environment.as_ref().map(environment_object);
+    environment
+        .into_iter()
+        .chain(config.objects.iter().cloned())
+        .collect()
+}
+
+/// The objects the robot's contact links may touch, as collision-group bits.
+fn robot_filter(objects: &[ObjectConfig]) -> u32 {
+    objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.touches.robot)
+        .fold(0, |bits, (k, _)| bits | object_bit(k))
 }

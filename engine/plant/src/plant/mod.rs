@@ -7,12 +7,15 @@
 //! - `rapier_parts`: the Rapier form of one model piece: integration parameters, exact mass
 //!   properties, axis and free joints, contact shapes;
 //! - `step`: the physics step ([`Plant::step`]), applying the joint efforts as torques;
+//! - `objects`: the world's objects: bodies, colliders and collision groups, compliant joints,
+//!   kinematic trajectories, contact with the robot;
 //! - `surface`: changing the environment between steps (move it, its material, its hardening);
 //! - `state`: reading ground truth: joint positions and velocities, poses, the sensor wrench,
 //!   contact truth, energy.
 
 use crate::assembly::Assembly;
 use crate::config::EnvironmentConfig;
+use crate::objects::ObjectConfig;
 use crate::convert::vec_from_glam;
 use crate::sensor::SensorJoint;
 use forcelab_model::JointKind;
@@ -20,10 +23,14 @@ use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 mod build;
+mod objects;
 mod rapier_parts;
 mod state;
 mod step;
 mod surface;
+
+pub use objects::ObjectContact;
+pub use rapier_parts::shape_mass;
 
 /// Ground truth about the tool–environment contact after the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -75,18 +82,36 @@ fn coordinate_axis(kind: JointKind) -> usize {
     }
 }
 
-/// The surface body and its joint.
+/// `[environment]`: its configuration as in force, and its object.
 #[derive(Debug, Clone)]
 struct Environment {
     config: EnvironmentConfig,
-    joint: MultibodyJointHandle,
-    body: RigidBodyHandle,
-    collider: ColliderHandle,
-    link_id: usize,
-    dof: usize,
+    /// Index of its object in `Plant::objects`.
+    object: usize,
 }
 
-/// A Rapier world holding one robot (fixed base, reduced coordinates) and its environment.
+/// The multibody joint of a compliant object.
+#[derive(Debug, Clone, Copy)]
+struct ObjectJoint {
+    handle: MultibodyJointHandle,
+    link_id: usize,
+    /// The multibody coordinate of its first free axis.
+    first_dof: usize,
+    /// Rest coordinate of each axis's spring (the weight preload), m or rad.
+    rest: [f64; 6],
+}
+
+/// One object in the Rapier world.
+#[derive(Debug, Clone)]
+struct ObjectBody {
+    config: ObjectConfig,
+    body: RigidBodyHandle,
+    collider: ColliderHandle,
+    joint: Option<ObjectJoint>,
+}
+
+/// A Rapier world holding one robot (fixed base, reduced coordinates) and the objects beside it
+/// (`[environment]`'s surface among them).
 pub struct Plant {
     world: PhysicsWorld,
     assembly: Assembly,
@@ -98,6 +123,7 @@ pub struct Plant {
     efforts: Vec<f64>,
     sensor: Option<SensorJoint>,
     environment: Option<Environment>,
+    objects: Vec<ObjectBody>,
     tool_colliders: Vec<ColliderHandle>,
     steps: u64,
 }

@@ -3,7 +3,8 @@
 
 use crate::assembly::BodyMass;
 use crate::config::PlantConfig;
-use crate::convert::{pose_to_glam, vec_to_glam};
+use crate::convert::{pose_to_glam, vec_from_glam, vec_to_glam};
+use crate::objects::ObjectShape;
 use crate::environment::frame_with_x_along;
 use crate::error::PlantError;
 use forcelab_model::{Geometry, JointKind, Shape};
@@ -106,4 +107,80 @@ pub(super) fn contact_shape(
             ),
         )),
     }
+}
+
+/// Rapier mass properties of an object: a diagonal inertia keeps its axes as given (the
+/// `[environment]` surface's), any other goes through [`mass_properties`].
+pub(super) fn object_mass_properties(mass: &BodyMass) -> MassProperties {
+    let i = &mass.inertia_kg_m2;
+    let off_diagonal = [i[(0, 1)], i[(0, 2)], i[(1, 2)], i[(1, 0)], i[(2, 0)], i[(2, 1)]];
+    if off_diagonal.iter().all(|v| *v == 0.0) {
+        MassProperties::new(
+            vec_to_glam(&mass.com_m),
+            mass.mass_kg,
+            Vector::new(i[(0, 0)], i[(1, 1)], i[(2, 2)]),
+        )
+    } else {
+        mass_properties(mass)
+    }
+}
+
+/// The Rapier collider of an object's shape: primitives as they are (cylinders and capsules
+/// along z, as URDF's), a mesh as its triangles when the object is fixed and as their convex
+/// hull when it moves.
+pub(super) fn object_shape(
+    name: &str,
+    shape: &ObjectShape,
+    moves: bool,
+) -> Result<ColliderBuilder, PlantError> {
+    let bad = |why: String| PlantError::InvalidValue(format!("object `{name}`: {why}"));
+    let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
+    let builder = match shape {
+        ObjectShape::Box { half_extents_m: h } => ColliderBuilder::cuboid(h.x, h.y, h.z),
+        ObjectShape::Sphere { radius_m } => ColliderBuilder::ball(*radius_m),
+        ObjectShape::Cylinder { radius_m, length_m } => {
+            let shape = SharedShape::compound(vec![(
+                along_z,
+                SharedShape::cylinder(length_m * 0.5, *radius_m),
+            )]);
+            ColliderBuilder::new(shape)
+        }
+        ObjectShape::Capsule { radius_m, length_m } => {
+            ColliderBuilder::capsule_z(length_m * 0.5, *radius_m)
+        }
+        ObjectShape::HalfSpace => ColliderBuilder::new(SharedShape::halfspace(Vector::Z)),
+        ObjectShape::Mesh {
+            vertices_m,
+            triangles,
+        } => {
+            let points: Vec<Vector> = vertices_m.iter().map(vec_to_glam).collect();
+            if moves {
+                ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+                    bad("the mesh's convex hull is degenerate (flat or a line)".into())
+                })?
+            } else {
+                let flags =
+                    TriMeshFlags::MERGE_DUPLICATE_VERTICES | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES;
+                ColliderBuilder::trimesh_with_flags(points, triangles.clone(), flags)
+                    .map_err(|e| bad(format!("not a usable triangle mesh: {e}")))?
+            }
+        }
+    };
+    Ok(builder)
+}
+
+/// Mass properties of `shape` filled with `density_kg_m3`, about its centre of mass, object axes
+/// (a mesh as its convex hull): for objects whose mass the scene gives as a density.
+pub fn shape_mass(shape: &ObjectShape, density_kg_m3: f64) -> Result<BodyMass, PlantError> {
+    let collider = object_shape("", shape, true)?
+        .density(density_kg_m3)
+        .build();
+    let m = collider.mass_properties();
+    let inertia = m.reconstruct_inertia_matrix();
+    let cols = inertia.to_cols_array_2d();
+    Ok(BodyMass {
+        mass_kg: m.mass(),
+        com_m: vec_from_glam(m.local_com),
+        inertia_kg_m2: nalgebra::Matrix3::from_fn(|r, c| cols[c][r]),
+    })
 }

@@ -71,40 +71,43 @@ impl Plant {
         self.robot_multibody().map(|mb| sensor.wrench_in_sensor(mb))
     }
 
-    /// Ground truth of the contact between the contact links and the environment surface.
+    /// Ground truth of the contact between the contact links and the world's objects: in
+    /// contact with any, the sum of the normal forces, the environment's compression.
     pub fn contact(&self) -> ContactTruth {
-        let Some(env) = &self.environment else {
-            return ContactTruth::default();
-        };
-        let mut impulse = 0.0;
-        for tool in &self.tool_colliders {
-            if let Some(pair) = self.world.narrow_phase.contact_pair(*tool, env.collider) {
-                impulse += pair.total_impulse_magnitude();
-            }
-        }
+        // A fold from +0 (an empty `sum` of f64 is −0).
+        let impulse = self
+            .objects
+            .iter()
+            .fold(0.0, |sum, o| sum + self.robot_impulse(o.collider));
         ContactTruth {
             in_contact: impulse > 0.0,
             normal_force_n: impulse / self.dt_s(),
-            env_deflection_m: -self.env_coordinate_m(env),
+            env_deflection_m: self.environment.as_ref().map_or(0.0, |env| {
+                -self.env_coordinate_m(env)
+            }),
         }
     }
 
     fn env_coordinate_m(&self, env: &Environment) -> f64 {
-        self.world
-            .multibody_joints
-            .get(env.joint)
-            .and_then(|(mb, _)| mb.link(env.link_id))
+        self.objects
+            .get(env.object)
+            .and_then(|o| o.joint)
+            .and_then(|j| {
+                let (mb, _) = self.world.multibody_joints.get(j.handle)?;
+                mb.link(j.link_id)
+            })
             .map_or(0.0, |link| link.joint().coords()[0])
     }
 
-    /// Kinetic energy of every moving body (robot and surface), J.
+    /// Kinetic energy of every moving body (the robot's and the objects' dynamic bodies), J.
     pub fn kinetic_energy_j(&self) -> f64 {
-        let surface = self.environment.as_ref().map(|e| e.body);
+        let objects = self.objects.iter().map(|o| o.body);
         self.bodies
             .iter()
             .copied()
-            .chain(surface)
+            .chain(objects)
             .filter_map(|h| self.world.bodies.get(h))
+            .filter(|rb| !rb.is_kinematic())
             .map(|rb| rb.kinetic_energy())
             .sum()
     }
@@ -146,9 +149,7 @@ impl Plant {
 
     /// World pose of the surface body (x axis along the outward normal, origin on the surface).
     pub fn surface_pose(&self) -> Option<Isometry3<f64>> {
-        let env = self.environment.as_ref()?;
-        let rb = self.world.bodies.get(env.body)?;
-        Some(pose_from_glam(rb.position()))
+        self.object_pose(self.environment.as_ref()?.object)
     }
 
     /// The environment's configuration as currently in force.

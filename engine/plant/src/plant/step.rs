@@ -1,8 +1,10 @@
 //! The physics step: the joint efforts applied exactly as torques (or forces) on each joint's
-//! two bodies, the hardening spring's segment of the coming step, then Rapier's step.
+//! two bodies, the hardening springs' segments of the coming step, the kinematic objects' next
+//! poses, then Rapier's step.
 
 use super::Plant;
 use crate::environment::spring_segment;
+use crate::objects::Mount;
 use forcelab_model::JointKind;
 
 impl Plant {
@@ -16,36 +18,40 @@ impl Plant {
     /// Advances the world by one physics step with the efforts last set.
     pub fn step(&mut self) {
         self.apply_efforts();
-        self.harden_environment();
+        self.harden_springs();
+        self.drive_moving_objects();
         self.world.step();
         self.steps += 1;
     }
 
-    /// With a hardening environment, puts the spring segment of the coming step in force: the
-    /// one of the compression predicted at its end, x + dt·ẋ (the force law is continuous, so a
-    /// wrong guess near x_h costs little; a late switch at impact would let the body sink one
-    /// step into the hard segment). No-op for a linear spring.
-    fn harden_environment(&mut self) {
-        let gravity = self.gravity();
+    /// For each object with a hardening spring, puts the segment of the coming step in force:
+    /// the one of the compression predicted at its end, x + dt·ẋ (the force law is continuous,
+    /// so a wrong guess near x_h costs little; a late switch at impact would let the body sink
+    /// one step into the hard segment). No-op for linear springs.
+    fn harden_springs(&mut self) {
         let dt_s = self.dt_s();
-        let Some(env) = self.environment.as_ref() else {
-            return;
-        };
-        if env.config.hardening.is_none() {
-            return;
-        }
-        let Some((mb, _)) = self.world.multibody_joints.get_mut(env.joint) else {
-            return;
-        };
-        let q = mb.link(env.link_id).map_or(0.0, |l| l.joint().coords()[0]);
-        let qd = mb
-            .generalized_velocity()
-            .get(env.dof)
-            .copied()
-            .unwrap_or(0.0);
-        let (stiffness, rest) = spring_segment(&env.config, &gravity, -(q + dt_s * qd));
-        if let Some(link) = mb.link_mut(env.link_id) {
-            link.joint.set_spring(0, stiffness, rest);
+        for object in &self.objects {
+            let (Mount::Compliant(mount), Some(joint)) = (&object.config.mount, object.joint) else {
+                continue;
+            };
+            let Some((axis, law)) = mount.hardening else {
+                continue;
+            };
+            let Some((mb, _)) = self.world.multibody_joints.get_mut(joint.handle) else {
+                continue;
+            };
+            let dof = joint.first_dof + mount.free_axes[..axis].iter().filter(|f| **f).count();
+            let q = mb.link(joint.link_id).map_or(0.0, |l| l.joint().coords()[axis]);
+            let qd = mb.generalized_velocity().get(dof).copied().unwrap_or(0.0);
+            let (k, rest) = spring_segment(
+                mount.stiffness[axis],
+                joint.rest[axis],
+                Some(law),
+                -(q + dt_s * qd),
+            );
+            if let Some(link) = mb.link_mut(joint.link_id) {
+                link.joint.set_spring(axis, k, rest);
+            }
         }
     }
 

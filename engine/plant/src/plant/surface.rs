@@ -6,6 +6,7 @@ use crate::config::{check_hardening, SpringHardening};
 use crate::convert::pose_to_glam;
 use crate::environment::{anchor_pose, spring_rest_m};
 use crate::error::PlantError;
+use crate::objects::Mount;
 
 impl Plant {
     /// Moves the surface (its anchor) by `delta_m` along the outward normal, instantly.
@@ -15,7 +16,12 @@ impl Plant {
         };
         env.config.d0_m += delta_m;
         let frame = anchor_pose(&env.config);
-        if let Some((mb, _)) = self.world.multibody_joints.get_mut(env.joint) {
+        let Some(object) = self.objects.get_mut(env.object) else {
+            return;
+        };
+        object.config.pose = frame;
+        let Some(joint) = object.joint else { return };
+        if let Some((mb, _)) = self.world.multibody_joints.get_mut(joint.handle) {
             if let Some(link) = mb.link_mut(0) {
                 link.joint.data.local_frame1 = pose_to_glam(&frame);
             }
@@ -30,17 +36,21 @@ impl Plant {
         hardening: Option<SpringHardening>,
     ) -> Result<(), PlantError> {
         check_hardening(hardening.as_ref())?;
-        if let Some(env) = self.environment.as_mut() {
-            env.config.hardening = hardening;
+        let Some(env) = self.environment.as_mut() else {
+            return Ok(());
+        };
+        env.config.hardening = hardening;
+        let (k, c, object) = (
+            env.config.stiffness_n_m,
+            env.config.damping_n_s_m,
+            env.object,
+        );
+        if let Some(Mount::Compliant(mount)) = self.objects.get_mut(object).map(|o| &mut o.config.mount)
+        {
+            mount.hardening = hardening.map(|h| (0, h));
         }
-        let material = self
-            .environment
-            .as_ref()
-            .map(|e| (e.config.stiffness_n_m, e.config.damping_n_s_m));
-        if let Some((k, c)) = material {
-            // Back to the first segment; the next step picks the one of its compression.
-            self.set_surface_material(k, c);
-        }
+        // Back to the first segment; the next step picks the one of its compression.
+        self.set_surface_material(k, c);
         Ok(())
     }
 
@@ -53,11 +63,22 @@ impl Plant {
         env.config.stiffness_n_m = stiffness_n_m;
         env.config.damping_n_s_m = damping_n_s_m;
         let rest = spring_rest_m(&env.config, &gravity);
-        if let Some((mb, _)) = self.world.multibody_joints.get_mut(env.joint) {
-            if let Some(link) = mb.link_mut(env.link_id) {
+        let Some(object) = self.objects.get_mut(env.object) else {
+            return;
+        };
+        if let Mount::Compliant(mount) = &mut object.config.mount {
+            mount.stiffness[0] = stiffness_n_m;
+            mount.damping[0] = damping_n_s_m;
+        }
+        let Some(joint) = object.joint.as_mut() else {
+            return;
+        };
+        joint.rest[0] = rest;
+        if let Some((mb, _)) = self.world.multibody_joints.get_mut(joint.handle) {
+            if let Some(link) = mb.link_mut(joint.link_id) {
                 link.joint.set_spring(0, stiffness_n_m, rest);
             }
-            if let Some(d) = mb.damping_mut().get_mut(env.dof) {
+            if let Some(d) = mb.damping_mut().get_mut(joint.first_dof) {
                 *d = damping_n_s_m;
             }
         }

@@ -1,0 +1,285 @@
+//! The world's objects beside the robot: what each is (a shape), how it is held (a mount), and
+//! how it touches (friction, restitution, the objects it may touch).
+//!
+//! Every pose is in the world frame: the scene resolves parents before the plant sees them.
+//! `[environment]` is one of these: a box on a compliant mount along its outward normal
+//! ([`environment_object`]).
+
+use crate::assembly::BodyMass;
+use crate::config::{EnvironmentConfig, SpringHardening};
+use crate::environment::anchor_pose;
+use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
+
+/// The name `[environment]`'s object goes by (in `summary.json`'s `contacts` table).
+pub const ENVIRONMENT_OBJECT: &str = "environment";
+
+/// The most objects a world holds: each has a collision-group bit of its own, the robot one.
+pub const MAX_OBJECTS: usize = 31;
+
+/// One body of the world beside the robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectConfig {
+    /// Unique name (`[A-Za-z0-9_.-]+`).
+    pub name: String,
+    /// World pose of the object frame at the start, m and rad.
+    pub pose: Isometry3<f64>,
+    /// The object its compliant mount is attached to, listed before it (`None`: the world).
+    pub parent: Option<String>,
+    /// The shape, in the object frame.
+    pub shape: ObjectShape,
+    /// Pose of the shape in the object frame (identity for a scene object; the environment's
+    /// box lies behind its surface frame).
+    pub shape_origin: Isometry3<f64>,
+    /// How the object is held.
+    pub mount: Mount,
+    /// Coulomb friction coefficient; a pair uses the larger of its two (as MuJoCo does).
+    pub friction: f64,
+    /// Restitution coefficient (0: plastic); a pair uses the larger of its two.
+    pub restitution: f64,
+    /// What the object may touch: the robot's contact links, and objects by index.
+    pub touches: Touches,
+}
+
+/// Which bodies an object's contacts are computed with. A pair is tested only when each side
+/// lets the other in.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Touches {
+    /// The robot's `contact_links`.
+    pub robot: bool,
+    /// Other objects, by name (`None`: all of them).
+    pub objects: Option<Vec<String>>,
+}
+
+impl Touches {
+    /// Everything: the robot and every object.
+    pub fn all() -> Self {
+        Self {
+            robot: true,
+            objects: None,
+        }
+    }
+}
+
+/// A collision shape in the object frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObjectShape {
+    /// A box of these half extents along x, y, z, m.
+    Box {
+        /// Half extents, m.
+        half_extents_m: Vector3<f64>,
+    },
+    /// A sphere, m.
+    Sphere {
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// A cylinder along the object's z axis (as URDF's), m.
+    Cylinder {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length along z, m.
+        length_m: f64,
+    },
+    /// A capsule along the object's z axis: a cylinder of `length_m` with hemispherical caps.
+    Capsule {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length of the cylindrical part along z, m.
+        length_m: f64,
+    },
+    /// The half-space below the object's x-y plane (outward normal +z): a floor.
+    HalfSpace,
+    /// A triangle mesh (scaled, in the object frame): the mesh itself for a fixed object, its
+    /// convex hull for one that moves (Rapier computes no contact between two triangle meshes,
+    /// and a hull gives a moving body a closed volume).
+    Mesh {
+        /// Vertex positions, m.
+        vertices_m: Vec<Vector3<f64>>,
+        /// Triangles, indices into `vertices_m`.
+        triangles: Vec<[u32; 3]>,
+    },
+}
+
+/// How an object is held in the world.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Mount {
+    /// Welded to the world: never moves, any mass.
+    Fixed,
+    /// On a spring-damper joint to the world (or its parent) along some of the object frame's
+    /// axes, the others locked.
+    Compliant(CompliantMount),
+    /// A free 6-DOF body under gravity and contact.
+    Free(BodyMass),
+    /// Driven kinematically along a trajectory (infinite mass: contacts do not slow it).
+    Moving(Trajectory),
+}
+
+/// A spring-damper mount on some of the object frame's six axes (x y z, then rotations about
+/// them), the others locked. Linear springs are preloaded by the object's weight, so the object
+/// rests at its pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompliantMount {
+    /// Which axes are compliant (the rest locked): at most one rotation, or all three.
+    pub free_axes: [bool; 6],
+    /// Stiffness per axis, N/m then N·m/rad.
+    pub stiffness: [f64; 6],
+    /// Damping per axis, N·s/m then N·m·s/rad.
+    pub damping: [f64; 6],
+    /// Mass properties of the moving object.
+    pub mass: BodyMass,
+    /// Hardening of one linear axis's spring against compression (along −axis), `(axis, law)`.
+    pub hardening: Option<(usize, SpringHardening)>,
+}
+
+/// A kinematic object's path.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Trajectory {
+    /// Positions (world frame, m) at times (s), interpolated linearly, held outside them.
+    Points {
+        /// Times, s (increasing).
+        times_s: Vec<f64>,
+        /// Positions at those times, m.
+        positions_m: Vec<Vector3<f64>>,
+    },
+    /// `p(t) = p₀ + a·sin(2π f t + φ)`.
+    Periodic {
+        /// Amplitude vector, m.
+        amplitude_m: Vector3<f64>,
+        /// Frequency, Hz.
+        frequency_hz: f64,
+        /// Phase, rad.
+        phase_rad: f64,
+    },
+}
+
+impl Trajectory {
+    /// The position at time `t_s` of an object that starts at `start_m`.
+    pub fn position_at(&self, start_m: &Vector3<f64>, t_s: f64) -> Vector3<f64> {
+        match self {
+            Self::Points {
+                times_s,
+                positions_m,
+            } => interpolate(times_s, positions_m, t_s).unwrap_or(*start_m),
+            Self::Periodic {
+                amplitude_m,
+                frequency_hz,
+                phase_rad,
+            } => {
+                let arg = std::f64::consts::TAU * frequency_hz * t_s + phase_rad;
+                start_m + amplitude_m * (arg.sin() - phase_rad.sin())
+            }
+        }
+    }
+}
+
+/// Linear interpolation of `values` at `t` over increasing `times`, held outside them.
+fn interpolate(times: &[f64], values: &[Vector3<f64>], t: f64) -> Option<Vector3<f64>> {
+    let first = *values.first()?;
+    let last = *values.last()?;
+    if times.first().is_none_or(|t0| t <= *t0) {
+        return Some(first);
+    }
+    let Some(k) = times.iter().position(|tk| *tk > t) else {
+        return Some(last);
+    };
+    let (t0, t1) = (times[k - 1], times[k]);
+    let (v0, v1) = (values.get(k - 1)?, values.get(k)?);
+    Some(v0 + (v1 - v0) * ((t - t0) / (t1 - t0)))
+}
+
+/// `[environment]` as an object: the surface body on its prismatic spring along the outward
+/// normal (the object frame's x), its box behind the surface (the frame's origin on it).
+pub fn environment_object(env: &EnvironmentConfig) -> ObjectConfig {
+    let half = env.size_m * 0.5;
+    let mut free_axes = [false; 6];
+    free_axes[0] = true;
+    let mut stiffness = [0.0; 6];
+    stiffness[0] = env.stiffness_n_m;
+    let mut damping = [0.0; 6];
+    damping[0] = env.damping_n_s_m;
+    ObjectConfig {
+        name: ENVIRONMENT_OBJECT.to_string(),
+        pose: anchor_pose(env),
+        parent: None,
+        shape: ObjectShape::Box {
+            half_extents_m: Vector3::new(half.z, half.x, half.y),
+        },
+        shape_origin: Isometry3::from_parts(
+            Translation3::new(-half.z, 0.0, 0.0),
+            nalgebra::UnitQuaternion::identity(),
+        ),
+        mount: Mount::Compliant(CompliantMount {
+            free_axes,
+            stiffness,
+            damping,
+            mass: BodyMass {
+                mass_kg: env.mass_kg,
+                com_m: Vector3::zeros(),
+                inertia_kg_m2: Matrix3::from_diagonal_element(1e-6),
+            },
+            hardening: env.hardening.map(|h| (0, h)),
+        }),
+        friction: env.friction,
+        restitution: 0.0,
+        touches: Touches::all(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_interpolate_and_hold() {
+        let path = Trajectory::Points {
+            times_s: vec![1.0, 3.0],
+            positions_m: vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)],
+        };
+        let start = Vector3::new(5.0, 5.0, 5.0);
+        let x = |t| path.position_at(&start, t).x;
+        assert_eq!(x(0.0), 0.0);
+        assert_eq!(x(1.0), 0.0);
+        assert!((x(2.0) - 1.0).abs() < 1e-15);
+        assert!((x(2.5) - 1.5).abs() < 1e-15);
+        assert_eq!(x(3.0), 2.0);
+        assert_eq!(x(9.0), 2.0);
+    }
+
+    #[test]
+    fn periodic_starts_at_the_pose() {
+        let path = Trajectory::Periodic {
+            amplitude_m: Vector3::new(0.0, 0.1, 0.0),
+            frequency_hz: 0.5,
+            phase_rad: 0.3,
+        };
+        let start = Vector3::new(1.0, 2.0, 3.0);
+        assert!((path.position_at(&start, 0.0) - start).norm() < 1e-15);
+        let quarter = path.position_at(&start, 0.5);
+        let expected = 2.0 + 0.1 * ((std::f64::consts::PI / 2.0 + 0.3).sin() - 0.3f64.sin());
+        assert!((quarter.y - expected).abs() < 1e-14);
+    }
+
+    #[test]
+    fn the_environment_is_a_box_on_its_normal() {
+        let env = EnvironmentConfig {
+            surface_point_m: Vector3::new(0.5, 0.0, 0.1),
+            surface_normal: Vector3::z(),
+            size_m: Vector3::new(0.2, 0.3, 0.05),
+            d0_m: 0.01,
+            stiffness_n_m: 5e6,
+            damping_n_s_m: 100.0,
+            mass_kg: 0.1,
+            friction: 0.3,
+            hardening: None,
+        };
+        let object = environment_object(&env);
+        // The surface frame's x is the normal; the box's top face is at its origin.
+        let top = object.pose * object.shape_origin * nalgebra::Point3::new(0.025, 0.0, 0.0);
+        assert!((top.coords - Vector3::new(0.5, 0.0, 0.11)).norm() < 1e-15);
+        let Mount::Compliant(m) = &object.mount else {
+            panic!("the environment is compliant");
+        };
+        assert_eq!(m.free_axes, [true, false, false, false, false, false]);
+        assert_eq!(m.stiffness[0], 5e6);
+    }
+}
