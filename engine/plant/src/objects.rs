@@ -134,11 +134,12 @@ pub struct CompliantMount {
 /// A kinematic object's path.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Trajectory {
-    /// Positions (world frame, m) at times (s), interpolated linearly, held outside them.
+    /// Displacements from the start pose (world axes, m) at times (s), interpolated linearly,
+    /// held outside them.
     Points {
         /// Times, s (increasing).
         times_s: Vec<f64>,
-        /// Positions at those times, m.
+        /// Displacements at those times, m.
         positions_m: Vec<Vector3<f64>>,
     },
     /// `p(t) = p₀ + a·sin(2π f t + φ)`.
@@ -159,7 +160,7 @@ impl Trajectory {
             Self::Points {
                 times_s,
                 positions_m,
-            } => interpolate(times_s, positions_m, t_s).unwrap_or(*start_m),
+            } => start_m + interpolate(times_s, positions_m, t_s).unwrap_or_default(),
             Self::Periodic {
                 amplitude_m,
                 frequency_hz,
@@ -236,7 +237,7 @@ mod tests {
             positions_m: vec![Vector3::new(0.0, 0.0, 0.0), Vector3::new(2.0, 0.0, 0.0)],
         };
         let start = Vector3::new(5.0, 5.0, 5.0);
-        let x = |t| path.position_at(&start, t).x;
+        let x = |t| path.position_at(&start, t).x - 5.0;
         assert_eq!(x(0.0), 0.0);
         assert_eq!(x(1.0), 0.0);
         assert!((x(2.0) - 1.0).abs() < 1e-15);

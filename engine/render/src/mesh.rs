@@ -1,4 +1,4 @@
-//! Triangle meshes: unit primitives and STL / OBJ loaders.
+//! Triangle meshes: unit primitives, and STL / OBJ files (read by `forcelab-meshes`).
 
 use crate::RenderError;
 use std::f32::consts::TAU;
@@ -32,15 +32,6 @@ impl MeshData {
         let index = self.vertices.len() as u32;
         self.vertices.push(Vertex { position, normal });
         index
-    }
-
-    /// Appends a triangle with its face normal on each vertex (flat shading).
-    fn push_flat_triangle(&mut self, p: [[f32; 3]; 3]) {
-        let normal = face_normal(p);
-        for corner in p {
-            let i = self.push(corner, normal);
-            self.indices.push(i);
-        }
     }
 
     /// Axis-aligned bounds `(min, max)`; zeros for an empty mesh.
@@ -184,32 +175,40 @@ impl MeshData {
         }
     }
 
-    /// Loads an STL (binary or ASCII) or OBJ file, chosen by extension: a regular file (a FIFO,
-    /// device or directory is refused before reading) of at most
-    /// [`forcelab_files::Cap::MESH`] (256 MiB).
+    /// Loads an STL (binary or ASCII) or OBJ file, chosen by extension
+    /// ([`forcelab_meshes::read_mesh`]: a regular file of at most
+    /// [`forcelab_files::Cap::MESH`], 256 MiB).
     pub fn load(path: &Path) -> Result<Self, RenderError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .unwrap_or_default();
-        let bytes =
-            forcelab_files::read_bytes(path, forcelab_files::Cap::MESH).map_err(|e| match e {
-                forcelab_files::FileError::Io(e) => RenderError::io(path, e),
-                other => RenderError::mesh(path, other.to_string()),
-            })?;
-        let mesh = match ext.as_str() {
-            "stl" => parse_stl(&bytes),
-            "obj" => parse_obj(&String::from_utf8_lossy(&bytes)),
-            other => Err(format!(
-                "unsupported mesh format '.{other}': convert it to STL or OBJ"
-            )),
+        let mesh = forcelab_meshes::read_mesh(path).map_err(|e| match e {
+            forcelab_meshes::MeshError::Read {
+                error: forcelab_files::FileError::Io(e),
+                ..
+            } => RenderError::io(path, e),
+            forcelab_meshes::MeshError::Read { error, .. } => {
+                RenderError::mesh(path, error.to_string())
+            }
+            forcelab_meshes::MeshError::Format { message, .. } => RenderError::mesh(path, message),
+        })?;
+        Ok(Self::from_triangles(&mesh))
+    }
+
+    /// A drawable mesh of `mesh`'s triangles: each corner with the normal the file gives it,
+    /// else its triangle's (flat shading).
+    pub fn from_triangles(mesh: &forcelab_meshes::TriangleMesh) -> Self {
+        let mut out = Self::default();
+        let f32s = |p: [f64; 3]| p.map(|v| v as f32);
+        for t in 0..mesh.triangle_count() {
+            let Some(corners) = mesh.triangle(t) else {
+                continue;
+            };
+            let flat = face_normal(corners.map(f32s));
+            for (k, p) in corners.into_iter().enumerate() {
+                let normal = mesh.normals.get(3 * t + k).copied().flatten();
+                let i = out.push(f32s(p), normal.map_or(flat, f32s));
+                out.indices.push(i);
+            }
         }
-        .map_err(|message| RenderError::mesh(path, message))?;
-        if mesh.indices.is_empty() {
-            return Err(RenderError::mesh(path, "no triangles"));
-        }
-        Ok(mesh)
+        out
     }
 }
 
@@ -236,142 +235,4 @@ fn face_normal(p: [[f32; 3]; 3]) -> [f32; 3] {
     } else {
         [0.0, 0.0, 1.0]
     }
-}
-
-/// Parses an STL file: binary when its size matches the triangle count, ASCII otherwise.
-pub fn parse_stl(bytes: &[u8]) -> Result<MeshData, String> {
-    if bytes.len() >= 84 {
-        let count = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-        if 84 + count * 50 == bytes.len() {
-            return Ok(parse_stl_binary(&bytes[84..], count));
-        }
-    }
-    let text = std::str::from_utf8(bytes).map_err(|_| "neither binary nor ASCII STL")?;
-    parse_stl_ascii(text)
-}
-
-/// Binary STL body: `count` records of normal, three vertices and an attribute word.
-fn parse_stl_binary(body: &[u8], count: usize) -> MeshData {
-    let f = |at: usize| f32::from_le_bytes([body[at], body[at + 1], body[at + 2], body[at + 3]]);
-    let mut mesh = MeshData::default();
-    for t in 0..count {
-        let rec = t * 50 + 12;
-        let p = [0, 1, 2].map(|v| [0, 1, 2].map(|k| f(rec + v * 12 + k * 4)));
-        mesh.push_flat_triangle(p);
-    }
-    mesh
-}
-
-/// ASCII STL: every three `vertex x y z` lines make a triangle.
-fn parse_stl_ascii(text: &str) -> Result<MeshData, String> {
-    if !text.trim_start().starts_with("solid") {
-        return Err("neither binary nor ASCII STL".into());
-    }
-    let mut mesh = MeshData::default();
-    let mut corners = Vec::with_capacity(3);
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        if words.next() != Some("vertex") {
-            continue;
-        }
-        corners.push(parse_xyz(words, n + 1)?);
-        if corners.len() == 3 {
-            mesh.push_flat_triangle([corners[0], corners[1], corners[2]]);
-            corners.clear();
-        }
-    }
-    Ok(mesh)
-}
-
-/// Three floats from `words`, with the line number in the error.
-fn parse_xyz<'a>(
-    mut words: impl Iterator<Item = &'a str>,
-    line: usize,
-) -> Result<[f32; 3], String> {
-    let mut p = [0.0; 3];
-    for c in &mut p {
-        let w = words
-            .next()
-            .ok_or(format!("line {line}: expected 3 numbers"))?;
-        *c = w
-            .parse()
-            .map_err(|_| format!("line {line}: bad number '{w}'"))?;
-    }
-    Ok(p)
-}
-
-/// OBJ: `v`, `vn` and polygonal `f` records (fan-triangulated); faces without normals are flat.
-pub fn parse_obj(text: &str) -> Result<MeshData, String> {
-    let (mut positions, mut normals) = (Vec::new(), Vec::new());
-    let mut mesh = MeshData::default();
-    for (n, line) in text.lines().enumerate() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => positions.push(parse_xyz(words, n + 1)?),
-            Some("vn") => normals.push(parse_xyz(words, n + 1)?),
-            Some("f") => {
-                let corners = words
-                    .map(|w| obj_corner(w, &positions, &normals, n + 1))
-                    .collect::<Result<Vec<_>, _>>()?;
-                push_obj_face(&mut mesh, &corners, n + 1)?;
-            }
-            _ => {}
-        }
-    }
-    Ok(mesh)
-}
-
-/// One `f` corner `v`, `v/vt`, `v//vn` or `v/vt/vn` (1-based or negative indices).
-fn obj_corner(
-    word: &str,
-    positions: &[[f32; 3]],
-    normals: &[[f32; 3]],
-    line: usize,
-) -> Result<([f32; 3], Option<[f32; 3]>), String> {
-    let mut parts = word.split('/');
-    let p = obj_index(parts.next(), positions, line)?
-        .ok_or(format!("line {line}: empty face index"))?;
-    let _texcoord = parts.next();
-    let n = obj_index(parts.next(), normals, line)?;
-    Ok((p, n))
-}
-
-/// Resolves an optional OBJ index into `items`.
-fn obj_index(
-    word: Option<&str>,
-    items: &[[f32; 3]],
-    line: usize,
-) -> Result<Option<[f32; 3]>, String> {
-    let Some(word) = word.filter(|w| !w.is_empty()) else {
-        return Ok(None);
-    };
-    let i: i64 = word
-        .parse()
-        .map_err(|_| format!("line {line}: bad index '{word}'"))?;
-    let resolved = if i < 0 { items.len() as i64 + i } else { i - 1 };
-    usize::try_from(resolved)
-        .ok()
-        .and_then(|k| items.get(k).copied())
-        .map(Some)
-        .ok_or(format!("line {line}: index {i} out of range"))
-}
-
-/// Fan-triangulates one OBJ polygon into `mesh`.
-fn push_obj_face(
-    mesh: &mut MeshData,
-    corners: &[([f32; 3], Option<[f32; 3]>)],
-    line: usize,
-) -> Result<(), String> {
-    if corners.len() < 3 {
-        return Err(format!("line {line}: a face needs 3 corners"));
-    }
-    for k in 1..corners.len() - 1 {
-        let tri = [corners[0], corners[k], corners[k + 1]];
-        let flat = face_normal(tri.map(|c| c.0));
-        for (p, n) in tri {
-            let i = mesh.push(p, n.unwrap_or(flat));
-            mesh.indices.push(i);
-        }
-    }
-    Ok(())
 }

@@ -43,9 +43,9 @@ fn obj_loads_with_given_and_computed_normals() {
 #[test]
 fn obj_polygons_are_fan_triangulated_and_negative_indices_work() {
     let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4 -3 -2 -1\n";
-    let mesh = forcelab_render::mesh::parse_obj(quad).expect("parses");
+    let mesh = MeshData::from_triangles(&forcelab_meshes::parse_obj(quad).expect("parses"));
     assert_eq!(mesh.indices.len(), 6);
-    assert!(forcelab_render::mesh::parse_obj("v 0 0 0\nf 1 2 3\n").is_err());
+    assert!(forcelab_meshes::parse_obj("v 0 0 0\nf 1 2 3\n").is_err());
 }
 
 #[test]

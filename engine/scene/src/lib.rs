@@ -12,6 +12,7 @@ mod error;
 mod events;
 mod locations;
 mod model;
+mod objects;
 mod profile;
 mod ranges;
 mod reader;
@@ -33,6 +34,7 @@ pub use error::{line_column, SceneError};
 /// `[controller.params]` are read into (re-exported: one type each, the SDK's).
 pub use forcelab_sdk::{CommandKind, ParamValue};
 pub use locations::Locations;
+pub use objects::{CompliantSpec, GeometrySpec, MassSpec, MountSpec, ObjectSpec, PoseSpec};
 pub use model::{
     ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping, Material,
     OutputSpec, Preset, PythonClass, Reference, RobotSpec, Safety, Scene, Timing,
@@ -119,6 +121,10 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
     let timing = read_timing(t.req("timing")?.table()?, &duration_field, duration_s)?;
     let robot = read_robot(t.req("robot")?.table()?)?;
     let environment = t.opt_with("environment", |f| read_environment(f.table()?))?;
+    let objects = t
+        .opt_with("objects", objects::read_objects)?
+        .unwrap_or_default();
+    check_environment_name(ctx, environment.is_some(), &objects)?;
     let controller = read_controller(ctx, t.req("controller")?.table()?)?;
     let references = t
         .opt_with("references", read_references)?
@@ -161,6 +167,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         timing,
         robot,
         environment,
+        objects,
         controller,
         references,
         events,
@@ -200,6 +207,28 @@ fn scene_name(field: &Field<'_>) -> Result<String, SceneError> {
         )));
     }
     Ok(name.to_string())
+}
+
+/// With `[environment]`, no object may be called `environment` (its object's name).
+fn check_environment_name(
+    ctx: &Ctx<'_>,
+    has_environment: bool,
+    objects: &[ObjectSpec],
+) -> Result<(), SceneError> {
+    let name = forcelab_plant::ENVIRONMENT_OBJECT;
+    let Some(k) = objects.iter().position(|o| o.name == name) else {
+        return Ok(());
+    };
+    if !has_environment {
+        return Ok(());
+    }
+    let key = format!("objects[{k}].name");
+    let offset = ctx.locations.borrow().offset(&key).unwrap_or(0);
+    Err(ctx.error(
+        offset,
+        &key,
+        format!("`{name}` is the name of [environment]'s object: choose another"),
+    ))
 }
 
 /// Each `robot.initial_qd` within `safety.max_joint_speed_rad_s`: a faster start would stop

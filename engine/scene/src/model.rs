@@ -31,6 +31,8 @@ pub struct Scene {
     pub robot: RobotSpec,
     /// The contact environment, if any.
     pub environment: Option<EnvironmentSpec>,
+    /// `[[objects]]`: the world's bodies beside the robot, in scene order.
+    pub objects: Vec<crate::ObjectSpec>,
     /// The controller plugin and its parameters.
     pub controller: ControllerSpec,
     /// Named reference channels, sorted by name.
