@@ -47,7 +47,31 @@ pub struct TruthColumns {
     /// True positions of the `<mimic>` followers (`true_q_<follower>_rad`, `_m`; none
     /// without followers), in [`RobotModel::mimic_followers`] order.
     pub mimic_q: Group,
+    /// Per scene object, `true_contact_force_<object>_n` and `true_in_contact_<object>`.
+    pub object_contacts: Group,
+    /// Per scene object that moves, its pose: `true_pose_<object>_x_m`, `_y_m`, `_z_m`,
+    /// `_roll_rad`, `_pitch_rad`, `_yaw_rad` (world frame; roll-pitch-yaw as URDF's).
+    pub object_poses: Group,
 }
+
+/// A scene object as `log.csv` logs it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LoggedObject {
+    /// Its name.
+    pub name: String,
+    /// Whether it moves (its pose is logged).
+    pub moves: bool,
+}
+
+/// The pose columns' suffixes and units, in [`TruthColumns::object_poses`] order.
+pub const POSE_COLUMNS: [(&str, &str); 6] = [
+    ("x_m", "m"),
+    ("y_m", "m"),
+    ("z_m", "m"),
+    ("roll_rad", "rad"),
+    ("pitch_rad", "rad"),
+    ("yaw_rad", "rad"),
+];
 
 /// Where each group of columns sits in a row, in column order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,13 +131,15 @@ impl Builder {
 }
 
 impl Layout {
-    /// Builds the column list for a robot, its references, the plugin's channels and what its
-    /// commands are (`tau_cmd_<joint>_nm`/`_n`, or `rate_cmd_<joint>_rad_s`/`_m_s` for rates).
+    /// Builds the column list for a robot, its references, the plugin's channels, what its
+    /// commands are (`tau_cmd_<joint>_nm`/`_n`, or `rate_cmd_<joint>_rad_s`/`_m_s` for rates)
+    /// and the scene's objects.
     pub fn new(
         model: &RobotModel,
         references: &[String],
         plugin: &[Channel],
         command: CommandKind,
+        objects: &[LoggedObject],
     ) -> Self {
         let joints: Vec<(&str, bool)> = model
             .moving_joints()
@@ -164,6 +190,16 @@ impl Layout {
             mimic_q: b.group(model.mimic_followers().map(|j| match j.kind {
                 JointKind::Prismatic => Channel::new(format!("true_q_{}_m", j.name), "m"),
                 _ => Channel::new(format!("true_q_{}_rad", j.name), "rad"),
+            })),
+            object_contacts: b.group(objects.iter().flat_map(|o| {
+                [
+                    Channel::new(format!("true_contact_force_{}_n", o.name), "N"),
+                    Channel::new(format!("true_in_contact_{}", o.name), ""),
+                ]
+            })),
+            object_poses: b.group(objects.iter().filter(|o| o.moves).flat_map(|o| {
+                POSE_COLUMNS
+                    .map(|(suffix, unit)| Channel::new(format!("true_pose_{}_{suffix}", o.name), unit))
             })),
         };
         Self {
@@ -293,7 +329,7 @@ pub(crate) mod test_support {
         let model = parse_urdf(URDF, Path::new("two.urdf"), &LoadOptions::default())
             .unwrap_or_else(|e| panic!("{e}"))
             .model;
-        Layout::new(&model, references, plugin, command)
+        Layout::new(&model, references, plugin, command, &[])
     }
 }
 

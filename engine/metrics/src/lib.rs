@@ -31,10 +31,11 @@ pub mod velocity_lag;
 /// A column of `log.csv` with its unit: the SDK's channel type (role `None` for the engine's own
 /// columns).
 pub use forcelab_sdk::Channel;
-pub use layout::{Column, Columns, Group, Layout, Row, TruthColumns};
+pub use layout::{Column, Columns, Group, Layout, LoggedObject, Row, TruthColumns, POSE_COLUMNS};
 pub use metric::{Metric, MetricSetup, RowView, RunEnd};
 pub use standard::standard_metrics;
 pub use summary::{
-    ForceMetrics, ParamChange, ProcessorReport, ProcessorUse, RegimeFigures, RunStatus, Summary,
+    ContactFigures, ForceMetrics, ParamChange, ProcessorReport, ProcessorUse, RegimeFigures,
+    RunStatus, Summary,
 };
 pub use truth::{ToolAxis, TruthTracker};

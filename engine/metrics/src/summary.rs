@@ -1,6 +1,8 @@
 //! `summary.json`: how a run ended ([`RunStatus`]) and what came out ([`Summary`]), with the
 //! figure groups the metrics fill; documented key by key in `engine/runtime/SCHEMA.md`.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
 /// How a run ended: `"ok"`, `"error"`, `"crashed"`, `"timeout"` or `"interrupted"` in
@@ -151,6 +153,24 @@ pub struct Summary {
     /// (`Simulation::set_param`), in order; absent when none was.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub param_changes: Vec<ParamChange>,
+    /// Per object of the world (`environment` for `[environment]`'s), its contact with the
+    /// robot's contact links; absent without objects.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub contacts: BTreeMap<String, ContactFigures>,
+    /// The scene's task metrics (`[task]`), as top-level keys; absent without a task.
+    #[serde(flatten)]
+    pub task: BTreeMap<String, Option<f64>>,
+}
+
+/// One object's contact with the robot over a run (`summary.json` `contacts.<object>`).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
+pub struct ContactFigures {
+    /// Largest normal force between the robot's contact links and the object, N.
+    pub peak_force_n: f64,
+    /// Time of the first contact, s (null: never touched).
+    pub first_contact_time_s: Option<f64>,
+    /// Separations after the first contact lasting at least 0.5 ms (as `contact_losses`).
+    pub contact_losses: u32,
 }
 
 /// One parameter change between ticks, as `summary.json` lists it.

@@ -4,6 +4,9 @@
 //! scheduler, the recorder and the outputs. Its modules, in the order of the data flow:
 //!
 //! - `setup`: scene + URDF → true and nominal models, plant configuration, robot description.
+//! - `objects`: the scene's `[[objects]]` as the plant's (world poses, meshes, masses).
+//! - `object_truth`: each object's contact with the robot and pose, for `log.csv` and the
+//!   summary's `contacts` table.
 //! - `nominal`: the scene's `[model_error]` applied to the controller's nominal model.
 //! - `stiffness`: the warnings for springs too stiff for the physics step.
 //! - `preflight`: what `check` and `run` both refuse before the first step (the plant, the
@@ -33,6 +36,8 @@ mod error;
 mod events;
 mod log_repair;
 mod nominal;
+mod object_truth;
+mod objects;
 mod observer;
 mod options;
 mod outputs;

@@ -14,12 +14,33 @@ use forcelab_plant::Plant;
 use forcelab_scene::Scene;
 
 /// The plant, built and checked: its initial kinetic energy must be within
-/// `safety.max_kinetic_energy_j` (a run would stop at its first step otherwise).
-pub(crate) fn build_plant(scene: &Scene, prepared: &Prepared) -> Result<Plant, RunError> {
+/// `safety.max_kinetic_energy_j` (a run would stop at its first step otherwise). Objects that
+/// start overlapping the robot or each other are warnings in `prepared` naming both and the
+/// depth.
+pub(crate) fn build_plant(scene: &Scene, prepared: &mut Prepared) -> Result<Plant, RunError> {
     let plant = Plant::new(&prepared.model, &prepared.plant).map_err(|error| RunError::Plant {
         file: scene.path.clone(),
         error,
     })?;
+    for (a, b, depth_m) in plant.initial_overlaps() {
+        let key = scene
+            .objects
+            .iter()
+            .position(|o| o.name == b)
+            .map_or_else(|| "environment".to_string(), |k| format!("objects[{k}].pose"));
+        prepared.scene_warnings.push(
+            scene
+                .error_at(
+                    &key,
+                    format!(
+                        "`{a}` and `{b}` start interpenetrating by {} mm: contact will push \
+                         them apart at the first step",
+                        number_text(depth_m * 1e3)
+                    ),
+                )
+                .to_string(),
+        );
+    }
     let energy_j = Dynamics::new(&prepared.model).kinetic_energy(
         &prepared.model,
         &prepared.plant.initial_q,

@@ -80,8 +80,8 @@ impl std::fmt::Display for SceneCheck {
 /// plant, the plugin (found, ABI checked) and its parameters (the instance is created and
 /// destroyed), and the sensor, actuator and processor models.
 pub fn check_scene(scene: &Scene) -> Result<SceneCheck, RunError> {
-    let prepared = prepare(scene)?;
-    build_plant(scene, &prepared)?;
+    let mut prepared = prepare(scene)?;
+    build_plant(scene, &mut prepared)?;
     let (instance, plugin) =
         open_controller(scene, &prepared, &PluginSearch::standard(&scene.dir))?;
     build_devices(scene, &prepared, &instance)?;

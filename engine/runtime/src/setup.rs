@@ -302,7 +302,7 @@ fn plant_config(
             friction: e.friction,
             hardening: e.material.hardening,
         }),
-        objects: Vec::new(),
+        objects: crate::objects::plant_objects(scene)?,
     })
 }
 

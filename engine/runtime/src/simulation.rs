@@ -17,6 +17,7 @@ use crate::budget::ProcessorAccount;
 use crate::controller_setup::{given_controller, open_controller, PluginIdentity};
 use crate::error::{first_error, with_later, RunError};
 use crate::events::EventCursor;
+use crate::object_truth::ObjectTruth;
 use crate::observer::{Interruption, Quiet, RunObserver, StepView};
 use crate::options::{output_dir, GivenController, RunOptions, RunReport, StepDeadline};
 use crate::outputs::{remove_stale_outputs, sha256_bytes, write_json, Manifest};
@@ -118,6 +119,8 @@ pub struct Simulation {
     log: RunLog,
     manifest: Manifest,
     truth: TruthTracker,
+    /// Per object of the world, its contact with the robot and its pose.
+    object_truth: ObjectTruth,
     tool: Option<ToolAxis>,
     metrics: Vec<Box<dyn Metric>>,
     ticks: u64,
@@ -182,8 +185,8 @@ impl Simulation {
         given: Option<GivenController>,
         out_dir: &Path,
     ) -> Result<Parts, RunError> {
-        let prepared = prepare(scene)?;
-        let plant = build_plant(scene, &prepared)?;
+        let mut prepared = prepare(scene)?;
+        let plant = build_plant(scene, &mut prepared)?;
         let (mut controller, plugin) = match given {
             Some(given) => given_controller(scene, &prepared, given),
             None => open_controller(scene, &prepared, search)?,
@@ -196,6 +199,7 @@ impl Simulation {
             &prepared.references,
             controller.channels(),
             prepared.robot.command_kind,
+            &ObjectTruth::logged(&plant),
         );
         check_plot_channels(scene, &layout)?;
         let manifest = manifest(scene, &prepared, plugin, &layout);
@@ -455,11 +459,13 @@ impl Simulation {
                 // The row's `true_in_contact` covers the period that just ended.
                 force_measured_n = self.record(wrench)?;
                 self.truth.begin_tick();
+                self.object_truth.begin_tick();
             }
             self.plant.step();
             let t = self.plant.steps() as f64 * self.plant.dt_s();
             self.sensing.after_step(t, &self.plant);
             self.truth.update(&self.plant.contact(), t);
+            self.object_truth.update(&self.plant, t);
             self.check_blow_up(t)?;
             observer.after_step(&StepView {
                 time_s: t,
@@ -565,6 +571,7 @@ impl Simulation {
         row.set(c.truth.tool_velocity_m_s, tool_velocity_m_s);
         self.plant.mimic_positions(&mut self.mimic_q_true);
         row.set_group(c.truth.mimic_q, &self.mimic_q_true);
+        self.object_truth.record(&self.plant, &c.truth, row);
         let view = RowView::new(&c, row, self.truth.first_contact_s, &self.q_true);
         for metric in &mut self.metrics {
             metric.tick(&view);
@@ -641,6 +648,7 @@ impl Simulation {
             controller_first_discard: notes.first_discard.clone(),
             controller_messages: notes.messages.clone(),
             param_changes: self.param_changes.clone(),
+            contacts: self.object_truth.figures(&self.plant),
             ..Summary::default()
         };
         let end = RunEnd { truth: &self.truth };
@@ -720,6 +728,7 @@ impl Parts {
             references: References::new(&scene),
             events: EventCursor::default(),
             truth: TruthTracker::default(),
+            object_truth: ObjectTruth::new(&self.plant),
             ticks: 0,
             n_ticks: self.n_ticks,
             wall_time_s: 0.0,

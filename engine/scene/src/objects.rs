@@ -112,6 +112,8 @@ pub struct CompliantSpec {
     pub damping: [f64; 6],
     /// Hardening of one linear axis, `(axis, law)`.
     pub hardening: Option<(usize, SpringHardening)>,
+    /// The `preset`'s lumped mass, kg: the object's mass when none is given.
+    pub preset_mass_kg: Option<f64>,
 }
 
 /// Mass properties as given.
@@ -121,6 +123,9 @@ pub enum MassSpec {
     Given(BodyMass),
     /// `density_kg_m3`: computed from the geometry by the runtime.
     Density(f64),
+    /// A compliant mount's `preset` mass (its lumped surface mass, kg): the geometry filled
+    /// uniformly to that mass.
+    Lumped(f64),
 }
 
 /// The axis names of `mount.axes`, in the plant's order.
@@ -172,10 +177,20 @@ fn read_object(item: &Field<'_>) -> Result<ObjectSpec> {
     let mount_field = t.req("mount")?;
     let mount = read_mount(mount_field.table()?)?;
     let moves = matches!(mount, MountSpec::Free | MountSpec::Compliant(_));
+    let lumped = match &mount {
+        MountSpec::Compliant(c) => c.preset_mass_kg,
+        _ => None,
+    };
     if geometry == GeometrySpec::HalfSpace && !matches!(mount, MountSpec::Fixed) {
         return Err(mount_field.error("a halfspace has no finite mass or volume: its mount must be `fixed`"));
     }
-    let mass = read_mass(&mut t, moves, &mount_field)?;
+    let mass = read_mass(&mut t, moves)?.or(lumped.map(MassSpec::Lumped));
+    if moves && mass.is_none() {
+        return Err(mount_field.error(
+            "an object that moves needs a mass: `mass_kg` with `inertia_kg_m2`, or \
+             `density_kg_m3` (on the object; a compliant mount's `preset` gives one)",
+        ));
+    }
     let object = ObjectSpec {
         name,
         parent,
@@ -343,6 +358,7 @@ fn read_compliant(t: &mut Table<'_>) -> Result<CompliantSpec> {
         stiffness: k_axes,
         damping: c_axes,
         hardening,
+        preset_mass_kg: base.map(|m| m.mass_kg),
     })
 }
 
@@ -467,7 +483,7 @@ fn read_trajectory(t: &mut Table<'_>, type_field: &Field<'_>) -> Result<Trajecto
 
 /// The mass keys of an object: `mass_kg` with `inertia_kg_m2` (`[ixx, iyy, izz, ixy, ixz, iyz]`
 /// about the centre of mass) and `com_m`, or `density_kg_m3`; only for objects that move.
-fn read_mass(t: &mut Table<'_>, moves: bool, mount: &Field<'_>) -> Result<Option<MassSpec>> {
+fn read_mass(t: &mut Table<'_>, moves: bool) -> Result<Option<MassSpec>> {
     let mass = t.opt("mass_kg");
     let density = t.opt("density_kg_m3");
     let inertia = t.opt("inertia_kg_m2");
@@ -508,10 +524,7 @@ fn read_mass(t: &mut Table<'_>, moves: bool, mount: &Field<'_>) -> Result<Option
                 inertia_kg_m2,
             })))
         }
-        (None, None) => Err(mount.error(
-            "an object that moves needs a mass: `mass_kg` with `inertia_kg_m2`, or \
-             `density_kg_m3` (on the object)",
-        )),
+        (None, None) => Ok(None),
     }
 }
 
