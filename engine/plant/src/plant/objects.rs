@@ -4,7 +4,7 @@
 
 use super::rapier_parts::{object_mass_properties, object_shape};
 use super::{ObjectBody, ObjectJoint, Plant};
-use crate::convert::{pose_from_glam, pose_to_glam, vec_to_glam};
+use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::PlantError;
 use crate::objects::{CompliantMount, Mount, ObjectConfig, Touches};
 use nalgebra::{Isometry3, Vector3};
@@ -241,6 +241,36 @@ impl Plant {
                 normal_force_n: impulse / self.dt_s(),
             };
         }
+    }
+
+    /// The force the robot's contact links put on object `k` in the last step, N (world
+    /// frame), and the point it acts at (the impulse-weighted centre of the contact points,
+    /// world frame, m); `None` without contact. For drawing: the log's figures are the normal
+    /// forces of [`Plant::object_contacts`].
+    pub fn object_contact_force(&self, k: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        let object = self.objects.get(k)?;
+        let (mut force, mut moment_arm, mut weight) = (Vector3::zeros(), Vector3::zeros(), 0.0);
+        for tool in &self.tool_colliders {
+            let Some(pair) = self.world.narrow_phase.contact_pair(*tool, object.collider) else {
+                continue;
+            };
+            let sign = if pair.collider2 == object.collider { 1.0 } else { -1.0 };
+            force += vec_from_glam(pair.total_impulse()) * sign;
+            let Some(c1) = self.world.colliders.get(pair.collider1) else {
+                continue;
+            };
+            for m in pair.manifolds() {
+                for p in &m.points {
+                    let impulse = p.data.impulse;
+                    if impulse > 0.0 {
+                        let at = vec_from_glam(c1.position().transform_point(p.local_p1));
+                        moment_arm += at * impulse;
+                        weight += impulse;
+                    }
+                }
+            }
+        }
+        (weight > 0.0).then(|| (moment_arm / weight, force / self.dt_s()))
     }
 
     /// Total normal impulse between the robot's contact links and `collider` in the last step.
