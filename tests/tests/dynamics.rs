@@ -39,6 +39,7 @@ fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f6
         contact_links: vec![],
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     };
     let mut plant = Plant::new(model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
     let mut before = [0.0; 6];
@@ -167,6 +168,7 @@ fn rnea_hold_torques_keep_a_moving_arm_at_constant_velocity() {
         contact_links: vec![],
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     };
     let mut plant = Plant::new(&model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
     let mut dynamics = Dynamics::new(&model);
@@ -230,6 +232,7 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
         contact_links: vec![],
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     };
     let mut plant = Plant::new(&model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
     plant.set_joint_efforts(&[1.0]);

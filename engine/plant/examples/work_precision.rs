@@ -146,6 +146,7 @@ fn run_plant(
         contact_links: Vec::new(),
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     };
     let n = model.dof;
     let (mut q, mut qd) = (vec![0.0; n], vec![0.0; n]);

@@ -2,7 +2,7 @@
 //! checks the plant makes of it (lengths against the model, the step, the hardening).
 
 use crate::error::PlantError;
-use crate::objects::ObjectConfig;
+use crate::objects::{Attachment, ObjectConfig};
 use forcelab_model::RobotModel;
 use nalgebra::Vector3;
 
@@ -42,6 +42,8 @@ pub struct PlantConfig {
     pub environment: Option<EnvironmentConfig>,
     /// The scene's objects, after the environment's (parents before their children).
     pub objects: Vec<ObjectConfig>,
+    /// Shapes the robot's links carry beside their URDF collisions (contact geometry).
+    pub attachments: Vec<Attachment>,
 }
 
 /// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`: the

@@ -100,6 +100,25 @@ pub enum ObjectShape {
     },
 }
 
+/// A shape carried by a robot link beside its URDF collisions: a tool the URDF lacks (a peg on
+/// the end effector). It has no mass (the link's inertia stays the URDF's) and touches the
+/// objects as the robot's contact links do.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Attachment {
+    /// Its name.
+    pub name: String,
+    /// The robot link carrying it.
+    pub link: String,
+    /// Its pose in the link frame, m and rad.
+    pub pose: Isometry3<f64>,
+    /// The shape, in its own frame.
+    pub shape: ObjectShape,
+    /// Coulomb friction coefficient (a pair uses the larger of its two).
+    pub friction: f64,
+    /// Restitution coefficient.
+    pub restitution: f64,
+}
+
 /// How an object is held in the world.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Mount {

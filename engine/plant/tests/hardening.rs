@@ -96,6 +96,7 @@ fn config(hardening: Option<SpringHardening>) -> PlantConfig {
             hardening,
         }),
         objects: Vec::new(),
+        attachments: Vec::new(),
     }
 }
 

@@ -41,6 +41,7 @@ fn config(q: [f64; 2], dt_s: f64) -> PlantConfig {
         contact_links: vec![],
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     }
 }
 

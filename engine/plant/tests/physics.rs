@@ -98,6 +98,7 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
         contact_links: vec![],
         environment: None,
         objects: Vec::new(),
+        attachments: Vec::new(),
     }
 }
 

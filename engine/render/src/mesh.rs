@@ -1,6 +1,7 @@
 //! Triangle meshes: unit primitives, and STL / OBJ files (read by `forcelab-meshes`).
 
 use crate::RenderError;
+use nalgebra::Vector3;
 use std::f32::consts::TAU;
 use std::path::Path;
 
@@ -205,6 +206,27 @@ impl MeshData {
             for (k, p) in corners.into_iter().enumerate() {
                 let normal = mesh.normals.get(3 * t + k).copied().flatten();
                 let i = out.push(f32s(p), normal.map_or(flat, f32s));
+                out.indices.push(i);
+            }
+        }
+        out
+    }
+
+    /// A flat-shaded mesh of indexed triangles (each corner with its triangle's normal);
+    /// triangles naming a vertex that does not exist are left out.
+    pub fn from_indexed(vertices_m: &[Vector3<f64>], triangles: &[[u32; 3]]) -> Self {
+        let mut out = Self::default();
+        for triangle in triangles {
+            let corner = |i: u32| {
+                let v = vertices_m.get(i as usize)?;
+                Some([v.x as f32, v.y as f32, v.z as f32])
+            };
+            let [Some(a), Some(b), Some(c)] = triangle.map(corner) else {
+                continue;
+            };
+            let normal = face_normal([a, b, c]);
+            for p in [a, b, c] {
+                let i = out.push(p, normal);
                 out.indices.push(i);
             }
         }

@@ -1,4 +1,5 @@
-//! [`SceneGeometry`]: the meshes and their placement, built once from a [`RobotModel`].
+//! [`SceneGeometry`]: the meshes and their placement, built once from a [`RobotModel`] (and
+//! the world's objects, [`SceneGeometry::add_object`]).
 
 use crate::mesh::MeshData;
 use crate::RenderError;
@@ -19,6 +20,59 @@ pub struct BlockSpec {
     pub rgba: [f32; 4],
 }
 
+/// The shape of an [`ObjectVisual`], in its shape frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisualShape {
+    /// A box of these full extents along x, y, z, centred on the origin, m.
+    Box {
+        /// Full extents, m.
+        size_m: [f64; 3],
+    },
+    /// A sphere centred on the origin.
+    Sphere {
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// A cylinder along z, centred on the origin.
+    Cylinder {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length along z, m.
+        length_m: f64,
+    },
+    /// A capsule along z, centred on the origin: a cylinder of `length_m` with hemispherical
+    /// caps.
+    Capsule {
+        /// Radius, m.
+        radius_m: f64,
+        /// Length of the cylindrical part along z, m.
+        length_m: f64,
+    },
+    /// The half-space below the x-y plane, drawn as a square of [`HALFSPACE_SIDE_M`] centred on
+    /// the origin, lifted [`HALFSPACE_LIFT_M`] along +z (off a ground plane at the same height).
+    HalfSpace,
+    /// A triangle mesh, m.
+    Mesh(MeshData),
+}
+
+/// Side of the square a [`VisualShape::HalfSpace`] is drawn as, m.
+pub const HALFSPACE_SIDE_M: f64 = 4.0;
+
+/// How far a [`VisualShape::HalfSpace`] is drawn above its plane, m: enough for the depth test
+/// to keep it over a ground plane at the same height, too little to see.
+pub const HALFSPACE_LIFT_M: f64 = 1e-3;
+
+/// A world object beside the robot, drawn at its entry of [`crate::FrameState::object_poses`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObjectVisual {
+    /// The shape, in the shape frame.
+    pub shape: VisualShape,
+    /// Pose of the shape frame in the object frame.
+    pub origin: Isometry3<f64>,
+    /// Colour, RGBA 0..1.
+    pub rgba: [f32; 4],
+}
+
 /// What a [`Part`] moves with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Attach {
@@ -26,6 +80,8 @@ pub(crate) enum Attach {
     Link(usize),
     /// The environment block.
     Block,
+    /// A world object (index into the object poses).
+    Object(usize),
 }
 
 /// One drawable: a mesh, where it hangs, its local transform (scale included) and colour.
@@ -67,6 +123,8 @@ pub struct SceneGeometry {
     pub(crate) parts: Vec<Part>,
     /// Number of model links (= expected length of `FrameState::link_poses`).
     pub(crate) link_count: usize,
+    /// Number of objects (= expected length of `FrameState::object_poses`).
+    pub(crate) object_count: usize,
     /// Height of the ground plane, m: the lowest point of the root link's visuals (root at the
     /// origin), or 0 without any; may be overridden.
     pub ground_z_m: f64,
@@ -88,6 +146,7 @@ impl SceneGeometry {
             ],
             parts: Vec::new(),
             link_count: model.links.len(),
+            object_count: 0,
             ground_z_m: 0.0,
         };
         let mut loaded = HashMap::new();
@@ -104,9 +163,67 @@ impl SceneGeometry {
         Ok(scene)
     }
 
-    /// Number of drawables (visuals plus the block).
+    /// Number of drawables (visuals, the block, and the objects' parts).
     pub fn part_count(&self) -> usize {
         self.parts.len()
+    }
+
+    /// Number of objects added (the length [`crate::FrameState::object_poses`] must have).
+    pub fn object_count(&self) -> usize {
+        self.object_count
+    }
+
+    /// Adds a world object; returns its index in [`crate::FrameState::object_poses`]. The
+    /// ground stays where the model put it.
+    pub fn add_object(&mut self, object: ObjectVisual) -> usize {
+        let index = self.object_count;
+        self.object_count += 1;
+        let attach = Attach::Object(index);
+        let origin = &object.origin;
+        let part = |mesh: usize, local: Matrix4<f32>| Part {
+            attach,
+            mesh,
+            local,
+            rgba: object.rgba,
+        };
+        let parts = match object.shape {
+            VisualShape::Box { size_m } => vec![part(prim::BOX, scaled(origin, size_m.into()))],
+            VisualShape::Sphere { radius_m } => vec![part(
+                prim::SPHERE,
+                scaled(origin, Vector3::repeat(radius_m)),
+            )],
+            VisualShape::Cylinder { radius_m, length_m } => vec![part(
+                prim::CYLINDER,
+                scaled(origin, Vector3::new(radius_m, radius_m, length_m)),
+            )],
+            VisualShape::Capsule { radius_m, length_m } => {
+                let cap = |z: f64| {
+                    let at = origin * Isometry3::translation(0.0, 0.0, z);
+                    scaled(&at, Vector3::repeat(radius_m))
+                };
+                vec![
+                    part(
+                        prim::CYLINDER,
+                        scaled(origin, Vector3::new(radius_m, radius_m, length_m)),
+                    ),
+                    part(prim::SPHERE, cap(0.5 * length_m)),
+                    part(prim::SPHERE, cap(-0.5 * length_m)),
+                ]
+            }
+            VisualShape::HalfSpace => {
+                let at = origin * Isometry3::translation(0.0, 0.0, HALFSPACE_LIFT_M);
+                let side = Vector3::new(HALFSPACE_SIDE_M, HALFSPACE_SIDE_M, 1.0);
+                vec![part(prim::QUAD, scaled(&at, side))]
+            }
+            VisualShape::Mesh(mesh) if mesh.indices.is_empty() => Vec::new(),
+            VisualShape::Mesh(mesh) => {
+                self.meshes.push(mesh);
+                let local = scaled(origin, Vector3::repeat(1.0));
+                vec![part(self.meshes.len() - 1, local)]
+            }
+        };
+        self.parts.extend(parts);
+        index
     }
 
     /// Whether an environment block was given.

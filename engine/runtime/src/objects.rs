@@ -5,23 +5,61 @@
 use crate::error::RunError;
 use crate::setup::mismatch;
 use forcelab_plant::assembly::BodyMass;
+use forcelab_model::RobotModel;
 use forcelab_plant::{
-    shape_mass, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches,
+    shape_mass, Attachment, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches,
 };
 use forcelab_scene::{GeometrySpec, MassSpec, MountSpec, ObjectSpec, Scene};
 use nalgebra::{Isometry3, Translation3, Vector3};
 
-/// The scene's objects for the plant, each parent before its children.
+/// The scene's attached objects: shapes on robot links (pose in the link frame).
+pub(crate) fn plant_attachments(
+    scene: &Scene,
+    model: &RobotModel,
+) -> Result<Vec<Attachment>, RunError> {
+    let mut out = Vec::new();
+    for (k, spec) in scene.objects.iter().enumerate() {
+        let MountSpec::Attached { link } = &spec.mount else {
+            continue;
+        };
+        if model.link_index(link).is_none() {
+            return Err(mismatch(
+                scene,
+                &format!("objects[{k}].mount.link"),
+                format!("the robot has no link `{link}`"),
+            ));
+        }
+        out.push(Attachment {
+            name: spec.name.clone(),
+            link: link.clone(),
+            pose: local_pose(spec),
+            shape: object_shape(scene, k, &spec.geometry)?,
+            friction: spec.friction,
+            restitution: spec.restitution,
+        });
+    }
+    Ok(out)
+}
+
+/// The object's pose as written (in its parent's, link's or the world frame).
+fn local_pose(spec: &ObjectSpec) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(Vector3::from(spec.pose.position_m)),
+        spec.pose.rotation,
+    )
+}
+
+/// The scene's objects for the plant (attached ones aside), each parent before its children.
 pub(crate) fn plant_objects(scene: &Scene) -> Result<Vec<ObjectConfig>, RunError> {
     let order = parents_first(&scene.objects);
     let mut world_poses: Vec<Option<Isometry3<f64>>> = vec![None; scene.objects.len()];
     let mut out = Vec::with_capacity(order.len());
     for k in order {
         let spec = &scene.objects[k];
-        let local = Isometry3::from_parts(
-            Translation3::from(Vector3::from(spec.pose.position_m)),
-            spec.pose.rotation,
-        );
+        if matches!(spec.mount, MountSpec::Attached { .. }) {
+            continue;
+        }
+        let local = local_pose(spec);
         let parent_pose = spec
             .parent
             .as_deref()
@@ -76,7 +114,7 @@ fn plant_object(
         Some(m) => Some(object_mass(scene, k, &shape, m)?),
     };
     let mount = match (&spec.mount, mass) {
-        (MountSpec::Fixed, _) => Mount::Fixed,
+        (MountSpec::Fixed | MountSpec::Attached { .. }, _) => Mount::Fixed,
         (MountSpec::Moving(path), _) => Mount::Moving(path.clone()),
         (MountSpec::Free, Some(mass)) => Mount::Free(mass),
         (MountSpec::Compliant(c), Some(mass)) => Mount::Compliant(CompliantMount {

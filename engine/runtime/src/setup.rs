@@ -303,6 +303,7 @@ fn plant_config(
             hardening: e.material.hardening,
         }),
         objects: crate::objects::plant_objects(scene)?,
+        attachments: crate::objects::plant_attachments(scene, model)?,
     })
 }
 

@@ -99,6 +99,12 @@ pub enum MountSpec {
     Free,
     /// `moving`: driven along a path.
     Moving(Trajectory),
+    /// `attached`: carried by the robot's `link` (pose in the link frame), massless, touching
+    /// the objects as the robot's contact links do (a peg on the tool).
+    Attached {
+        /// The robot link.
+        link: String,
+    },
 }
 
 /// A compliant mount as read.
@@ -133,7 +139,7 @@ const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
 /// The geometry shapes.
 const SHAPES: &str = "box, sphere, cylinder, capsule, halfspace or mesh";
 /// The mount types.
-const MOUNTS: &str = "fixed, compliant, free or moving";
+const MOUNTS: &str = "fixed, compliant, free, moving or attached";
 
 /// Reads `[[objects]]` and checks the list: unique names, known parents, no loop of parents.
 pub(crate) fn read_objects(field: &Field<'_>) -> Result<Vec<ObjectSpec>> {
@@ -183,6 +189,12 @@ fn read_object(item: &Field<'_>) -> Result<ObjectSpec> {
     };
     if geometry == GeometrySpec::HalfSpace && !matches!(mount, MountSpec::Fixed) {
         return Err(mount_field.error("a halfspace has no finite mass or volume: its mount must be `fixed`"));
+    }
+    if let (MountSpec::Attached { .. }, Some(p)) = (&mount, &parent) {
+        return Err(mount_field.error(format!(
+            "an attached object rides its robot link, not the object `{}`: remove `parent`",
+            quote(p)
+        )));
     }
     let mass = read_mass(&mut t, moves)?.or(lumped.map(MassSpec::Lumped));
     if moves && mass.is_none() {
@@ -304,6 +316,9 @@ fn read_mount(mut t: Table<'_>) -> Result<MountSpec> {
         "free" => MountSpec::Free,
         "compliant" => MountSpec::Compliant(read_compliant(&mut t)?),
         "moving" => MountSpec::Moving(read_trajectory(&mut t, &type_field)?),
+        "attached" => MountSpec::Attached {
+            link: t.req("link")?.nonempty_text()?.to_string(),
+        },
         other => {
             return Err(type_field.error(format!(
                 "unknown mount `{}`; expected {MOUNTS}",
@@ -493,7 +508,7 @@ fn read_mass(t: &mut Table<'_>, moves: bool) -> Result<Option<MassSpec>> {
         if let Some(f) = given.into_iter().flatten().next() {
             return Err(f.error(
                 "only a `free` or `compliant` object has a mass (a fixed or moving one is \
-                 immovable)",
+                 immovable, an attached one part of its link)",
             ));
         }
         return Ok(None);

@@ -3,7 +3,7 @@
 //! objects (`[environment]`'s surface first), and the initial state.
 
 use super::rapier_parts::{
-    axis_joint, configure_integration, contact_shape, free_joint, mass_properties,
+    axis_joint, configure_integration, contact_shape, free_joint, mass_properties, object_shape,
 };
 use super::objects::{object_bit, ROBOT_BIT};
 use super::{coordinate_axis, Actuated, Environment, Follower, Plant};
@@ -223,6 +223,27 @@ impl Plant {
                         .insert_with_parent(collider, body, &mut self.world.bodies);
                 self.tool_colliders.push(h);
             }
+        }
+        for a in &config.attachments {
+            let l = model
+                .link_index(&a.link)
+                .ok_or_else(|| PlantError::UnknownLink(a.link.clone()))?;
+            let pose = self.assembly.link_offset[l] * a.pose;
+            let collider = object_shape(&a.name, &a.shape, true)?
+                .position(pose_to_glam(&pose))
+                .density(0.0)
+                .friction(a.friction)
+                .friction_combine_rule(CoefficientCombineRule::Max)
+                .restitution(a.restitution)
+                .restitution_combine_rule(CoefficientCombineRule::Max)
+                .collision_groups(groups)
+                .build();
+            let body = self.bodies[self.assembly.link_body[l]];
+            let h = self
+                .world
+                .colliders
+                .insert_with_parent(collider, body, &mut self.world.bodies);
+            self.tool_colliders.push(h);
         }
         Ok(())
     }
