@@ -1,13 +1,16 @@
 //! From the scene to the renderer: the [`RenderSettings`] of a `[video]` table, the frame
 //! count of a run, and the [`Look`] and [`Poser`] that turn a physics step into a frame.
 
-use forcelab_plant::Plant;
+use forcelab_plant::{ObjectConfig, ObjectShape, Plant};
+use forcelab_render::mesh::MeshData;
 use forcelab_render::{
-    BlockSpec, CameraSpec, FrameState, Overlays, RenderError, RenderSettings, SceneGeometry,
+    BlockSpec, CameraSpec, ContactForce, FrameState, ObjectVisual, Overlays, RenderError,
+    RenderSettings, SceneGeometry, VisualShape,
 };
 use forcelab_runtime::StepView;
 use forcelab_scene::{Preset, Scene, VideoSpec};
 use nalgebra::{Isometry3, Vector3};
+use std::ops::Range;
 
 /// Relative slack when comparing a step's time with a requested instant.
 pub const TIME_SLACK: f64 = 1e-9;
@@ -27,6 +30,7 @@ pub fn render_settings(spec: &VideoSpec) -> RenderSettings {
         overlays: Overlays {
             force_arrow: spec.overlay_force_arrow,
             force_arrow_m_per_n: spec.force_arrow_m_per_n,
+            contact_arrows: spec.overlay_contact_arrows,
             time: spec.overlay_time,
             force_trace: spec.overlay_force_trace,
             ..Overlays::default()
@@ -42,11 +46,17 @@ pub fn expected_frames(duration_s: f64, spec: &VideoSpec) -> u64 {
     (duration_s / interval * (1.0 + TIME_SLACK)).floor() as u64 + 1
 }
 
-/// What the scene says about drawing: the block's colour and the link the force arrow starts at.
+/// Colour of an object whose scene entry gives none: a neutral grey, darker than aluminium.
+pub const DEFAULT_OBJECT_RGBA: [f32; 4] = [0.55, 0.57, 0.60, 1.0];
+
+/// What the scene says about drawing: the block's and the objects' colours and the link the
+/// force arrow starts at.
 #[derive(Debug, Clone)]
 pub struct Look {
     /// The environment block's colour, RGBA.
     block_rgba: [f32; 4],
+    /// Each scene object's colour, RGBA, by name.
+    object_rgba: Vec<(String, [f32; 4])>,
     /// The link the force arrow starts at (the tool link, else the first contact link).
     force_link: Option<String>,
 }
@@ -55,8 +65,19 @@ impl Look {
     /// The look of `scene`.
     pub fn of(scene: &Scene) -> Self {
         let preset = scene.environment.as_ref().map(|e| e.preset);
+        let object_rgba = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let rgba = o.color.map_or(DEFAULT_OBJECT_RGBA, |[r, g, b]| {
+                    [r as f32, g as f32, b as f32, 1.0]
+                });
+                (o.name.clone(), rgba)
+            })
+            .collect();
         Self {
             block_rgba: block_colour(preset),
+            object_rgba,
             force_link: scene
                 .robot
                 .tool_link
@@ -65,20 +86,62 @@ impl Look {
         }
     }
 
-    /// The scene geometry of the model and the plant's environment block.
+    /// The scene geometry of the model, the plant's environment block and its other objects.
     pub fn geometry(&self, view: &StepView<'_>) -> Result<SceneGeometry, RenderError> {
         let block = view.plant.environment().map(|env| BlockSpec {
             // The plant's collider: thickness (size_m.z) along the body x = the normal.
             size_m: [env.size_m.z, env.size_m.x, env.size_m.y],
             rgba: self.block_rgba,
         });
-        SceneGeometry::from_model(view.model, block)
+        let mut geometry = SceneGeometry::from_model(view.model, block)?;
+        for k in drawn_objects(view.plant) {
+            if let Some(object) = view.plant.object(k) {
+                geometry.add_object(self.visual(object));
+            }
+        }
+        Ok(geometry)
+    }
+
+    /// How `object` is drawn: its shape and the scene's colour for it.
+    fn visual(&self, object: &ObjectConfig) -> ObjectVisual {
+        let rgba = self
+            .object_rgba
+            .iter()
+            .find(|(name, _)| *name == object.name)
+            .map_or(DEFAULT_OBJECT_RGBA, |(_, rgba)| *rgba);
+        let shape = match &object.shape {
+            ObjectShape::Box { half_extents_m } => VisualShape::Box {
+                size_m: (half_extents_m * 2.0).into(),
+            },
+            ObjectShape::Sphere { radius_m } => VisualShape::Sphere {
+                radius_m: *radius_m,
+            },
+            ObjectShape::Cylinder { radius_m, length_m } => VisualShape::Cylinder {
+                radius_m: *radius_m,
+                length_m: *length_m,
+            },
+            ObjectShape::Capsule { radius_m, length_m } => VisualShape::Capsule {
+                radius_m: *radius_m,
+                length_m: *length_m,
+            },
+            ObjectShape::HalfSpace => VisualShape::HalfSpace,
+            ObjectShape::Mesh {
+                vertices_m,
+                triangles,
+            } => VisualShape::Mesh(MeshData::from_indexed(vertices_m, triangles)),
+        };
+        ObjectVisual {
+            shape,
+            origin: object.shape_origin,
+            rgba,
+        }
     }
 
     /// The [`Poser`] for the model of `view`.
     pub fn poser(&self, view: &StepView<'_>) -> Poser {
         Poser {
             links: view.model.links.len(),
+            objects: drawn_objects(view.plant),
             force_link: self
                 .force_link
                 .as_deref()
@@ -97,11 +160,19 @@ fn block_colour(preset: Option<Preset>) -> [f32; 4] {
     }
 }
 
+/// The plant's objects drawn as objects: all but `[environment]`'s (object 0, drawn as the
+/// block).
+fn drawn_objects(plant: &Plant) -> Range<usize> {
+    usize::from(plant.environment().is_some())..plant.object_count()
+}
+
 /// Copies what one frame shows out of the plant.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Poser {
     /// Links of the model.
     links: usize,
+    /// The plant's objects drawn as objects ([`drawn_objects`]).
+    objects: Range<usize>,
     /// Index of the link the force arrow starts at.
     force_link: Option<usize>,
 }
@@ -130,6 +201,20 @@ impl Poser {
             force_point_m: self.force_link.and_then(point),
             // Pushing into the surface: −n, the body's −x.
             force_dir: block_pose.map(|p| (p.rotation * -Vector3::x()).into()),
+            object_poses: self
+                .objects
+                .clone()
+                .map(|k| plant.object_pose(k).unwrap_or_else(Isometry3::identity))
+                .collect(),
+            contact_forces: self
+                .objects
+                .clone()
+                .filter_map(|k| plant.object_contact_force(k))
+                .map(|(point, force)| ContactForce {
+                    point_m: point.into(),
+                    force_n: force.into(),
+                })
+                .collect(),
         }
     }
 }

@@ -3,7 +3,8 @@
 //!
 //! - `adapter`: the scene → renderer mapping: [`render_settings`] of a `[video]` table,
 //!   [`expected_frames`] of a run, and the [`Look`] and [`Poser`] that turn a physics step
-//!   into a frame.
+//!   into a frame (the robot, the environment block, the scene's `[[objects]]` in their
+//!   colours, and the robot's contact forces on them).
 //! - `target`: where a video goes ([`VideoTarget`]: an `.mp4` file or a directory of PNG
 //!   frames).
 //! - `recorder`: [`VideoRecorder`], the run observer that samples frames and feeds the render
@@ -15,6 +16,8 @@ mod adapter;
 mod recorder;
 mod target;
 
-pub use adapter::{expected_frames, render_settings, Look, Poser, TIME_SLACK};
+pub use adapter::{
+    expected_frames, render_settings, Look, Poser, DEFAULT_OBJECT_RGBA, TIME_SLACK,
+};
 pub use recorder::{VideoRecorder, VideoReport};
 pub use target::{is_mp4, VideoTarget};

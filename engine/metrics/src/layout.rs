@@ -248,6 +248,11 @@ impl Layout {
         g.column(i)
     }
 
+    /// The column called `name`, if the log has it.
+    pub fn column_named(&self, name: &str) -> Option<Column> {
+        self.channels.iter().position(|c| c.name == name).map(Column)
+    }
+
     /// Name of the command channel of joint `i` (empty for a joint the robot lacks).
     pub fn command_name(&self, i: usize) -> &str {
         self.group_channels(self.columns.command)

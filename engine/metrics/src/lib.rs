@@ -9,7 +9,8 @@
 //! - `metric`: the [`Metric`] trait, [`MetricSetup`], [`RowView`], [`RunEnd`].
 //! - one file per metric: `channel_values` (the first non-finite plugin value), `contact`
 //!   (peak force, losses, first contact), `force` (force tracking), `regime` (Chiu & Lee's
-//!   regime switch), `velocity_lag` (Volpe & Khosla's velocity lag).
+//!   regime switch), `velocity_lag` (Volpe & Khosla's velocity lag), `task` (the scores of a
+//!   scene's `[task]`).
 //! - `standard`: [`standard_metrics`], the one place a metric is registered.
 //! - `summary`: [`Summary`], [`RunStatus`] and the figure groups.
 //!
@@ -25,6 +26,7 @@ pub mod metric;
 pub mod regime;
 pub mod standard;
 pub mod summary;
+pub mod task;
 pub mod truth;
 pub mod velocity_lag;
 
@@ -35,7 +37,7 @@ pub use layout::{Column, Columns, Group, Layout, LoggedObject, Row, TruthColumns
 pub use metric::{Metric, MetricSetup, RowView, RunEnd};
 pub use standard::standard_metrics;
 pub use summary::{
-    ContactFigures, ForceMetrics, ParamChange, ProcessorReport, ProcessorUse, RegimeFigures,
+    ForceMetrics, ObjectContactFigures, ParamChange, ProcessorReport, ProcessorUse, RegimeFigures,
     RunStatus, Summary,
 };
 pub use truth::{ToolAxis, TruthTracker};

@@ -34,6 +34,8 @@ pub struct MetricSetup<'a> {
     pub tool: Option<&'a ToolAxis>,
     /// Number of control ticks of the run.
     pub ticks: usize,
+    /// Every object of the world by name, with its world pose at the start.
+    pub objects: &'a [(String, nalgebra::Isometry3<f64>)],
 }
 
 impl MetricSetup<'_> {
@@ -108,6 +110,12 @@ impl<'a> RowView<'a> {
     /// True joint velocities, rad/s or m/s.
     pub fn true_qd(&self) -> &[f64] {
         self.row.group(self.columns.truth.qd)
+    }
+
+    /// The measured wrench as logged (`ft_fx_n` … `ft_tz_nm`, sensor frame; NaN without a
+    /// sample).
+    pub fn wrench(&self) -> &[f64] {
+        self.row.group(self.columns.wrench)
     }
 
     /// True joint positions, rad or m (not a column of the log).

@@ -156,7 +156,7 @@ pub struct Summary {
     /// Per object of the world (`environment` for `[environment]`'s), its contact with the
     /// robot's contact links; absent without objects.
     #[serde(skip_serializing_if = "BTreeMap::is_empty")]
-    pub contacts: BTreeMap<String, ContactFigures>,
+    pub contacts: BTreeMap<String, ObjectContactFigures>,
     /// The scene's task metrics (`[task]`), as top-level keys; absent without a task.
     #[serde(flatten)]
     pub task: BTreeMap<String, Option<f64>>,
@@ -164,7 +164,7 @@ pub struct Summary {
 
 /// One object's contact with the robot over a run (`summary.json` `contacts.<object>`).
 #[derive(Debug, Clone, Copy, Serialize, PartialEq, Default)]
-pub struct ContactFigures {
+pub struct ObjectContactFigures {
     /// Largest normal force between the robot's contact links and the object, N.
     pub peak_force_n: f64,
     /// Time of the first contact, s (null: never touched).

@@ -46,8 +46,12 @@ const CHECKER_M: f32 = 0.25;
 const GROUND_SIZE_M: f64 = 10.0;
 /// Colour of the force arrow.
 const ARROW_RGBA: [f32; 4] = [0.86, 0.12, 0.10, 1.0];
+/// Colour of the contact arrows.
+const CONTACT_ARROW_RGBA: [f32; 4] = [0.56, 0.18, 0.86, 1.0];
 /// Extra draws beyond the scene's parts: ground and the arrow's shaft and head.
 const EXTRA_DRAWS: usize = 3;
+/// Draws of one arrow: shaft and head.
+const ARROW_DRAWS: usize = 2;
 
 /// An offscreen renderer of one scene at one resolution.
 pub struct Renderer {
@@ -60,6 +64,8 @@ pub struct Renderer {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     instances: wgpu::Buffer,
+    /// How many [`Instance`]s `instances` holds.
+    instance_capacity: usize,
     ranges: Vec<MeshRange>,
     targets: Targets,
     geometry: SceneGeometry,
@@ -84,12 +90,10 @@ impl Renderer {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let instances = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("instances"),
-            size: ((geometry.part_count() + EXTRA_DRAWS) * std::mem::size_of::<Instance>()) as u64,
-            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        // Room for a contact arrow per object; more contact forces grow the buffer.
+        let instance_capacity =
+            geometry.part_count() + EXTRA_DRAWS + ARROW_DRAWS * geometry.object_count();
+        let instances = instance_buffer(device, instance_capacity);
         let layout = bind_group_layout(device);
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
@@ -111,6 +115,7 @@ impl Renderer {
             vertices,
             indices,
             instances,
+            instance_capacity,
             ranges,
             targets,
             geometry: geometry.clone(),
@@ -155,6 +160,10 @@ impl Renderer {
             bytemuck::bytes_of(&self.globals_for_frame()),
         );
         let instances: Vec<Instance> = self.draws.iter().map(|d| d.1).collect();
+        if instances.len() > self.instance_capacity {
+            self.instance_capacity = instances.len();
+            self.instances = instance_buffer(&self.gpu.device, self.instance_capacity);
+        }
         queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&instances));
         let mut encoder = self
             .gpu
@@ -172,13 +181,21 @@ impl Renderer {
         Ok(&self.pixels)
     }
 
-    /// Fills `self.draws` with the ground, the posed parts and the force arrow.
+    /// Fills `self.draws` with the ground, the posed parts, the force arrow and the contact
+    /// arrows.
     fn collect_draws(&mut self, state: &FrameState) -> Result<(), RenderError> {
         if state.link_poses.len() != self.geometry.link_count {
             return Err(RenderError::Input(format!(
                 "{} link poses for a model with {} links",
                 state.link_poses.len(),
                 self.geometry.link_count
+            )));
+        }
+        if state.object_poses.len() != self.geometry.object_count {
+            return Err(RenderError::Input(format!(
+                "{} object poses for a scene with {} objects",
+                state.object_poses.len(),
+                self.geometry.object_count
             )));
         }
         self.draws.clear();
@@ -190,17 +207,28 @@ impl Renderer {
                     Some(p) => p,
                     None => continue,
                 },
+                Attach::Object(i) => state.object_poses[i],
             };
             let model = pose.to_homogeneous().cast::<f32>() * part.local;
             self.draws
                 .push((part.mesh, instance(model, part.rgba, 0.0, 0.25)));
         }
-        self.on_top_draws = 0;
-        if self.settings.overlays.force_arrow {
-            let arrow = arrow_draws(state, self.settings.overlays.force_arrow_m_per_n);
-            self.on_top_draws = arrow.len();
-            self.draws.extend(arrow);
+        let first_on_top = self.draws.len();
+        let overlays = &self.settings.overlays;
+        if overlays.force_arrow {
+            force_arrow(&mut self.draws, state, overlays.force_arrow_m_per_n);
         }
+        if overlays.contact_arrows {
+            for contact in &state.contact_forces {
+                let force = Vector3::from(contact.force_n);
+                if let Some(dir) = force.try_normalize(1e-12) {
+                    let length = force.norm() * overlays.force_arrow_m_per_n;
+                    let point = Vector3::from(contact.point_m);
+                    push_arrow(&mut self.draws, point, dir, length, CONTACT_ARROW_RGBA);
+                }
+            }
+        }
+        self.on_top_draws = self.draws.len() - first_on_top;
         Ok(())
     }
 
@@ -315,18 +343,40 @@ fn instance(model: Matrix4<f32>, rgba: [f32; 4], checker: f32, specular: f32) ->
     }
 }
 
-/// Shaft (cylinder) and head (cone) of the force arrow, if the frame has a force to show.
-fn arrow_draws(state: &FrameState, m_per_n: f64) -> Vec<(usize, Instance)> {
+/// A vertex buffer of `capacity` [`Instance`]s.
+fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("instances"),
+        size: (capacity * std::mem::size_of::<Instance>()) as u64,
+        usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+/// Shaft and head of the force arrow, if the frame has a force to show.
+fn force_arrow(draws: &mut Vec<(usize, Instance)>, state: &FrameState, m_per_n: f64) {
     let (Some(point), Some(dir)) = (state.force_point_m, state.force_dir) else {
-        return Vec::new();
+        return;
     };
     let length = state.force_n * m_per_n;
     let dir = Vector3::from(dir) * length.signum();
     let (length, Some(dir)) = (length.abs(), dir.try_normalize(1e-12)) else {
-        return Vec::new();
+        return;
     };
-    if length < 1e-4 {
-        return Vec::new();
+    push_arrow(draws, Vector3::from(point), dir, length, ARROW_RGBA);
+}
+
+/// Shaft (cylinder) and head (cone) of an arrow from `point` along the unit `dir`, `length`
+/// long (none under 0.1 mm, or when not finite).
+fn push_arrow(
+    draws: &mut Vec<(usize, Instance)>,
+    point: Vector3<f64>,
+    dir: Vector3<f64>,
+    length: f64,
+    rgba: [f32; 4],
+) {
+    if !(length.is_finite() && length >= 1e-4) || !point.iter().all(|v| v.is_finite()) {
+        return;
     }
     let rotation = UnitQuaternion::rotation_between(&Vector3::z(), &dir).unwrap_or_else(|| {
         UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI)
@@ -335,17 +385,12 @@ fn arrow_draws(state: &FrameState, m_per_n: f64) -> Vec<(usize, Instance)> {
     let shaft = length - head;
     let radius = (0.06 * length).clamp(0.004, 0.012);
     let at = |offset: f64| {
-        Isometry3::from_parts(
-            Translation3::from(Vector3::from(point) + dir * offset),
-            rotation,
-        )
+        Isometry3::from_parts(Translation3::from(point + dir * offset), rotation)
     };
     let shaft_m = scaled(&at(shaft * 0.5), Vector3::new(radius, radius, shaft));
     let head_m = scaled(&at(shaft), Vector3::new(radius * 2.2, radius * 2.2, head));
-    vec![
-        (prim::CYLINDER, instance(shaft_m, ARROW_RGBA, 0.0, 0.35)),
-        (prim::CONE, instance(head_m, ARROW_RGBA, 0.0, 0.35)),
-    ]
+    draws.push((prim::CYLINDER, instance(shaft_m, rgba, 0.0, 0.35)));
+    draws.push((prim::CONE, instance(head_m, rgba, 0.0, 0.35)));
 }
 
 /// Concatenates all meshes into one vertex and one index buffer.

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use forcelab_metrics::{ContactFigures, LoggedObject, Row, TruthColumns, TruthTracker};
+use forcelab_metrics::{ObjectContactFigures, LoggedObject, Row, TruthColumns, TruthTracker};
 use forcelab_plant::{ContactTruth, Mount, ObjectContact, Plant};
 
 /// The per-object trackers of a run (no allocation per step).
@@ -92,7 +92,7 @@ impl ObjectTruth {
     }
 
     /// The summary's `contacts` table: every object by name.
-    pub fn figures(&self, plant: &Plant) -> BTreeMap<String, ContactFigures> {
+    pub fn figures(&self, plant: &Plant) -> BTreeMap<String, ObjectContactFigures> {
         self.trackers
             .iter()
             .enumerate()
@@ -100,7 +100,7 @@ impl ObjectTruth {
                 let name = plant.object(k)?.name.clone();
                 Some((
                     name,
-                    ContactFigures {
+                    ObjectContactFigures {
                         peak_force_n: t.peak_contact_force_n,
                         first_contact_time_s: t.first_contact_s,
                         contact_losses: t.contact_losses,

@@ -206,6 +206,9 @@ impl Simulation {
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
         let tool = ToolAxis::new(prepared.robot.tool_link, &plant);
+        let objects: Vec<(String, nalgebra::Isometry3<f64>)> = (0..plant.object_count())
+            .filter_map(|k| Some((plant.object(k)?.name.clone(), plant.object_pose(k)?)))
+            .collect();
         let metrics = standard_metrics(&MetricSetup {
             scene,
             model: &prepared.model,
@@ -214,6 +217,7 @@ impl Simulation {
             velocity_windows: controller.velocity_windows(),
             tool: tool.as_ref(),
             ticks: usize::try_from(n_ticks).unwrap_or(0),
+            objects: &objects,
         });
         Ok(Parts {
             prepared,

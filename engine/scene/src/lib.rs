@@ -15,6 +15,7 @@ mod model;
 mod objects;
 mod profile;
 mod ranges;
+mod task;
 mod reader;
 mod realism;
 mod sections;
@@ -40,6 +41,7 @@ pub use model::{
     OutputSpec, Preset, PythonClass, Reference, RobotSpec, Safety, Scene, Timing,
 };
 pub use profile::Profile;
+pub use task::{TaskKind, TaskSpec};
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};
 pub use realism::{ActuatorSpec, ModelErrorSpec, SensorsSpec, VelocitySpec};
 pub use sections::plugin_is_path;
@@ -155,6 +157,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
     let processor = t.opt_with("processor", |f| realism::read_processor(f.table()?))?;
     let model_error = t.opt_with("model_error", |f| realism::read_model_error(f.table()?))?;
     let video = t.opt_with("video", |f| video::read_video(f.table()?, duration_s))?;
+    let task = t.opt_with("task", |f| task::read_task(f.table()?, &objects, duration_s))?;
     t.finish()?;
     Ok(Scene {
         path: PathBuf::new(),
@@ -178,6 +181,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         processor,
         model_error,
         video,
+        task,
         locations: Locations::default(),
     })
 }

@@ -53,6 +53,8 @@ pub struct Scene {
     pub model_error: Option<crate::ModelErrorSpec>,
     /// How `forcelab run --video` / `forcelab render` film the run (`[video]`), if given.
     pub video: Option<crate::VideoSpec>,
+    /// The task scored (`[task]`), if any.
+    pub task: Option<crate::TaskSpec>,
     /// Where each key read is in `text`, for errors found after reading ([`Scene::error_at`]).
     pub locations: crate::Locations,
 }

@@ -29,8 +29,11 @@ pub struct VideoSpec {
     pub camera_fov_deg: f64,
     /// Draw the measured force as a 3D arrow at the tool.
     pub overlay_force_arrow: bool,
-    /// Arrow length per newton, m/N, > 0.
+    /// Arrow length per newton, m/N, > 0 (the force arrow and the contact arrows).
     pub force_arrow_m_per_n: f64,
+    /// Draw the robot's force on each `[[objects]]` entry it touches as a 3D arrow from the
+    /// contact point along the force, `force_arrow_m_per_n` × |F| long (false).
+    pub overlay_contact_arrows: bool,
     /// Print the simulated time, top left.
     pub overlay_time: bool,
     /// Draw a force-vs-time trace, bottom right.
@@ -40,7 +43,8 @@ pub struct VideoSpec {
 }
 
 impl Default for VideoSpec {
-    /// The renderer's defaults: 640×480 at 30 fps in real time, its camera, all overlays, 4× MSAA.
+    /// The renderer's defaults: 640×480 at 30 fps in real time, its camera, all overlays but the
+    /// contact arrows, 4× MSAA.
     fn default() -> Self {
         Self {
             width_px: 640,
@@ -54,6 +58,7 @@ impl Default for VideoSpec {
             camera_fov_deg: 40.0,
             overlay_force_arrow: true,
             force_arrow_m_per_n: 0.01,
+            overlay_contact_arrows: false,
             overlay_time: true,
             overlay_force_trace: true,
             msaa: 4,
@@ -173,7 +178,8 @@ fn located(t: &Table<'_>, field: Option<&Field<'_>>, key: &str, message: &str) -
     }
 }
 
-/// The `overlay_*` keys and the arrow scale.
+/// The `overlay_*` keys (`overlay_force_arrow`, `overlay_contact_arrows`, `overlay_time`,
+/// `overlay_force_trace`) and the arrow scale `force_arrow_m_per_n`.
 fn read_overlays(t: &mut Table<'_>, spec: &mut VideoSpec) -> Result<()> {
     spec.overlay_force_arrow = flag(t, "overlay_force_arrow", spec.overlay_force_arrow)?;
     spec.force_arrow_m_per_n = number_or(
@@ -182,6 +188,8 @@ fn read_overlays(t: &mut Table<'_>, spec: &mut VideoSpec) -> Result<()> {
         ranges::FORCE_ARROW_M_PER_N,
         spec.force_arrow_m_per_n,
     )?;
+    spec.overlay_contact_arrows =
+        flag(t, "overlay_contact_arrows", spec.overlay_contact_arrows)?;
     spec.overlay_time = flag(t, "overlay_time", spec.overlay_time)?;
     spec.overlay_force_trace = flag(t, "overlay_force_trace", spec.overlay_force_trace)?;
     Ok(())

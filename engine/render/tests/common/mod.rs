@@ -67,6 +67,7 @@ impl Arm {
             force_n,
             force_point_m: Some(self.tip.into()),
             force_dir: Some([0.0, 0.0, 1.0]),
+            ..FrameState::default()
         }
     }
 }
