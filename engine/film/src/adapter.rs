@@ -8,8 +8,8 @@ use forcelab_render::{
     RenderSettings, SceneGeometry, VisualShape,
 };
 use forcelab_runtime::StepView;
-use forcelab_scene::{Preset, Scene, VideoSpec};
-use nalgebra::{Isometry3, Vector3};
+use forcelab_scene::{GeometrySpec, MountSpec, ObjectSpec, Preset, Scene, VideoSpec};
+use nalgebra::{Isometry3, Translation3, Vector3};
 use std::ops::Range;
 
 /// Relative slack when comparing a step's time with a requested instant.
@@ -57,6 +57,8 @@ pub struct Look {
     block_rgba: [f32; 4],
     /// Each scene object's colour, RGBA, by name.
     object_rgba: Vec<(String, [f32; 4])>,
+    /// The scene's objects carried by robot links (the plant's objects are the others).
+    attached: Vec<Attached>,
     /// The link the force arrow starts at (the tool link, else the first contact link).
     force_link: Option<String>,
 }
@@ -68,16 +70,28 @@ impl Look {
         let object_rgba = scene
             .objects
             .iter()
-            .map(|o| {
-                let rgba = o.color.map_or(DEFAULT_OBJECT_RGBA, |[r, g, b]| {
-                    [r as f32, g as f32, b as f32, 1.0]
-                });
-                (o.name.clone(), rgba)
+            .map(|o| (o.name.clone(), object_colour(o)))
+            .collect();
+        let attached = scene
+            .objects
+            .iter()
+            .filter_map(|o| match &o.mount {
+                MountSpec::Attached { link } => Some(Attached {
+                    link: link.clone(),
+                    pose: Isometry3::from_parts(
+                        Translation3::from(Vector3::from(o.pose.position_m)),
+                        o.pose.rotation,
+                    ),
+                    geometry: o.geometry.clone(),
+                    rgba: object_colour(o),
+                }),
+                _ => None,
             })
             .collect();
         Self {
             block_rgba: block_colour(preset),
             object_rgba,
+            attached,
             force_link: scene
                 .robot
                 .tool_link
@@ -86,7 +100,8 @@ impl Look {
         }
     }
 
-    /// The scene geometry of the model, the plant's environment block and its other objects.
+    /// The scene geometry of the model, the plant's environment block and its other objects,
+    /// and the scene's objects attached to robot links (mesh files read again here).
     pub fn geometry(&self, view: &StepView<'_>) -> Result<SceneGeometry, RenderError> {
         let block = view.plant.environment().map(|env| BlockSpec {
             // The plant's collider: thickness (size_m.z) along the body x = the normal.
@@ -98,6 +113,18 @@ impl Look {
             if let Some(object) = view.plant.object(k) {
                 geometry.add_object(self.visual(object));
             }
+        }
+        for a in &self.attached {
+            let link = view
+                .model
+                .link_index(&a.link)
+                .ok_or_else(|| RenderError::Input(format!("the robot has no link `{}`", a.link)))?;
+            let visual = ObjectVisual {
+                shape: attached_shape(&a.geometry)?,
+                origin: Isometry3::identity(),
+                rgba: a.rgba,
+            };
+            geometry.add_link_object(link, &a.pose, visual)?;
         }
         Ok(geometry)
     }
@@ -128,7 +155,10 @@ impl Look {
             ObjectShape::Mesh {
                 vertices_m,
                 triangles,
-            } => VisualShape::Mesh(MeshData::from_indexed(vertices_m, triangles)),
+            } => VisualShape::Mesh {
+                mesh: MeshData::from_indexed(vertices_m, triangles),
+                scale: [1.0; 3],
+            },
         };
         ObjectVisual {
             shape,
@@ -148,6 +178,49 @@ impl Look {
                 .and_then(|name| view.model.link_index(name)),
         }
     }
+}
+
+/// A scene object carried by a robot link.
+#[derive(Debug, Clone)]
+struct Attached {
+    /// The link's name.
+    link: String,
+    /// Pose in the link frame.
+    pose: Isometry3<f64>,
+    /// The shape.
+    geometry: GeometrySpec,
+    /// Colour, RGBA.
+    rgba: [f32; 4],
+}
+
+/// The colour of a scene object: its `color`, else [`DEFAULT_OBJECT_RGBA`].
+fn object_colour(object: &ObjectSpec) -> [f32; 4] {
+    object.color.map_or(DEFAULT_OBJECT_RGBA, |[r, g, b]| {
+        [r as f32, g as f32, b as f32, 1.0]
+    })
+}
+
+/// How an attached object's geometry is drawn (a mesh file read and scaled).
+fn attached_shape(geometry: &GeometrySpec) -> Result<VisualShape, RenderError> {
+    Ok(match geometry {
+        GeometrySpec::Box { size_m } => VisualShape::Box { size_m: *size_m },
+        GeometrySpec::Sphere { radius_m } => VisualShape::Sphere {
+            radius_m: *radius_m,
+        },
+        GeometrySpec::Cylinder { radius_m, length_m } => VisualShape::Cylinder {
+            radius_m: *radius_m,
+            length_m: *length_m,
+        },
+        GeometrySpec::Capsule { radius_m, length_m } => VisualShape::Capsule {
+            radius_m: *radius_m,
+            length_m: *length_m,
+        },
+        GeometrySpec::HalfSpace => VisualShape::HalfSpace,
+        GeometrySpec::Mesh { file, scale } => VisualShape::Mesh {
+            mesh: MeshData::load(file)?,
+            scale: *scale,
+        },
+    })
 }
 
 /// The block's colour for an environment preset (aluminium when there is none).

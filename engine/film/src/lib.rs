@@ -16,8 +16,6 @@ mod adapter;
 mod recorder;
 mod target;
 
-pub use adapter::{
-    expected_frames, render_settings, Look, Poser, DEFAULT_OBJECT_RGBA, TIME_SLACK,
-};
+pub use adapter::{expected_frames, render_settings, Look, Poser, DEFAULT_OBJECT_RGBA, TIME_SLACK};
 pub use recorder::{VideoRecorder, VideoReport};
 pub use target::{is_mp4, VideoTarget};

@@ -375,7 +375,8 @@ fn push_arrow(
     length: f64,
     rgba: [f32; 4],
 ) {
-    if !(length.is_finite() && length >= 1e-4) || !point.iter().all(|v| v.is_finite()) {
+    let drawable = length.is_finite() && length >= 1e-4 && point.iter().all(|v| v.is_finite());
+    if !drawable {
         return;
     }
     let rotation = UnitQuaternion::rotation_between(&Vector3::z(), &dir).unwrap_or_else(|| {
@@ -384,9 +385,8 @@ fn push_arrow(
     let head = (0.35 * length).min(0.05);
     let shaft = length - head;
     let radius = (0.06 * length).clamp(0.004, 0.012);
-    let at = |offset: f64| {
-        Isometry3::from_parts(Translation3::from(point + dir * offset), rotation)
-    };
+    let at =
+        |offset: f64| Isometry3::from_parts(Translation3::from(point + dir * offset), rotation);
     let shaft_m = scaled(&at(shaft * 0.5), Vector3::new(radius, radius, shaft));
     let head_m = scaled(&at(shaft), Vector3::new(radius * 2.2, radius * 2.2, head));
     draws.push((prim::CYLINDER, instance(shaft_m, rgba, 0.0, 0.35)));

@@ -51,8 +51,13 @@ pub enum VisualShape {
     /// The half-space below the x-y plane, drawn as a square of [`HALFSPACE_SIDE_M`] centred on
     /// the origin, lifted [`HALFSPACE_LIFT_M`] along +z (off a ground plane at the same height).
     HalfSpace,
-    /// A triangle mesh, m.
-    Mesh(MeshData),
+    /// A triangle mesh, m, scaled along x, y, z.
+    Mesh {
+        /// The triangles, m.
+        mesh: MeshData,
+        /// Scale along x, y, z.
+        scale: [f64; 3],
+    },
 }
 
 /// Side of the square a [`VisualShape::HalfSpace`] is drawn as, m.
@@ -178,7 +183,32 @@ impl SceneGeometry {
     pub fn add_object(&mut self, object: ObjectVisual) -> usize {
         let index = self.object_count;
         self.object_count += 1;
-        let attach = Attach::Object(index);
+        self.add_parts(Attach::Object(index), object);
+        index
+    }
+
+    /// Adds an object carried by model link `link` at `pose` in the link frame (it moves with
+    /// the link's entry of [`crate::FrameState::link_poses`]). The ground stays where the model
+    /// put it.
+    pub fn add_link_object(
+        &mut self,
+        link: usize,
+        pose: &Isometry3<f64>,
+        object: ObjectVisual,
+    ) -> Result<(), RenderError> {
+        if link >= self.link_count {
+            return Err(RenderError::Input(format!(
+                "link {link} of a model with {} links",
+                self.link_count
+            )));
+        }
+        let origin = pose * object.origin;
+        self.add_parts(Attach::Link(link), ObjectVisual { origin, ..object });
+        Ok(())
+    }
+
+    /// The parts drawing `object`, moving with `attach`.
+    fn add_parts(&mut self, attach: Attach, object: ObjectVisual) {
         let origin = &object.origin;
         let part = |mesh: usize, local: Matrix4<f32>| Part {
             attach,
@@ -215,15 +245,13 @@ impl SceneGeometry {
                 let side = Vector3::new(HALFSPACE_SIDE_M, HALFSPACE_SIDE_M, 1.0);
                 vec![part(prim::QUAD, scaled(&at, side))]
             }
-            VisualShape::Mesh(mesh) if mesh.indices.is_empty() => Vec::new(),
-            VisualShape::Mesh(mesh) => {
+            VisualShape::Mesh { mesh, .. } if mesh.indices.is_empty() => Vec::new(),
+            VisualShape::Mesh { mesh, scale } => {
                 self.meshes.push(mesh);
-                let local = scaled(origin, Vector3::repeat(1.0));
-                vec![part(self.meshes.len() - 1, local)]
+                vec![part(self.meshes.len() - 1, scaled(origin, scale.into()))]
             }
         };
         self.parts.extend(parts);
-        index
     }
 
     /// Whether an environment block was given.

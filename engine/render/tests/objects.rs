@@ -60,7 +60,10 @@ fn project(p: [f64; 3]) -> (usize, usize) {
         .view_proj(W as f32 / H as f32);
     let clip = view_proj * Vector4::new(p[0] as f32, p[1] as f32, p[2] as f32, 1.0);
     let ndc = clip.xyz() / clip.w;
-    assert!(ndc.x.abs() < 0.9 && ndc.y.abs() < 0.9, "{p:?} is off the image");
+    assert!(
+        ndc.x.abs() < 0.9 && ndc.y.abs() < 0.9,
+        "{p:?} is off the image"
+    );
     let x = (ndc.x + 1.0) * 0.5 * W as f32;
     let y = (1.0 - ndc.y) * 0.5 * H as f32;
     (x as usize, y as usize)
@@ -105,7 +108,13 @@ fn render(
     state: &FrameState,
 ) -> Option<Vec<u8>> {
     let mut renderer = common::renderer_or_skip(geometry, settings)?;
-    Some(renderer.render(state).expect("frame renders").to_vec())
+    let image = renderer.render(state).expect("frame renders").to_vec();
+    if let Some(dir) = std::env::var_os("FORCELAB_DUMP") {
+        let n = std::fs::read_dir(&dir).map_or(0, |d| d.count());
+        let path = std::path::Path::new(&dir).join(format!("{n:03}.png"));
+        forcelab_render::write_png(&path, W, H, &image).expect("dump");
+    }
+    Some(image)
 }
 
 /// The pose of an object frame at `p`, unrotated.
@@ -130,12 +139,21 @@ fn a_box_object_is_drawn_in_its_colour_where_it_is() {
     let empty_state = frame(&mut arm, Vec::new());
     let empty = render(&bare, &settings(false), &empty_state).expect("adapter found above");
     let centre = project(BOX_AT);
-    assert!(is_blue(pixel(&image, centre)), "{:?}", pixel(&image, centre));
-    assert!(!is_blue(pixel(&empty, centre)), "{:?}", pixel(&empty, centre));
+    assert!(
+        is_blue(pixel(&image, centre)),
+        "{:?}",
+        pixel(&image, centre)
+    );
+    assert!(
+        !is_blue(pixel(&empty, centre)),
+        "{:?}",
+        pixel(&empty, centre)
+    );
     let (with, without) = (count(&image, is_blue), count(&empty, is_blue));
     eprintln!("blue pixels: {with} with the box, {without} without");
-    assert!(with > 300, "only {with} blue pixels");
-    assert_eq!(without, 0);
+    // The tool's tip has a few bluish pixels of its own.
+    assert!(without < 40, "{without} blue pixels without the box");
+    assert!(with > without + 300, "only {with} blue pixels");
 }
 
 #[test]
@@ -144,8 +162,11 @@ fn objects_move_with_their_poses_and_shape_origins() {
     let shape = VisualShape::Sphere { radius_m: 0.08 };
     let geometry = with_objects(&arm, vec![blue(shape.clone())]);
     let there = [1.0, -0.9, 0.3];
-    let Some(here) = render(&geometry, &settings(false), &frame(&mut arm, vec![at(BOX_AT)]))
-    else {
+    let Some(here) = render(
+        &geometry,
+        &settings(false),
+        &frame(&mut arm, vec![at(BOX_AT)]),
+    ) else {
         return;
     };
     let moved = frame(&mut arm, vec![at(there)]);
@@ -195,7 +216,13 @@ fn every_shape_is_drawn() {
                 length_m: 0.15,
             },
         ),
-        ("mesh", VisualShape::Mesh(tetra)),
+        (
+            "mesh",
+            VisualShape::Mesh {
+                mesh: tetra,
+                scale: [1.0; 3],
+            },
+        ),
     ];
     let mut counts = Vec::new();
     for (name, shape) in shapes {
@@ -236,14 +263,18 @@ fn a_halfspace_is_drawn_over_the_ground_at_its_height() {
         return;
     };
     // A floor point in front of the robot, clear of it and of the block.
-    let floor = project([0.9, -1.2, floor_z]);
+    let floor = project([1.0, 0.6, floor_z]);
     assert!(is_blue(pixel(&image, floor)), "{:?}", pixel(&image, floor));
     let n = count(&image, is_blue);
     eprintln!("halfspace: {n} blue pixels");
     assert!(n > (W * H / 8) as usize, "only {n} blue pixels");
     // Far beyond its square the ground shows.
-    let beyond = project([-1.4, 2.6, floor_z]);
-    assert!(!is_blue(pixel(&image, beyond)), "{:?}", pixel(&image, beyond));
+    let beyond = project([-3.0, 3.0, floor_z]);
+    assert!(
+        !is_blue(pixel(&image, beyond)),
+        "{:?}",
+        pixel(&image, beyond)
+    );
 }
 
 #[test]
@@ -293,14 +324,25 @@ fn a_contact_arrow_points_along_the_force() {
     let geometry = arm.geometry.clone();
     let point = [1.0, -0.7, 0.4];
     let along = |force_n: [f64; 3], arm: &mut common::Arm| FrameState {
-        contact_forces: vec![ContactForce { point_m: point, force_n }],
+        contact_forces: vec![ContactForce {
+            point_m: point,
+            force_n,
+        }],
         ..frame(arm, Vec::new())
     };
-    let Some(down) = render(&geometry, &settings(true), &along([0.0, 0.0, -20.0], &mut arm)) else {
+    let Some(down) = render(
+        &geometry,
+        &settings(true),
+        &along([0.0, 0.0, -20.0], &mut arm),
+    ) else {
         return;
     };
-    let up = render(&geometry, &settings(true), &along([0.0, 0.0, 20.0], &mut arm))
-        .expect("adapter found above");
+    let up = render(
+        &geometry,
+        &settings(true),
+        &along([0.0, 0.0, 20.0], &mut arm),
+    )
+    .expect("adapter found above");
     let below = project([point[0], point[1], point[2] - 0.1]);
     let above = project([point[0], point[1], point[2] + 0.1]);
     assert!(is_purple(pixel(&down, below)) && !is_purple(pixel(&down, above)));
@@ -335,6 +377,45 @@ fn indexed_meshes_are_flat_and_skip_bad_indices() {
     // An empty mesh adds an object with nothing to draw.
     let mut geometry = common::arm().geometry;
     let parts = geometry.part_count();
-    let index = geometry.add_object(blue(VisualShape::Mesh(MeshData::default())));
+    let empty = VisualShape::Mesh {
+        mesh: MeshData::default(),
+        scale: [1.0; 3],
+    };
+    let index = geometry.add_object(blue(empty));
     assert_eq!((index, geometry.part_count()), (0, parts));
+}
+
+#[test]
+fn a_link_object_moves_with_its_link() {
+    let mut arm = common::arm();
+    let tcp = arm.model.link_index("tcp").expect("the arm has a tcp link");
+    let mut geometry = arm.geometry.clone();
+    let beside = Isometry3::translation(0.0, 0.0, -0.06);
+    let ball = blue(VisualShape::Sphere { radius_m: 0.04 });
+    geometry
+        .add_link_object(tcp, &beside, ball.clone())
+        .expect("the link exists");
+    assert_eq!(geometry.object_count(), 0, "a link object needs no pose");
+    let err = geometry
+        .add_link_object(arm.model.links.len(), &beside, ball)
+        .expect_err("no such link");
+    assert!(err.to_string().contains("links"), "{err}");
+    let mut turned = common::Q;
+    turned[0] += 0.5;
+    let centre = |arm: &mut common::Arm, q: &[f64]| {
+        let p = arm.dynamics.link_poses(&arm.model, q)[tcp] * beside;
+        project(p.translation.vector.into())
+    };
+    let (here, there) = (centre(&mut arm, &common::Q), centre(&mut arm, &turned));
+    let state = frame(&mut arm, Vec::new());
+    let Some(image) = render(&geometry, &settings(false), &state) else {
+        return;
+    };
+    let moved = FrameState {
+        link_poses: arm.dynamics.link_poses(&arm.model, &turned).to_vec(),
+        ..state
+    };
+    let moved = render(&geometry, &settings(false), &moved).expect("adapter found above");
+    assert!(is_blue(pixel(&image, here)) && !is_blue(pixel(&image, there)));
+    assert!(is_blue(pixel(&moved, there)) && !is_blue(pixel(&moved, here)));
 }

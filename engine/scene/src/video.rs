@@ -188,8 +188,7 @@ fn read_overlays(t: &mut Table<'_>, spec: &mut VideoSpec) -> Result<()> {
         ranges::FORCE_ARROW_M_PER_N,
         spec.force_arrow_m_per_n,
     )?;
-    spec.overlay_contact_arrows =
-        flag(t, "overlay_contact_arrows", spec.overlay_contact_arrows)?;
+    spec.overlay_contact_arrows = flag(t, "overlay_contact_arrows", spec.overlay_contact_arrows)?;
     spec.overlay_time = flag(t, "overlay_time", spec.overlay_time)?;
     spec.overlay_force_trace = flag(t, "overlay_force_trace", spec.overlay_force_trace)?;
     Ok(())
