@@ -146,7 +146,10 @@ mod tests {
         let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n";
         let mesh = parse_obj(quad).expect("parses");
         assert_eq!(mesh.triangle_count(), 2);
-        assert_eq!(mesh.triangle(1), Some([[0.0; 3], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]]));
+        assert_eq!(
+            mesh.triangle(1),
+            Some([[0.0; 3], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+        );
         assert!(mesh.normals.iter().all(|n| *n == Some([0.0, 0.0, 1.0])));
         assert!(parse_obj("v 0 0 0\nf 1 2 3\n").is_err());
         assert!(parse_obj("v 0 0 nope\n").is_err());
@@ -156,15 +159,23 @@ mod tests {
     fn stl_binary_and_ascii() {
         let mut bytes = vec![0u8; 80];
         bytes.extend(1u32.to_le_bytes());
-        let floats = [0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0, 0.0];
+        let floats = [
+            0.0f32, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0, 0.0,
+        ];
         for f in floats {
             bytes.extend(f.to_le_bytes());
         }
         bytes.extend([0, 0]);
         let mesh = parse_stl(&bytes).expect("binary");
-        assert_eq!(mesh.triangle(0), Some([[0.0; 3], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0]]));
+        assert_eq!(
+            mesh.triangle(0),
+            Some([[0.0; 3], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0]])
+        );
         let ascii = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n";
-        assert_eq!(parse_stl(ascii.as_bytes()).expect("ascii").triangle_count(), 1);
+        assert_eq!(
+            parse_stl(ascii.as_bytes()).expect("ascii").triangle_count(),
+            1
+        );
         assert!(parse_stl(b"not a mesh").is_err());
     }
 }

@@ -198,8 +198,9 @@ impl Layout {
                 ]
             })),
             object_poses: b.group(objects.iter().filter(|o| o.moves).flat_map(|o| {
-                POSE_COLUMNS
-                    .map(|(suffix, unit)| Channel::new(format!("true_pose_{}_{suffix}", o.name), unit))
+                POSE_COLUMNS.map(|(suffix, unit)| {
+                    Channel::new(format!("true_pose_{}_{suffix}", o.name), unit)
+                })
             })),
         };
         Self {
@@ -250,7 +251,10 @@ impl Layout {
 
     /// The column called `name`, if the log has it.
     pub fn column_named(&self, name: &str) -> Option<Column> {
-        self.channels.iter().position(|c| c.name == name).map(Column)
+        self.channels
+            .iter()
+            .position(|c| c.name == name)
+            .map(Column)
     }
 
     /// Name of the command channel of joint `i` (empty for a joint the robot lacks).

@@ -85,7 +85,8 @@ impl TaskMetric {
         let task = setup.scene.task.clone()?;
         let layout = setup.layout;
         let name = &task.object;
-        let pose = POSE_COLUMNS.map(|(suffix, _)| layout.column_named(&format!("true_pose_{name}_{suffix}")));
+        let pose = POSE_COLUMNS
+            .map(|(suffix, _)| layout.column_named(&format!("true_pose_{name}_{suffix}")));
         let links = |l: &Option<String>| l.as_deref().and_then(|l| setup.model.link_index(l));
         let sensor = setup
             .scene
@@ -97,7 +98,13 @@ impl TaskMetric {
         let sources = Sources {
             force: layout.column_named(&format!("true_contact_force_{name}_n")),
             touching: layout.column_named(&format!("true_in_contact_{name}")),
-            pose: pose.iter().flatten().copied().collect::<Vec<_>>().try_into().ok(),
+            pose: pose
+                .iter()
+                .flatten()
+                .copied()
+                .collect::<Vec<_>>()
+                .try_into()
+                .ok(),
             references: ["x_m", "y_m", "z_m"].map(|r| setup.reference(r)),
             object_pose: setup
                 .objects
@@ -132,7 +139,10 @@ impl Metric for TaskMetric {
     fn tick(&mut self, row: &RowView<'_>) {
         let t = row.time_s();
         forward_kinematics(&self.model, row.true_q(), &mut self.local, &mut self.world);
-        let tool = self.sources.tool_link.map(|l| self.world[l].translation.vector);
+        let tool = self
+            .sources
+            .tool_link
+            .map(|l| self.world[l].translation.vector);
         let force = Self::value(row, self.sources.force);
         let touching = Self::value(row, self.sources.touching) > 0.5;
         if touching {
@@ -161,11 +171,23 @@ impl Metric for TaskMetric {
         let mean = |sum: f64, n: usize| (n > 0).then(|| sum / n as f64);
         match self.task.kind {
             TaskKind::SurfaceFollowing => {
-                put("normal_force_rms_error_n", mean(tl.force_sq, tl.in_contact).map(f64::sqrt));
-                put("normal_force_max_error_n", (tl.in_contact > 0).then_some(tl.force_max_err));
-                put("path_error_rms_m", mean(tl.path_sq, tl.path_n).map(f64::sqrt));
+                put(
+                    "normal_force_rms_error_n",
+                    mean(tl.force_sq, tl.in_contact).map(f64::sqrt),
+                );
+                put(
+                    "normal_force_max_error_n",
+                    (tl.in_contact > 0).then_some(tl.force_max_err),
+                );
+                put(
+                    "path_error_rms_m",
+                    mean(tl.path_sq, tl.path_n).map(f64::sqrt),
+                );
                 put("path_error_max_m", (tl.path_n > 0).then_some(tl.path_max));
-                put("contact_fraction", (tl.in_window > 0).then(|| tl.in_contact as f64 / tl.in_window as f64));
+                put(
+                    "contact_fraction",
+                    (tl.in_window > 0).then(|| tl.in_contact as f64 / tl.in_window as f64),
+                );
             }
             TaskKind::PegInHole => {
                 put("insertion_depth_m", tl.last_depth);
@@ -180,12 +202,15 @@ impl Metric for TaskMetric {
                 put("block_final_y_m", last.map(|p| p[1]));
                 put("block_final_z_m", last.map(|p| p[2]));
                 put("block_final_yaw_rad", last.map(|p| p[5]));
-                let travel = last.zip(self.start_pose).map(|(a, b)| {
-                    Vector3::new(a[0] - b[0], a[1] - b[1], a[2] - b[2]).norm()
-                });
+                let travel = last
+                    .zip(self.start_pose)
+                    .map(|(a, b)| Vector3::new(a[0] - b[0], a[1] - b[1], a[2] - b[2]).norm());
                 put("block_travel_m", travel);
                 put("push_force_mean_n", mean(tl.force_sum, tl.in_contact));
-                put("push_force_peak_n", (tl.in_contact > 0).then_some(tl.force_peak));
+                put(
+                    "push_force_peak_n",
+                    (tl.in_contact > 0).then_some(tl.force_peak),
+                );
             }
             TaskKind::StiffnessStep => {
                 let edge = tl.first_touch_s;
@@ -193,7 +218,10 @@ impl Metric for TaskMetric {
                 let seen = edge.is_some() && tl.edge_min.is_finite();
                 put("edge_force_min_n", seen.then_some(tl.edge_min));
                 put("edge_force_max_n", seen.then_some(tl.edge_max));
-                put("edge_force_dip_n", seen.then(|| self.task.force_n - tl.edge_min));
+                put(
+                    "edge_force_dip_n",
+                    seen.then_some(self.task.force_n - tl.edge_min),
+                );
                 let settled = edge.map(|e| tl.outside_band_s.map_or(0.0, |s| (s - e).max(0.0)));
                 put("edge_settle_time_s", settled);
             }
@@ -204,7 +232,14 @@ impl Metric for TaskMetric {
 
 impl TaskMetric {
     /// surface_following: force error while in contact, path error against the references.
-    fn follow(&mut self, row: &RowView<'_>, tool: Option<Vector3<f64>>, force: f64, touching: bool, in_window: bool) {
+    fn follow(
+        &mut self,
+        row: &RowView<'_>,
+        tool: Option<Vector3<f64>>,
+        force: f64,
+        touching: bool,
+        in_window: bool,
+    ) {
         if !in_window {
             return;
         }

@@ -31,7 +31,7 @@ pub use config::{
 };
 pub use error::PlantError;
 pub use objects::{
-    Attachment, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches, Trajectory, ENVIRONMENT_OBJECT,
-    MAX_OBJECTS,
+    Attachment, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches, Trajectory,
+    ENVIRONMENT_OBJECT, MAX_OBJECTS,
 };
 pub use plant::{shape_mass, ContactTruth, ObjectContact, Plant};

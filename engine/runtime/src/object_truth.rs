@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use forcelab_metrics::{ObjectContactFigures, LoggedObject, Row, TruthColumns, TruthTracker};
+use forcelab_metrics::{LoggedObject, ObjectContactFigures, Row, TruthColumns, TruthTracker};
 use forcelab_plant::{ContactTruth, Mount, ObjectContact, Plant};
 
 /// The per-object trackers of a run (no allocation per step).

@@ -4,8 +4,8 @@
 
 use crate::error::RunError;
 use crate::setup::mismatch;
-use forcelab_plant::assembly::BodyMass;
 use forcelab_model::RobotModel;
+use forcelab_plant::assembly::BodyMass;
 use forcelab_plant::{
     shape_mass, Attachment, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches,
 };
@@ -185,9 +185,8 @@ fn object_shape(scene: &Scene, k: usize, geometry: &GeometrySpec) -> Result<Obje
                 .iter()
                 .map(|c| Vector3::from(*c).component_mul(&scale))
                 .collect();
-            check_mesh_extent(&vertices_m).map_err(|why| {
-                mismatch(scene, &key, format!("{}: {why}", file.display()))
-            })?;
+            check_mesh_extent(&vertices_m)
+                .map_err(|why| mismatch(scene, &key, format!("{}: {why}", file.display())))?;
             let triangles = (0..mesh.triangle_count() as u32)
                 .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
                 .collect();
@@ -234,7 +233,7 @@ fn object_mass(
         }
     };
     match spec {
-        MassSpec::Given(mass) => Ok(mass.clone()),
+        MassSpec::Given(mass) => Ok(*mass),
         MassSpec::Density(density) => fill(*density, "density_kg_m3"),
         MassSpec::Lumped(mass_kg) => {
             let unit = fill(1.0, "mount.preset")?;

@@ -23,11 +23,10 @@ pub(crate) fn build_plant(scene: &Scene, prepared: &mut Prepared) -> Result<Plan
         error,
     })?;
     for (a, b, depth_m) in plant.initial_overlaps() {
-        let key = scene
-            .objects
-            .iter()
-            .position(|o| o.name == b)
-            .map_or_else(|| "environment".to_string(), |k| format!("objects[{k}].pose"));
+        let key = scene.objects.iter().position(|o| o.name == b).map_or_else(
+            || "environment".to_string(),
+            |k| format!("objects[{k}].pose"),
+        );
         prepared.scene_warnings.push(
             scene
                 .error_at(

@@ -15,10 +15,10 @@ mod model;
 mod objects;
 mod profile;
 mod ranges;
-mod task;
 mod reader;
 mod realism;
 mod sections;
+mod task;
 mod timing;
 mod video;
 
@@ -35,16 +35,16 @@ pub use error::{line_column, SceneError};
 /// `[controller.params]` are read into (re-exported: one type each, the SDK's).
 pub use forcelab_sdk::{CommandKind, ParamValue};
 pub use locations::Locations;
-pub use objects::{CompliantSpec, GeometrySpec, MassSpec, MountSpec, ObjectSpec, PoseSpec};
 pub use model::{
     ControllerSpec, Coriolis, EnvironmentSpec, Event, EventAction, FmuMapping, Material,
     OutputSpec, Preset, PythonClass, Reference, RobotSpec, Safety, Scene, Timing,
 };
+pub use objects::{CompliantSpec, GeometrySpec, MassSpec, MountSpec, ObjectSpec, PoseSpec};
 pub use profile::Profile;
-pub use task::{TaskKind, TaskSpec};
 pub use ranges::{MAX_DURATION_S, MAX_PHYSICS_STEPS, VIDEO_MAX_FRAMES, VIDEO_SPEED};
 pub use realism::{ActuatorSpec, ModelErrorSpec, SensorsSpec, VelocitySpec};
 pub use sections::plugin_is_path;
+pub use task::{TaskKind, TaskSpec};
 pub use timing::tick_count;
 pub use video::{VideoSpec, VIDEO_MAX_FPS, VIDEO_SIDE_PX};
 
@@ -157,7 +157,9 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
     let processor = t.opt_with("processor", |f| realism::read_processor(f.table()?))?;
     let model_error = t.opt_with("model_error", |f| realism::read_model_error(f.table()?))?;
     let video = t.opt_with("video", |f| video::read_video(f.table()?, duration_s))?;
-    let task = t.opt_with("task", |f| task::read_task(f.table()?, &objects, duration_s))?;
+    let task = t.opt_with("task", |f| {
+        task::read_task(f.table()?, &objects, duration_s)
+    })?;
     t.finish()?;
     Ok(Scene {
         path: PathBuf::new(),

@@ -188,7 +188,8 @@ fn read_object(item: &Field<'_>) -> Result<ObjectSpec> {
         _ => None,
     };
     if geometry == GeometrySpec::HalfSpace && !matches!(mount, MountSpec::Fixed) {
-        return Err(mount_field.error("a halfspace has no finite mass or volume: its mount must be `fixed`"));
+        return Err(mount_field
+            .error("a halfspace has no finite mass or volume: its mount must be `fixed`"));
     }
     if let (MountSpec::Attached { .. }, Some(p)) = (&mount, &parent) {
         return Err(mount_field.error(format!(
@@ -491,7 +492,9 @@ fn read_trajectory(t: &mut Table<'_>, type_field: &Field<'_>) -> Result<Trajecto
     };
     Ok(Trajectory::Periodic {
         amplitude_m: Vector3::from(amplitude.fixed::<3>(Bounds::within(100.0))?),
-        frequency_hz: t.req("frequency_hz")?.number_in(Bounds::POSITIVE.at_most(1e4))?,
+        frequency_hz: t
+            .req("frequency_hz")?
+            .number_in(Bounds::POSITIVE.at_most(1e4))?,
         phase_rad: t.number_in_or("phase_rad", Bounds::within(1e3), 0.0)?,
     })
 }
@@ -612,13 +615,11 @@ fn check_touch_names(items: &[Field<'_>], objects: &[ObjectSpec]) -> Result<()> 
         if let Some(bad) = list.iter().find(|n| !known(n)) {
             let mut t = item.table()?;
             let at = t.req("collides_with")?;
-            return Err(at.error(
-                format!(
-                    "`{}` is neither `robot`, `environment` nor an object (objects: {})",
-                    quote(bad),
-                    names(objects)
-                ),
-            ));
+            return Err(at.error(format!(
+                "`{}` is neither `robot`, `environment` nor an object (objects: {})",
+                quote(bad),
+                names(objects)
+            )));
         }
     }
     Ok(())

@@ -70,10 +70,9 @@ pub(crate) fn read_task(
         "push_block" => TaskKind::PushBlock,
         "stiffness_step" => TaskKind::StiffnessStep,
         other => {
-            return Err(kind_field.error(format!(
-                "unknown task `{}`; expected {KINDS}",
-                quote(other)
-            )))
+            return Err(
+                kind_field.error(format!("unknown task `{}`; expected {KINDS}", quote(other)))
+            )
         }
     };
     let object_field = t.req("object")?;

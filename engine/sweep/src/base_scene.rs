@@ -186,9 +186,9 @@ fn set_in_value(slot: &mut Value, parts: &[&str], value: Value, key: &str) -> Re
     match slot {
         Value::Table(t) => set_in_table(t, parts, value, key),
         Value::Array(items) => {
-            let n = named_item(items, parts)
-                .map(|(_, n)| n)
-                .ok_or_else(|| format!("`{key}`: no item named `{}` in the base scene", parts[0]))?;
+            let n = named_item(items, parts).map(|(_, n)| n).ok_or_else(|| {
+                format!("`{key}`: no item named `{}` in the base scene", parts[0])
+            })?;
             let name = parts[..n].join(".");
             let item = items
                 .iter_mut()
@@ -200,53 +200,6 @@ fn set_in_value(slot: &mut Value, parts: &[&str], value: Value, key: &str) -> Re
             set_in_value(item, &parts[n..], value, key)
         }
         _ => Err(format!("`{key}`: a value, not a table, in the base scene")),
-    }
-}
-
-#[cfg(test)]
-mod key_tests {
-    use super::*;
-
-    fn doc() -> Table {
-        toml::from_str(
-            r#"
-            [robot]
-            urdf = "r.urdf"
-            [[objects]]
-            name = "peg.v2"
-            pose = { position_m = [0.1, 0.2, 0.3] }
-            mount = { type = "compliant", stiffness_n_m = 1e5 }
-            "#,
-        )
-        .unwrap_or_default()
-    }
-
-    #[test]
-    fn named_items_and_indices_are_reached() {
-        let mut d = doc();
-        let z = "objects.peg.v2.pose.position_m[2]";
-        assert_eq!(get_key(&d, z).and_then(Value::as_float), Some(0.3));
-        set_key(&mut d, z, Value::Float(0.5)).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(get_key(&d, z).and_then(Value::as_float), Some(0.5));
-        let k = "objects.peg.v2.mount.stiffness_n_m";
-        set_key(&mut d, k, Value::Float(2e5)).unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(get_key(&d, k).and_then(Value::as_float), Some(2e5));
-        set_key(&mut d, "robot.sensor.joint", Value::String("j".into()))
-            .unwrap_or_else(|e| panic!("{e}"));
-        assert!(get_key(&d, "robot.sensor.joint").is_some());
-    }
-
-    #[test]
-    fn missing_items_and_elements_are_errors() {
-        let mut d = doc();
-        let v = || Value::Float(1.0);
-        let e = set_key(&mut d, "objects.hole.pose.position_m[0]", v()).unwrap_err();
-        assert!(e.contains("no item named `hole`"), "{e}");
-        let e = set_key(&mut d, "objects.peg.v2.pose.position_m[3]", v()).unwrap_err();
-        assert!(e.contains("has 3 element(s), no [3]"), "{e}");
-        let e = set_key(&mut d, "objects.peg.v2.pose.position_m[x]", v()).unwrap_err();
-        assert!(e.contains("not an index"), "{e}");
-        assert!(get_key(&d, "objects.hole").is_none());
     }
 }
 
@@ -318,4 +271,51 @@ fn normalized(path: &Path) -> PathBuf {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod key_tests {
+    use super::*;
+
+    fn doc() -> Table {
+        toml::from_str(
+            r#"
+            [robot]
+            urdf = "r.urdf"
+            [[objects]]
+            name = "peg.v2"
+            pose = { position_m = [0.1, 0.2, 0.3] }
+            mount = { type = "compliant", stiffness_n_m = 1e5 }
+            "#,
+        )
+        .unwrap_or_default()
+    }
+
+    #[test]
+    fn named_items_and_indices_are_reached() {
+        let mut d = doc();
+        let z = "objects.peg.v2.pose.position_m[2]";
+        assert_eq!(get_key(&d, z).and_then(Value::as_float), Some(0.3));
+        set_key(&mut d, z, Value::Float(0.5)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(get_key(&d, z).and_then(Value::as_float), Some(0.5));
+        let k = "objects.peg.v2.mount.stiffness_n_m";
+        set_key(&mut d, k, Value::Float(2e5)).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(get_key(&d, k).and_then(Value::as_float), Some(2e5));
+        set_key(&mut d, "robot.sensor.joint", Value::String("j".into()))
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert!(get_key(&d, "robot.sensor.joint").is_some());
+    }
+
+    #[test]
+    fn missing_items_and_elements_are_errors() {
+        let mut d = doc();
+        let v = || Value::Float(1.0);
+        let e = set_key(&mut d, "objects.hole.pose.position_m[0]", v()).unwrap_err();
+        assert!(e.contains("no item named `hole`"), "{e}");
+        let e = set_key(&mut d, "objects.peg.v2.pose.position_m[3]", v()).unwrap_err();
+        assert!(e.contains("has 3 element(s), no [3]"), "{e}");
+        let e = set_key(&mut d, "objects.peg.v2.pose.position_m[x]", v()).unwrap_err();
+        assert!(e.contains("not an index"), "{e}");
+        assert!(get_key(&d, "objects.hole").is_none());
+    }
 }

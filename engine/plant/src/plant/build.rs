@@ -2,21 +2,20 @@
 //! moving (or sensor) joint, `<mimic>` couplings, the contact links' colliders, the world's
 //! objects (`[environment]`'s surface first), and the initial state.
 
+use super::objects::{object_bit, ROBOT_BIT};
 use super::rapier_parts::{
     axis_joint, configure_integration, contact_shape, free_joint, mass_properties, object_shape,
 };
-use super::objects::{object_bit, ROBOT_BIT};
 use super::{coordinate_axis, Actuated, Environment, Follower, Plant};
 use crate::assembly::Assembly;
 use crate::config::{check_config, PlantConfig, SensorJointConfig};
 use crate::convert::{pose_to_glam, vec_to_glam};
-use crate::objects::{environment_object, ObjectConfig};
 use crate::error::PlantError;
+use crate::objects::{environment_object, ObjectConfig};
 use crate::sensor::SensorJoint;
 use forcelab_model::{JointKind, RobotModel};
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
-
 
 impl Plant {
     /// Builds the plant. Inertias are taken from the model exactly; colliders carry no mass.
@@ -64,7 +63,10 @@ impl Plant {
     /// Sets the Coriolis treatment of the robot's and the compliant objects' multibodies.
     fn set_coriolis_treatment(&mut self, semi_implicit: bool) {
         let robot = self.robot_joint;
-        let objects = self.objects.iter().filter_map(|o| o.joint.map(|j| j.handle));
+        let objects = self
+            .objects
+            .iter()
+            .filter_map(|o| o.joint.map(|j| j.handle));
         let handles: Vec<MultibodyJointHandle> = robot.into_iter().chain(objects).collect();
         for handle in handles {
             if let Some((mb, _)) = self.world.multibody_joints.get_mut(handle) {

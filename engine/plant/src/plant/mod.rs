@@ -15,8 +15,8 @@
 
 use crate::assembly::Assembly;
 use crate::config::EnvironmentConfig;
-use crate::objects::ObjectConfig;
 use crate::convert::vec_from_glam;
+use crate::objects::ObjectConfig;
 use crate::sensor::SensorJoint;
 use forcelab_model::JointKind;
 use nalgebra::Vector3;

@@ -23,7 +23,12 @@ fn object_filter(touches: &Touches, names: &[&str]) -> u32 {
     names
         .iter()
         .enumerate()
-        .filter(|(_, n)| touches.objects.as_ref().is_none_or(|list| list.iter().any(|l| l == *n)))
+        .filter(|(_, n)| {
+            touches
+                .objects
+                .as_ref()
+                .is_none_or(|list| list.iter().any(|l| l == *n))
+        })
         .fold(0, |bits, (k, _)| bits | object_bit(k))
 }
 
@@ -99,9 +104,8 @@ impl Plant {
                 .insert_with_parent(collider, body, &mut self.world.bodies);
         let joint = match (&object.mount, anchor) {
             (Mount::Compliant(mount), Some(anchor)) => {
-                let frame1 = parent.map_or(Isometry3::identity(), |(_, p)| {
-                    p.inverse() * object.pose
-                });
+                let frame1 =
+                    parent.map_or(Isometry3::identity(), |(_, p)| p.inverse() * object.pose);
                 Some(self.insert_compliant_joint(object, mount, anchor, body, &frame1)?)
             }
             _ => None,
@@ -178,18 +182,15 @@ impl Plant {
             .ok_or_else(rejected)?;
         mb.forward_kinematics(&self.world.bodies, true);
         let first_dof = mb.link(link_id).map_or(0, |l| l.assembly_id());
-        let mut dof = first_dof;
-        for axis in 0..6 {
-            if !mount.free_axes[axis] {
-                continue;
-            }
+        let free = (0..6).filter(|a| mount.free_axes[*a]);
+        for (dof, axis) in (first_dof..).zip(free) {
             if let Some(link) = mb.link_mut(link_id) {
-                link.joint.set_spring(axis, mount.stiffness[axis], rest[axis]);
+                link.joint
+                    .set_spring(axis, mount.stiffness[axis], rest[axis]);
             }
             if let Some(d) = mb.damping_mut().get_mut(dof) {
                 *d = mount.damping[axis];
             }
-            dof += 1;
         }
         Ok(ObjectJoint {
             handle,
@@ -254,7 +255,11 @@ impl Plant {
             let Some(pair) = self.world.narrow_phase.contact_pair(*tool, object.collider) else {
                 continue;
             };
-            let sign = if pair.collider2 == object.collider { 1.0 } else { -1.0 };
+            let sign = if pair.collider2 == object.collider {
+                1.0
+            } else {
+                -1.0
+            };
             force += vec_from_glam(pair.total_impulse()) * sign;
             let Some(c1) = self.world.colliders.get(pair.collider1) else {
                 continue;

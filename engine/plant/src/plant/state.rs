@@ -82,9 +82,10 @@ impl Plant {
         ContactTruth {
             in_contact: impulse > 0.0,
             normal_force_n: impulse / self.dt_s(),
-            env_deflection_m: self.environment.as_ref().map_or(0.0, |env| {
-                -self.env_coordinate_m(env)
-            }),
+            env_deflection_m: self
+                .environment
+                .as_ref()
+                .map_or(0.0, |env| -self.env_coordinate_m(env)),
         }
     }
 

@@ -31,7 +31,8 @@ impl Plant {
     fn harden_springs(&mut self) {
         let dt_s = self.dt_s();
         for object in &self.objects {
-            let (Mount::Compliant(mount), Some(joint)) = (&object.config.mount, object.joint) else {
+            let (Mount::Compliant(mount), Some(joint)) = (&object.config.mount, object.joint)
+            else {
                 continue;
             };
             let Some((axis, law)) = mount.hardening else {
@@ -41,7 +42,9 @@ impl Plant {
                 continue;
             };
             let dof = joint.first_dof + mount.free_axes[..axis].iter().filter(|f| **f).count();
-            let q = mb.link(joint.link_id).map_or(0.0, |l| l.joint().coords()[axis]);
+            let q = mb
+                .link(joint.link_id)
+                .map_or(0.0, |l| l.joint().coords()[axis]);
             let qd = mb.generalized_velocity().get(dof).copied().unwrap_or(0.0);
             let (k, rest) = spring_segment(
                 mount.stiffness[axis],

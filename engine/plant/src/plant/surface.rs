@@ -45,7 +45,8 @@ impl Plant {
             env.config.damping_n_s_m,
             env.object,
         );
-        if let Some(Mount::Compliant(mount)) = self.objects.get_mut(object).map(|o| &mut o.config.mount)
+        if let Some(Mount::Compliant(mount)) =
+            self.objects.get_mut(object).map(|o| &mut o.config.mount)
         {
             mount.hardening = hardening.map(|h| (0, h));
         }
