@@ -4,9 +4,9 @@
 use crate::assembly::BodyMass;
 use crate::config::PlantConfig;
 use crate::convert::{pose_to_glam, vec_from_glam, vec_to_glam};
-use crate::objects::ObjectShape;
 use crate::environment::frame_with_x_along;
 use crate::error::PlantError;
+use crate::objects::ObjectShape;
 use forcelab_model::{Geometry, JointKind, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
@@ -28,6 +28,10 @@ pub(super) fn configure_integration(params: &mut IntegrationParameters, config: 
     // Penetration slop: the default (1 mm) is three orders of magnitude above a stiff sensor's
     // deflection; keep the allowed error well below the contact deflections we measure.
     params.normalized_allowed_linear_error = 1e-6;
+    // No contact recycling: Rapier keeps a pair's contact points while its relative pose drifts
+    // less than 5 cm (its default, for quasi-static scenes), so a tool sliding along a surface
+    // or an edge keeps the contact found where it started and feels a phantom surface there.
+    params.contact_recycling = false;
 }
 
 /// Rapier mass properties with the principal axes computed by nalgebra's symmetric eigen
@@ -113,7 +117,14 @@ pub(super) fn contact_shape(
 /// `[environment]` surface's), any other goes through [`mass_properties`].
 pub(super) fn object_mass_properties(mass: &BodyMass) -> MassProperties {
     let i = &mass.inertia_kg_m2;
-    let off_diagonal = [i[(0, 1)], i[(0, 2)], i[(1, 2)], i[(1, 0)], i[(2, 0)], i[(2, 1)]];
+    let off_diagonal = [
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 2)],
+        i[(1, 0)],
+        i[(2, 0)],
+        i[(2, 1)],
+    ];
     if off_diagonal.iter().all(|v| *v == 0.0) {
         MassProperties::new(
             vec_to_glam(&mass.com_m),
@@ -159,8 +170,8 @@ pub(super) fn object_shape(
                     bad("the mesh's convex hull is degenerate (flat or a line)".into())
                 })?
             } else {
-                let flags =
-                    TriMeshFlags::MERGE_DUPLICATE_VERTICES | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES;
+                let flags = TriMeshFlags::MERGE_DUPLICATE_VERTICES
+                    | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES;
                 ColliderBuilder::trimesh_with_flags(points, triangles.clone(), flags)
                     .map_err(|e| bad(format!("not a usable triangle mesh: {e}")))?
             }
