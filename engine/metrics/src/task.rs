@@ -1,5 +1,6 @@
 //! The metrics of `[task]`: each bundled task beyond the papers scored on its own figures,
 //! written as top-level keys of `summary.json` (`engine/runtime/SCHEMA.md`, "Task metrics").
+//! The tool point is `tool_point_m` in the frame of `robot.tool_link`.
 //!
 //! - `surface_following`: `normal_force_rms_error_n`, `normal_force_max_error_n` (the true
 //!   normal force on the object against `force_n` over the window, ticks in contact),
@@ -139,10 +140,11 @@ impl Metric for TaskMetric {
     fn tick(&mut self, row: &RowView<'_>) {
         let t = row.time_s();
         forward_kinematics(&self.model, row.true_q(), &mut self.local, &mut self.world);
+        let point = nalgebra::Point3::from(self.task.tool_point_m);
         let tool = self
             .sources
             .tool_link
-            .map(|l| self.world[l].translation.vector);
+            .map(|l| (self.world[l] * point).coords);
         let force = Self::value(row, self.sources.force);
         let touching = Self::value(row, self.sources.touching) > 0.5;
         if touching {

@@ -32,9 +32,9 @@ pub(crate) fn build_plant(scene: &Scene, prepared: &mut Prepared) -> Result<Plan
                 .error_at(
                     &key,
                     format!(
-                        "`{a}` and `{b}` start interpenetrating by {} mm: contact will push \
-                         them apart at the first step",
-                        number_text(depth_m * 1e3)
+                        "`{a}` and `{b}` start interpenetrating by {:.3} mm: contact will \
+                         push them apart at the first step",
+                        depth_m * 1e3
                     ),
                 )
                 .to_string(),

@@ -91,6 +91,7 @@ pub fn prepare(scene: &Scene) -> Result<Prepared, RunError> {
         scene,
         &model,
         &plant.initial_q,
+        &plant.objects,
     ));
     Ok(Prepared {
         nominal,

@@ -3,6 +3,7 @@
 
 use forcelab_devices::bounds::number_text;
 use forcelab_model::{Dynamics, JointKind, RobotModel};
+use forcelab_plant::{Mount, ObjectConfig};
 use forcelab_scene::{EventAction, Scene};
 use std::f64::consts::TAU;
 
@@ -24,9 +25,15 @@ struct Spring {
 
 /// The warnings of a scene whose springs oscillate in fewer than [`MIN_STEPS_PER_PERIOD`]
 /// physics steps: each located at its key and naming the physics step it would need.
-pub(crate) fn stiffness_warnings(scene: &Scene, model: &RobotModel, q0: &[f64]) -> Vec<String> {
+pub(crate) fn stiffness_warnings(
+    scene: &Scene,
+    model: &RobotModel,
+    q0: &[f64],
+    objects: &[ObjectConfig],
+) -> Vec<String> {
     let mut springs = environment_springs(scene);
     springs.extend(sensor_springs(scene, model, q0));
+    springs.extend(object_springs(scene, objects));
     springs
         .iter()
         .filter_map(|s| stiff_spring_warning(scene, s))
@@ -81,6 +88,30 @@ fn environment_springs(scene: &Scene) -> Vec<Spring> {
                 }));
             springs.extend(events.map(|(key, k)| spring(key, k)));
         }
+    }
+    springs
+}
+
+/// Each compliant object on the springs of its linear axes (its mass; rotations are left to
+/// the sensor's kind of check, their inertias being the object's own).
+fn object_springs(scene: &Scene, objects: &[ObjectConfig]) -> Vec<Spring> {
+    let mut springs = Vec::new();
+    for object in objects {
+        let Mount::Compliant(mount) = &object.mount else {
+            continue;
+        };
+        let Some(k) = scene.objects.iter().position(|o| o.name == object.name) else {
+            continue;
+        };
+        let linear = (0..3).filter(|a| mount.free_axes[*a]);
+        let stiffest = linear.map(|a| mount.stiffness[a]).fold(0.0, f64::max);
+        springs.push(Spring {
+            key: format!("objects[{k}].mount"),
+            stiffness: stiffest,
+            load: mount.mass.mass_kg,
+            units: ("N/m", "kg"),
+            what: "the object's",
+        });
     }
     springs
 }

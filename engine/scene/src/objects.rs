@@ -155,7 +155,8 @@ pub(crate) fn read_objects(field: &Field<'_>) -> Result<Vec<ObjectSpec>> {
     for item in &items {
         let object = read_object(item)?;
         if objects.iter().any(|o: &ObjectSpec| o.name == object.name) {
-            return Err(item.error(format!(
+            let name = item.table()?.req("name")?;
+            return Err(name.error(format!(
                 "a second object named `{}`: object names must be unique",
                 object.name
             )));

@@ -30,6 +30,9 @@ pub struct TaskSpec {
     /// `settle_band_rel`: the band around `force_n` a force settles into, relative
     /// (stiffness_step; default 0.1).
     pub settle_band_rel: f64,
+    /// `tool_point_m`: the point of the tool scored, in the frame of `robot.tool_link`, m
+    /// (default its origin; peg_in_hole: the peg's tip, surface_following: the path's point).
+    pub tool_point_m: [f64; 3],
 }
 
 /// What a task scores.
@@ -107,6 +110,9 @@ pub(crate) fn read_task(
         end_s,
         target_depth_m: t.number_in_or("target_depth_m", Bounds::POSITIVE.at_most(10.0), 0.01)?,
         settle_band_rel: t.number_in_or("settle_band_rel", Bounds::POSITIVE.at_most(1.0), 0.1)?,
+        tool_point_m: t
+            .opt_with("tool_point_m", |f| f.fixed(Bounds::within(10.0)))?
+            .unwrap_or([0.0; 3]),
     };
     t.finish()?;
     Ok(task)

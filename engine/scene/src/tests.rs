@@ -1726,3 +1726,204 @@ fn a_python_controller_is_named_by_module_and_class() {
         "both name the controller",
     );
 }
+
+/// One `[[objects]]` entry: a fixed 0.1 m box called `name`, with `extra` lines in its table.
+fn object(name: &str, extra: &str) -> String {
+    format!(
+        "\n[[objects]]\nname = \"{name}\"\n{extra}\n[objects.geometry]\nshape = \"box\"\n\
+         size_m = [0.1, 0.1, 0.1]\n[objects.mount]\ntype = \"fixed\"\n"
+    )
+}
+
+/// Asserts the error's key path, that its line is that of `line_text` in `text`, and that its
+/// message contains `needle`.
+fn assert_object_error(text: &str, key_path: &str, line_text: &str, needle: &str) {
+    let e = error(text);
+    assert_eq!(e.key_path, key_path, "{e}");
+    let lines: Vec<&str> = text.lines().collect();
+    let line = lines
+        .iter()
+        .rposition(|l| l.contains(line_text))
+        .map(|i| i + 1);
+    assert_eq!(Some(e.line), line, "{e}");
+    assert!(e.message.contains(needle), "`{needle}` not in: {e}");
+}
+
+#[test]
+fn objects_are_read_with_their_poses_mounts_and_masses() {
+    let text = with(&format!(
+        "{}{}",
+        object(
+            "table",
+            "[objects.pose]\nposition_m = [0.5, 0.0, 0.1]\nrpy_rad = [0.0, 0.0, 1.0]"
+        ),
+        "\n[[objects]]\nname = \"pad\"\nparent = \"table\"\ndensity_kg_m3 = 1100.0\n\
+         collides_with = [\"robot\"]\ncolor = [0.1, 0.2, 0.3]\n[objects.geometry]\n\
+         shape = \"cylinder\"\nradius_m = 0.02\nlength_m = 0.01\n[objects.mount]\n\
+         type = \"compliant\"\npreset = \"rubber_pad\"\naxes = [\"z\", \"rx\"]\n\
+         stiffness_nm_rad = 10.0\n"
+    ));
+    let s = scene(&text);
+    assert_eq!(s.objects.len(), 2);
+    let table = &s.objects[0];
+    assert_eq!(table.pose.position_m, [0.5, 0.0, 0.1]);
+    assert!((table.pose.rotation.angle() - 1.0).abs() < 1e-12);
+    let pad = &s.objects[1];
+    assert_eq!(pad.parent.as_deref(), Some("table"));
+    assert_eq!(pad.mass, Some(MassSpec::Density(1100.0)));
+    assert_eq!(pad.collides_with, Some(vec!["robot".to_string()]));
+    let MountSpec::Compliant(m) = &pad.mount else {
+        panic!("compliant: {:?}", pad.mount);
+    };
+    assert_eq!(m.free_axes, [false, false, true, true, false, false]);
+    assert_eq!(m.stiffness, [0.0, 0.0, 5e4, 10.0, 0.0, 0.0]);
+    assert_eq!(m.preset_mass_kg, Some(0.05));
+}
+
+#[test]
+fn bad_objects_are_errors_at_their_keys() {
+    let two = format!("{}{}", object("a", ""), object("a", ""));
+    assert_object_error(
+        &with(&two),
+        "objects[1].name",
+        "name = \"a\"",
+        "a second object named `a`",
+    );
+    let parent = object("a", "parent = \"nowhere\"");
+    assert_object_error(
+        &with(&parent),
+        "objects[0].parent",
+        "parent =",
+        "no object named `nowhere`",
+    );
+    let looped = format!(
+        "{}{}",
+        object("a", "parent = \"b\""),
+        object("b", "parent = \"a\"")
+    );
+    assert_object_error(
+        &with(&looped),
+        "objects[0].parent",
+        "parent = \"b\"",
+        "a loop of parents: a → b → a",
+    );
+    let name = object("bad name", "");
+    assert_object_error(
+        &with(&name),
+        "objects[0].name",
+        "name = \"bad name\"",
+        "letters, digits",
+    );
+    let touch = object("a", "collides_with = [\"ghost\"]");
+    assert_object_error(
+        &with(&touch),
+        "objects[0].collides_with",
+        "collides_with",
+        "`ghost`",
+    );
+    let mass = object("a", "mass_kg = 1.0");
+    assert_object_error(
+        &with(&mass),
+        "objects[0].mass_kg",
+        "mass_kg",
+        "only a `free` or `compliant`",
+    );
+    let free = object("a", "").replace("type = \"fixed\"", "type = \"free\"");
+    assert_object_error(
+        &with(&free),
+        "objects[0].mount",
+        "[objects.mount]",
+        "needs a mass",
+    );
+    let inertia = object(
+        "a",
+        "mass_kg = 1.0\ninertia_kg_m2 = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]",
+    )
+    .replace("type = \"fixed\"", "type = \"free\"");
+    assert_object_error(
+        &with(&inertia),
+        "objects[0].inertia_kg_m2",
+        "inertia_kg_m2",
+        "triangle inequality",
+    );
+    let indefinite = object(
+        "a",
+        "mass_kg = 1.0\ninertia_kg_m2 = [1.0, 1.0, 1.0, 2.0, 0.0, 0.0]",
+    )
+    .replace("type = \"fixed\"", "type = \"free\"");
+    assert_object_error(
+        &with(&indefinite),
+        "objects[0].inertia_kg_m2",
+        "inertia_kg_m2",
+        "not positive definite",
+    );
+    let nan = object("a", "").replace("size_m = [0.1, 0.1, 0.1]", "size_m = [0.1, nan, 0.1]");
+    assert_object_error(&with(&nan), "objects[0].geometry.size_m[1]", "size_m", "");
+    let degenerate =
+        object("a", "").replace("size_m = [0.1, 0.1, 0.1]", "size_m = [0.1, 0.0, 0.1]");
+    assert_object_error(
+        &with(&degenerate),
+        "objects[0].geometry.size_m[1]",
+        "size_m",
+        "",
+    );
+    let half = object("a", "density_kg_m3 = 1.0")
+        .replace(
+            "shape = \"box\"\nsize_m = [0.1, 0.1, 0.1]",
+            "shape = \"halfspace\"",
+        )
+        .replace("type = \"fixed\"", "type = \"free\"");
+    assert_object_error(
+        &with(&half),
+        "objects[0].mount",
+        "[objects.mount]",
+        "a halfspace",
+    );
+    let axes = object("a", "").replace(
+        "type = \"fixed\"",
+        "type = \"compliant\"\npreset = \"aluminium\"\naxes = [\"rx\", \"ry\"]",
+    );
+    assert_object_error(
+        &with(&axes),
+        "objects[0].mount.axes",
+        "axes =",
+        "two compliant rotations",
+    );
+    let path = object("a", "").replace(
+        "type = \"fixed\"",
+        "type = \"moving\"\npoints = [[1.0, 0.0, 0.0, 0.0], [0.5, 0.0, 0.0, 0.1]]",
+    );
+    assert_object_error(
+        &with(&path),
+        "objects[0].mount.points[1]",
+        "points =",
+        "must increase",
+    );
+    let env = format!(
+        "\n[environment]\npreset = \"aluminium\"\nsurface_point_m = [0.0, 0.0, 0.0]\n{}",
+        object("environment", "")
+    );
+    assert_object_error(
+        &with(&env),
+        "objects[0].name",
+        "name = \"environment\"",
+        "[environment]'s object",
+    );
+}
+
+#[test]
+fn a_task_names_one_of_the_objects() {
+    let ok = with(&format!(
+        "{}\n[task]\nkind = \"push_block\"\nobject = \"a\"\n",
+        object("a", "")
+    ));
+    let task = scene(&ok).task.unwrap_or_else(|| panic!("a task"));
+    assert_eq!(
+        (task.kind, task.force_n, task.end_s),
+        (TaskKind::PushBlock, 10.0, 2.0)
+    );
+    let bad = ok.replace("object = \"a\"", "object = \"b\"");
+    assert_object_error(&bad, "task.object", "object = \"b\"", "no object named `b`");
+    let kind = ok.replace("push_block", "juggle");
+    assert_object_error(&kind, "task.kind", "kind = \"juggle\"", "unknown task");
+}

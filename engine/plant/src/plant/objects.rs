@@ -10,6 +10,10 @@ use crate::objects::{CompliantMount, Mount, ObjectConfig, Touches};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::*;
 
+/// The least depth [`Plant::initial_overlaps`] reports, m: a block set on a table touches it
+/// within rounding.
+const MIN_OVERLAP_M: f64 = 1e-9;
+
 /// The robot's contact links' collision-group bit; object `k` has bit `k + 1`.
 pub(super) const ROBOT_BIT: u32 = 1;
 
@@ -289,8 +293,8 @@ impl Plant {
         impulse
     }
 
-    /// Objects whose shapes overlap the robot's contact links or each other at the start, with
-    /// the depth (m): `(first, second, depth)`, the robot named `robot`.
+    /// Objects whose shapes overlap the robot's contact links or each other at the start by more
+    /// than a nanometre, with the depth (m): `(first, second, depth)`, the robot named `robot`.
     pub fn initial_overlaps(&self) -> Vec<(String, String, f64)> {
         let mut found = Vec::new();
         let colliders = &self.world.colliders;
@@ -300,7 +304,7 @@ impl Plant {
                 return;
             };
             if let Ok(Some(c)) = rapier3d_f64::parry::query::contact(pa, sa, pb, sb, 0.0) {
-                if c.dist < 0.0 {
+                if c.dist < -MIN_OVERLAP_M {
                     found.push((names.0.to_string(), names.1.to_string(), -c.dist));
                 }
             }
