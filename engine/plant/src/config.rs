@@ -3,6 +3,7 @@
 
 use crate::error::PlantError;
 use crate::objects::{Attachment, ObjectConfig};
+use crate::springs::SpringHardening;
 use forcelab_model::RobotModel;
 use nalgebra::Vector3;
 
@@ -97,19 +98,6 @@ pub struct EnvironmentConfig {
     pub friction: f64,
     /// Piecewise-linear hardening of the spring beyond a compression (`None`: linear).
     pub hardening: Option<SpringHardening>,
-}
-
-/// A spring that hardens: with compression x (m, from the rest position under the surface's
-/// weight) the spring pushes back with k₁·x up to x = `depth_m`, and k₁·x_h + k₂·(x − x_h) beyond
-/// (k₁ the environment's stiffness, k₂ = `stiffness_n_m`; continuous at x_h). The scene's
-/// `hardening_depth_m` and `hardened_stiffness_n_m` (and the `bubble_sheet` preset's) are read
-/// straight into this type.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SpringHardening {
-    /// Compression x_h at which the spring hardens, m (> 0).
-    pub depth_m: f64,
-    /// Stiffness k₂ beyond it, N/m (> 0).
-    pub stiffness_n_m: f64,
 }
 
 /// Rejects configurations whose vectors do not match the model.

@@ -8,11 +8,15 @@
 //! A hardening spring (a bubble sheet that bottoms out on its block) is piecewise linear in the
 //! compression x = −q: k₁·x up to x_h, k₁·x_h + k₂·(x − x_h) beyond. Rapier's joint spring is
 //! linear, −k·(q − rest), and implicit; the plant puts the segment of the coming step in force
-//! before every step ([`spring_segment`]): stiffness k₂ and a rest coordinate shifted so that the
+//! before every step ([`crate::springs::spring_segment`]): stiffness k₂ and a rest coordinate shifted so that the
 //! force is continuous at x_h, the weight preload included.
 
-use crate::config::{EnvironmentConfig, SpringHardening};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use crate::assembly::BodyMass;
+use crate::config::EnvironmentConfig;
+use crate::objects::{
+    CompliantMount, Mount, ObjectConfig, ObjectShape, Touches, ENVIRONMENT_OBJECT,
+};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 
 /// Rotation whose x axis is `axis` (unit).
 pub fn frame_with_x_along(axis: &Vector3<f64>) -> UnitQuaternion<f64> {
@@ -42,30 +46,48 @@ pub fn spring_rest_m(env: &EnvironmentConfig, gravity_m_s2: &Vector3<f64>) -> f6
     }
 }
 
-/// The linear spring in force at compression `compression_m` (m, positive pressed in):
-/// (stiffness N/m, rest coordinate m) of `−k·(q − rest)` on the joint coordinate q = −x, for a
-/// spring of stiffness k₁ whose rest coordinate is `rest1_m` (the weight preload,
-/// [`spring_rest_m`]). Up to the hardening depth (or without hardening) that is (k₁, rest₁);
-/// beyond it k₂ and the rest at which k₂ gives the same force as k₁ at x_h, preload included:
-/// `k₂·(x + rest₂) = k₁·rest₁ + k₁·x_h + k₂·(x − x_h)`.
-pub fn spring_segment(
-    k1: f64,
-    rest1_m: f64,
-    hardening: Option<SpringHardening>,
-    compression_m: f64,
-) -> (f64, f64) {
-    match hardening {
-        Some(h) if compression_m > h.depth_m && h.stiffness_n_m > 0.0 => {
-            let k2 = h.stiffness_n_m;
-            (k2, (k1 * rest1_m + (k1 - k2) * h.depth_m) / k2)
-        }
-        _ => (k1, rest1_m),
+/// `[environment]` as an object: the surface body on its prismatic spring along the outward
+/// normal (the object frame's x), its box behind the surface (the frame's origin on it).
+pub fn environment_object(env: &EnvironmentConfig) -> ObjectConfig {
+    let half = env.size_m * 0.5;
+    let mut free_axes = [false; 6];
+    free_axes[0] = true;
+    let mut stiffness = [0.0; 6];
+    stiffness[0] = env.stiffness_n_m;
+    let mut damping = [0.0; 6];
+    damping[0] = env.damping_n_s_m;
+    ObjectConfig {
+        name: ENVIRONMENT_OBJECT.to_string(),
+        pose: anchor_pose(env),
+        parent: None,
+        shape: ObjectShape::Box {
+            half_extents_m: Vector3::new(half.z, half.x, half.y),
+        },
+        shape_origin: Isometry3::from_parts(
+            Translation3::new(-half.z, 0.0, 0.0),
+            UnitQuaternion::identity(),
+        ),
+        mount: Mount::Compliant(CompliantMount {
+            free_axes,
+            stiffness,
+            damping,
+            mass: BodyMass {
+                mass_kg: env.mass_kg,
+                com_m: Vector3::zeros(),
+                inertia_kg_m2: Matrix3::from_diagonal_element(1e-6),
+            },
+            hardening: env.hardening.map(|h| (0, h)),
+        }),
+        friction: env.friction,
+        restitution: 0.0,
+        touches: Touches::all(),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::springs::{spring_segment, SpringHardening};
 
     fn sheet(hardening: Option<SpringHardening>) -> EnvironmentConfig {
         EnvironmentConfig {
@@ -132,5 +154,29 @@ mod tests {
             let r = frame_with_x_along(&n);
             assert!((r * Vector3::x() - n).norm() < 1e-12, "{n:?}");
         }
+    }
+
+    #[test]
+    fn the_environment_is_a_box_on_its_normal() {
+        let env = EnvironmentConfig {
+            surface_point_m: Vector3::new(0.5, 0.0, 0.1),
+            surface_normal: Vector3::z(),
+            size_m: Vector3::new(0.2, 0.3, 0.05),
+            d0_m: 0.01,
+            stiffness_n_m: 5e6,
+            damping_n_s_m: 100.0,
+            mass_kg: 0.1,
+            friction: 0.3,
+            hardening: None,
+        };
+        let object = environment_object(&env);
+        // The surface frame's x is the normal; the box's top face is at its origin.
+        let top = object.pose * object.shape_origin * nalgebra::Point3::new(0.025, 0.0, 0.0);
+        assert!((top.coords - Vector3::new(0.5, 0.0, 0.11)).norm() < 1e-15);
+        let Mount::Compliant(m) = &object.mount else {
+            panic!("the environment is compliant");
+        };
+        assert_eq!(m.free_axes, [true, false, false, false, false, false]);
+        assert_eq!(m.stiffness[0], 5e6);
     }
 }

@@ -3,6 +3,7 @@
 //!
 //! - [`assembly`]: URDF links merged into rigid bodies across fixed joints, inertias exactly as
 //!   written, multibody joints built from the joint origins and axes.
+//! - [`springs`]: the hardening spring law the environment and compliant mounts share.
 //! - [`sensor`]: the compliant 6-axis F/T joint and the wrench transmitted through it.
 //! - [`environment`]: the surface body on a compliant prismatic spring-damper joint (linear, or
 //!   hardening beyond a compression).
@@ -24,10 +25,10 @@ pub mod error;
 pub mod objects;
 pub mod plant;
 pub mod sensor;
+pub mod springs;
 
 pub use config::{
-    EnvironmentConfig, PlantConfig, SensorJointConfig, SpringHardening, DEFAULT_SOLVER_ITERATIONS,
-    DEFAULT_SUBSTEPS,
+    EnvironmentConfig, PlantConfig, SensorJointConfig, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS,
 };
 pub use error::PlantError;
 pub use objects::{
@@ -35,3 +36,4 @@ pub use objects::{
     ENVIRONMENT_OBJECT, MAX_OBJECTS,
 };
 pub use plant::{shape_mass, ContactTruth, ObjectContact, Plant};
+pub use springs::SpringHardening;

@@ -3,12 +3,11 @@
 //!
 //! Every pose is in the world frame: the scene resolves parents before the plant sees them.
 //! `[environment]` is one of these: a box on a compliant mount along its outward normal
-//! ([`environment_object`]).
+//! ([`crate::environment::environment_object`]).
 
 use crate::assembly::BodyMass;
-use crate::config::{EnvironmentConfig, SpringHardening};
-use crate::environment::anchor_pose;
-use nalgebra::{Isometry3, Matrix3, Translation3, Vector3};
+use crate::springs::SpringHardening;
+use nalgebra::{Isometry3, Vector3};
 
 /// The name `[environment]`'s object goes by (in `summary.json`'s `contacts` table).
 pub const ENVIRONMENT_OBJECT: &str = "environment";
@@ -207,44 +206,6 @@ fn interpolate(times: &[f64], values: &[Vector3<f64>], t: f64) -> Option<Vector3
     Some(v0 + (v1 - v0) * ((t - t0) / (t1 - t0)))
 }
 
-/// `[environment]` as an object: the surface body on its prismatic spring along the outward
-/// normal (the object frame's x), its box behind the surface (the frame's origin on it).
-pub fn environment_object(env: &EnvironmentConfig) -> ObjectConfig {
-    let half = env.size_m * 0.5;
-    let mut free_axes = [false; 6];
-    free_axes[0] = true;
-    let mut stiffness = [0.0; 6];
-    stiffness[0] = env.stiffness_n_m;
-    let mut damping = [0.0; 6];
-    damping[0] = env.damping_n_s_m;
-    ObjectConfig {
-        name: ENVIRONMENT_OBJECT.to_string(),
-        pose: anchor_pose(env),
-        parent: None,
-        shape: ObjectShape::Box {
-            half_extents_m: Vector3::new(half.z, half.x, half.y),
-        },
-        shape_origin: Isometry3::from_parts(
-            Translation3::new(-half.z, 0.0, 0.0),
-            nalgebra::UnitQuaternion::identity(),
-        ),
-        mount: Mount::Compliant(CompliantMount {
-            free_axes,
-            stiffness,
-            damping,
-            mass: BodyMass {
-                mass_kg: env.mass_kg,
-                com_m: Vector3::zeros(),
-                inertia_kg_m2: Matrix3::from_diagonal_element(1e-6),
-            },
-            hardening: env.hardening.map(|h| (0, h)),
-        }),
-        friction: env.friction,
-        restitution: 0.0,
-        touches: Touches::all(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -277,29 +238,5 @@ mod tests {
         let quarter = path.position_at(&start, 0.5);
         let expected = 2.0 + 0.1 * ((std::f64::consts::PI / 2.0 + 0.3).sin() - 0.3f64.sin());
         assert!((quarter.y - expected).abs() < 1e-14);
-    }
-
-    #[test]
-    fn the_environment_is_a_box_on_its_normal() {
-        let env = EnvironmentConfig {
-            surface_point_m: Vector3::new(0.5, 0.0, 0.1),
-            surface_normal: Vector3::z(),
-            size_m: Vector3::new(0.2, 0.3, 0.05),
-            d0_m: 0.01,
-            stiffness_n_m: 5e6,
-            damping_n_s_m: 100.0,
-            mass_kg: 0.1,
-            friction: 0.3,
-            hardening: None,
-        };
-        let object = environment_object(&env);
-        // The surface frame's x is the normal; the box's top face is at its origin.
-        let top = object.pose * object.shape_origin * nalgebra::Point3::new(0.025, 0.0, 0.0);
-        assert!((top.coords - Vector3::new(0.5, 0.0, 0.11)).norm() < 1e-15);
-        let Mount::Compliant(m) = &object.mount else {
-            panic!("the environment is compliant");
-        };
-        assert_eq!(m.free_axes, [true, false, false, false, false, false]);
-        assert_eq!(m.stiffness[0], 5e6);
     }
 }

@@ -141,3 +141,12 @@ pub(crate) fn with_later(first: RunError, later: Result<(), RunError>) -> RunErr
         },
     }
 }
+
+/// The scene error at `key_path` (its line and column as the scene reader found them).
+pub(crate) fn mismatch(
+    scene: &forcelab_scene::Scene,
+    key_path: &str,
+    message: impl Into<String>,
+) -> RunError {
+    RunError::Scene(scene.error_at(key_path, message))
+}

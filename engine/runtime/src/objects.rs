@@ -2,8 +2,8 @@
 //! first), mesh files read and scaled, masses computed from densities, `collides_with` as the
 //! pairs that may touch. Every error is at the object's key in the scene.
 
+use crate::error::mismatch;
 use crate::error::RunError;
-use crate::setup::mismatch;
 use forcelab_model::RobotModel;
 use forcelab_plant::assembly::BodyMass;
 use forcelab_plant::{

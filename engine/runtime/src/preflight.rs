@@ -4,9 +4,10 @@
 
 use crate::actuation::Actuation;
 use crate::budget::ProcessorAccount;
+use crate::error::mismatch;
 use crate::error::RunError;
 use crate::sensing::Sensing;
-use crate::setup::{mismatch, Prepared};
+use crate::setup::Prepared;
 use forcelab_devices::bounds::number_text;
 use forcelab_host::ControllerInstance;
 use forcelab_model::Dynamics;

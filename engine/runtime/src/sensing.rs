@@ -4,8 +4,9 @@
 //! tick), and the host's velocity service (eq. 27). Each detail is off (ideal) unless the
 //! scene's `[sensors]` asks for it.
 
+use crate::error::mismatch;
 use crate::error::RunError;
-use crate::setup::{mismatch, Prepared};
+use crate::setup::Prepared;
 use forcelab_devices::force_torque::{
     world_from_sensor, ForceTorqueConfig, FtDelivery, FtSensor, Sgtoft, SgtoftConfig,
 };

@@ -2,7 +2,7 @@
 //! configuration and the controller's view of the robot. Checks everything the scene names
 //! against the robot, reporting the scene key and line.
 
-use crate::error::RunError;
+use crate::error::{mismatch, RunError};
 use forcelab_model::{parse_urdf, JointKind, LoadOptions, LoadedModel, ModelError, RobotModel};
 use forcelab_plant::{EnvironmentConfig, PlantConfig, SensorJointConfig};
 use forcelab_scene::Scene;
@@ -120,11 +120,6 @@ fn check_contact_collisions(scene: &Scene, loaded: &LoadedModel) -> Result<(), R
         }
     }
     Ok(())
-}
-
-/// The scene error at `key_path` (its line and column as the scene reader found them).
-pub(crate) fn mismatch(scene: &Scene, key_path: &str, message: impl Into<String>) -> RunError {
-    RunError::Scene(scene.error_at(key_path, message))
 }
 
 fn joint_list(model: &RobotModel) -> String {

@@ -3,8 +3,8 @@
 //! poses, then Rapier's step.
 
 use super::Plant;
-use crate::environment::spring_segment;
 use crate::objects::Mount;
+use crate::springs::spring_segment;
 use forcelab_model::JointKind;
 
 impl Plant {

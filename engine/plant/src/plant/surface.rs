@@ -2,11 +2,12 @@
 //! (stiffness and damping) and its hardening.
 
 use super::Plant;
-use crate::config::{check_hardening, SpringHardening};
+use crate::config::check_hardening;
 use crate::convert::pose_to_glam;
 use crate::environment::{anchor_pose, spring_rest_m};
 use crate::error::PlantError;
 use crate::objects::Mount;
+use crate::springs::SpringHardening;
 
 impl Plant {
     /// Moves the surface (its anchor) by `delta_m` along the outward normal, instantly.
