@@ -204,6 +204,30 @@ fn a_moving_object_follows_its_path() {
 }
 
 #[test]
+fn an_event_gives_a_moving_object_a_new_path_from_where_it_is() {
+    // A conveyor carries a box along x at 0.1 m/s; at 0.5 s an event reverses it at 0.2 m/s.
+    let mount = "type = \"moving\"\npoints = [[0.0, 0.0, 0.0, 0.0], [10.0, 1.0, 0.0, 0.0]]";
+    let objects = object_box("parcel", [1.0, 0.5, 0.3], [0.05, 0.05, 0.05], mount)
+        + "\n[[events]]\nat_s = 0.5\naction = \"set_object_motion\"\nobject = \"parcel\"\n\
+           points = [[0.0, 0.0, 0.0, 0.0], [1.0, -0.2, 0.0, 0.0]]\n";
+    let (_summary, log, _dir) = run(
+        "object_motion_event",
+        &arm_scene("conveyor", 1.0, 0.0, &objects),
+    );
+    let t = log.col("time_s");
+    let x = log.col("true_pose_parcel_x_m");
+    for (t, x) in t.iter().zip(&x) {
+        // The event applies at the first physics step at or after 0.5 s.
+        let expected = if *t <= 0.5 {
+            1.0 + 0.1 * t
+        } else {
+            1.05 - 0.2 * (t - 0.5)
+        };
+        assert!((x - expected).abs() < 2e-4, "t {t}: x {x} vs {expected}");
+    }
+}
+
+#[test]
 fn a_fixed_obj_mesh_bears_the_arm_like_the_box_it_meshes() {
     let dir = TempDir::new("mesh_cube");
     // A 0.2 × 0.2 × 0.05 m box as an OBJ of 12 triangles, centred on its frame.

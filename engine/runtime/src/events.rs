@@ -79,6 +79,12 @@ fn apply(
             }
         }
         EventAction::SetReference { name, profile } => references.set_profile(name, profile),
+        EventAction::SetObjectMotion { object, path } => plant
+            .set_object_motion(object, path.clone())
+            .map_err(|error| RunError::Plant {
+                file: scene.path.clone(),
+                error,
+            })?,
     }
     Ok(())
 }

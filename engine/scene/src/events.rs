@@ -47,6 +47,8 @@ pub(crate) struct EventRules<'r> {
     pub has_environment: bool,
     /// `set_reference` must name one of these.
     pub references: &'r [Reference],
+    /// `set_object_motion` must name a `moving` one of these.
+    pub objects: &'r [crate::ObjectSpec],
 }
 
 /// Reads `[[events]]`, sorted by time (stable).
@@ -61,7 +63,7 @@ pub(crate) fn read_events(field: &Field<'_>, rules: &EventRules<'_>) -> Result<V
 }
 
 /// The actions as written in scene files.
-const ACTIONS: &str = "move_surface, set_environment, set_reference";
+const ACTIONS: &str = "move_surface, set_environment, set_object_motion, set_reference";
 
 fn read_event(item: &Field<'_>, rules: &EventRules<'_>) -> Result<Event> {
     let mut t = item.table()?;
@@ -81,6 +83,7 @@ fn read_event(item: &Field<'_>, rules: &EventRules<'_>) -> Result<Event> {
             read_set_environment(&mut t, &action_field)?
         }
         "set_reference" => read_set_reference(&mut t, at_s, rules)?,
+        "set_object_motion" => read_set_object_motion(&mut t, &action_field, rules)?,
         other => {
             return Err(action_field.error(format!(
                 "unknown action `{}`; expected one of {ACTIONS}",
@@ -90,6 +93,39 @@ fn read_event(item: &Field<'_>, rules: &EventRules<'_>) -> Result<Event> {
     };
     t.finish()?;
     Ok(Event { at_s, action })
+}
+
+/// `set_object_motion`: `object` (a `moving` object) and its new path (`points`, or
+/// `amplitude_m` with `frequency_hz` and `phase_rad`, as the mount's).
+fn read_set_object_motion(
+    t: &mut Table<'_>,
+    action: &Field<'_>,
+    rules: &EventRules<'_>,
+) -> Result<EventAction> {
+    let field = t.req("object")?;
+    let name = field.nonempty_text()?;
+    let moving = |o: &&crate::ObjectSpec| matches!(o.mount, crate::MountSpec::Moving(_));
+    if !rules.objects.iter().filter(moving).any(|o| o.name == name) {
+        let known: Vec<&str> = rules
+            .objects
+            .iter()
+            .filter(moving)
+            .map(|o| o.name.as_str())
+            .collect();
+        return Err(field.error(format!(
+            "`{}` is not a moving object (moving objects: {})",
+            quote(name),
+            if known.is_empty() {
+                "none".to_string()
+            } else {
+                known.join(", ")
+            }
+        )));
+    }
+    Ok(EventAction::SetObjectMotion {
+        object: name.to_string(),
+        path: crate::objects::read_trajectory(t, action)?,
+    })
 }
 
 fn require_environment(action: &Field<'_>, rules: &EventRules<'_>) -> Result<()> {

@@ -135,6 +135,7 @@ fn read_scene(ctx: &Ctx<'_>, mut t: Table<'_>) -> Result<Scene, SceneError> {
         duration_s,
         has_environment: environment.is_some(),
         references: &references,
+        objects: &objects,
     };
     let events = t
         .opt_with("events", |f| read_events(f, &rules))?

@@ -331,6 +331,14 @@ pub enum EventAction {
         /// preset's when a preset is given, else the current one.
         hardening: Option<SpringHardening>,
     },
+    /// Gives a `moving` object a new path, from where it is at the event: the path's times
+    /// count from the event, its displacements from the object's position then.
+    SetObjectMotion {
+        /// The object (a `moving` one of `[[objects]]`).
+        object: String,
+        /// Its new path.
+        path: forcelab_plant::Trajectory,
+    },
     /// Replaces the profile of a reference channel.
     SetReference {
         /// The reference channel (defined in the scene).

@@ -465,7 +465,7 @@ fn hardening_axis(t: &mut Table<'_>, free: &[bool; 6]) -> Result<usize> {
 
 /// A moving mount's path: `points` (`[t_s, dx_m, dy_m, dz_m]` rows, displacements from the
 /// pose) or a periodic motion (`amplitude_m`, `frequency_hz`, `phase_rad`).
-fn read_trajectory(t: &mut Table<'_>, type_field: &Field<'_>) -> Result<Trajectory> {
+pub(crate) fn read_trajectory(t: &mut Table<'_>, type_field: &Field<'_>) -> Result<Trajectory> {
     if let Some(points) = t.opt("points") {
         let mut times_s = Vec::new();
         let mut positions_m = Vec::new();

@@ -1927,3 +1927,25 @@ fn a_task_names_one_of_the_objects() {
     let kind = ok.replace("push_block", "juggle");
     assert_object_error(&kind, "task.kind", "kind = \"juggle\"", "unknown task");
 }
+
+#[test]
+fn set_object_motion_needs_a_moving_object() {
+    let event = "\n[[events]]\nat_s = 0.5\naction = \"set_object_motion\"\nobject = \"a\"\n\
+                 amplitude_m = [0.0, 0.1, 0.0]\nfrequency_hz = 1.0\n";
+    let fixed = with(&format!("{}{event}", object("a", "")));
+    assert_object_error(
+        &fixed,
+        "events[0].object",
+        "object = \"a\"",
+        "not a moving object",
+    );
+    let moving = fixed.replace(
+        "type = \"fixed\"",
+        "type = \"moving\"\npoints = [[0.0, 0.0, 0.0, 0.0]]",
+    );
+    let s = scene(&moving);
+    assert!(matches!(
+        s.events[0].action,
+        EventAction::SetObjectMotion { .. }
+    ));
+}

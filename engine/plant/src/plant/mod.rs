@@ -108,6 +108,8 @@ struct ObjectBody {
     body: RigidBodyHandle,
     collider: ColliderHandle,
     joint: Option<ObjectJoint>,
+    /// When a moving object's path started, s (0, or the time it was last given one).
+    path_start_s: f64,
 }
 
 /// A Rapier world holding one robot (fixed base, reduced coordinates) and the objects beside it

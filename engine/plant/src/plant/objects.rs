@@ -6,7 +6,7 @@ use super::rapier_parts::{object_mass_properties, object_shape};
 use super::{ObjectBody, ObjectJoint, Plant};
 use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::PlantError;
-use crate::objects::{CompliantMount, Mount, ObjectConfig, Touches};
+use crate::objects::{CompliantMount, Mount, ObjectConfig, Touches, Trajectory};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d_f64::prelude::*;
 
@@ -119,6 +119,7 @@ impl Plant {
             body,
             collider,
             joint,
+            path_start_s: 0.0,
         })
     }
 
@@ -212,12 +213,32 @@ impl Plant {
                 continue;
             };
             let start = object.config.pose.translation.vector;
-            let position = path.position_at(&start, t_next_s);
+            let position = path.position_at(&start, t_next_s - object.path_start_s);
             if let Some(rb) = self.world.bodies.get_mut(object.body) {
                 let rotation = pose_to_glam(&object.config.pose).rotation;
                 rb.set_next_kinematic_position(Pose::from_parts(vec_to_glam(&position), rotation));
             }
         }
+    }
+
+    /// Gives the moving object `name` a new path from where it is now: the path's times count
+    /// from now, its displacements from its present position. An error for an object that is
+    /// not `moving`.
+    pub fn set_object_motion(&mut self, name: &str, path: Trajectory) -> Result<(), PlantError> {
+        let now_s = self.steps as f64 * self.dt_s();
+        let k = self
+            .objects
+            .iter()
+            .position(|o| o.config.name == name && matches!(o.config.mount, Mount::Moving(_)))
+            .ok_or_else(|| PlantError::InvalidValue(format!("no moving object `{name}`")))?;
+        let pose = self.object_pose(k);
+        let object = &mut self.objects[k];
+        if let Some(pose) = pose {
+            object.config.pose = pose;
+        }
+        object.config.mount = Mount::Moving(path);
+        object.path_start_s = now_s;
+        Ok(())
     }
 
     /// Number of objects in the world (`[environment]`'s first, if any).
