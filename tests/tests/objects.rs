@@ -262,6 +262,47 @@ fn a_fixed_obj_mesh_bears_the_arm_like_the_box_it_meshes() {
     assert!((fm - fb).abs() < 0.01 * fb, "mesh {fm} N vs box {fb} N");
 }
 
+#[test]
+fn a_mesh_that_is_not_a_mesh_is_an_error_at_its_key_and_overlaps_are_warned() {
+    let dir = TempDir::new("bad_mesh");
+    let junk = dir.write("part.obj", "this is no mesh\nv 1 2\n");
+    let object = format!(
+        "[[objects]]\nname = \"part\"\n[objects.geometry]\nshape = \"mesh\"\nfile = {}\n\
+         [objects.mount]\ntype = \"fixed\"\n",
+        toml_path(&junk)
+    );
+    let file = dir.write("scene.toml", &arm_scene("bad_mesh", 0.1, 0.0, &object));
+    let error = match run_scene_file(&file, &dir.join("out")) {
+        Ok(_) => panic!("a junk mesh ran"),
+        Err(e) => e.to_string(),
+    };
+    assert!(error.contains("objects[0].geometry.file"), "{error}");
+    assert!(
+        error.contains("part.obj") && error.contains("line 2"),
+        "{error}"
+    );
+    assert!(error.contains("scene.toml:"), "{error}");
+    // A box whose top is 1.96 mm above the tool tip (z = 0.1534 m): a warning naming both and
+    // the depth.
+    let overlap = object_box(
+        "bump",
+        [0.564, 0.0, 0.1284],
+        [0.05, 0.05, 0.05],
+        "type = \"fixed\"",
+    );
+    let (summary, _log, _d) = run("overlap", &arm_scene("overlap", 0.01, 0.0, &overlap));
+    let warning = summary
+        .warnings
+        .iter()
+        .find(|w| w.contains("interpenetrating"))
+        .unwrap_or_else(|| panic!("no overlap warning: {:?}", summary.warnings));
+    assert!(
+        warning.contains("`robot` and `bump`") && warning.contains("by 1.961 mm"),
+        "{warning}"
+    );
+    assert!(warning.contains("objects[0].pose"), "{warning}");
+}
+
 /// Runs the bundled task `name` (scenes/tasks/<name>.toml), its paths made absolute.
 fn run_task(name: &str) -> (serde_json::Value, TempDir) {
     let path = repo_path(&format!("scenes/tasks/{name}.toml"));

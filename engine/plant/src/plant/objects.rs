@@ -319,12 +319,22 @@ impl Plant {
     pub fn initial_overlaps(&self) -> Vec<(String, String, f64)> {
         let mut found = Vec::new();
         let colliders = &self.world.colliders;
-        let shape_of = |h: ColliderHandle| colliders.get(h).map(|c| (c.position(), c.shape()));
+        let bodies = &self.world.bodies;
+        // The pose from the parent body: before the first step a collider's own pose is still
+        // the one it was inserted at (the robot's zero configuration).
+        let shape_of = |h: ColliderHandle| {
+            let c = colliders.get(h)?;
+            let pose = match (c.parent(), c.position_wrt_parent()) {
+                (Some(parent), Some(local)) => *bodies.get(parent)?.position() * *local,
+                _ => *c.position(),
+            };
+            Some((pose, c.shape()))
+        };
         let mut check = |a: ColliderHandle, b: ColliderHandle, names: (&str, &str)| {
             let (Some((pa, sa)), Some((pb, sb))) = (shape_of(a), shape_of(b)) else {
                 return;
             };
-            if let Ok(Some(c)) = rapier3d_f64::parry::query::contact(pa, sa, pb, sb, 0.0) {
+            if let Ok(Some(c)) = rapier3d_f64::parry::query::contact(&pa, sa, &pb, sb, 0.0) {
                 if c.dist < -MIN_OVERLAP_M {
                     found.push((names.0.to_string(), names.1.to_string(), -c.dist));
                 }
