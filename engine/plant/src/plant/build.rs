@@ -4,7 +4,8 @@
 
 use super::objects::{object_bit, ROBOT_BIT};
 use super::rapier_parts::{
-    axis_joint, configure_integration, contact_shape, free_joint, mass_properties, object_shape,
+    axis_joint, configure_integration, contact_collider, contact_shape, free_joint,
+    mass_properties, object_shape,
 };
 use super::{coordinate_axis, Actuated, Environment, Follower, Plant};
 use crate::assembly::Assembly;
@@ -232,15 +233,8 @@ impl Plant {
                 .link_index(&a.link)
                 .ok_or_else(|| PlantError::UnknownLink(a.link.clone()))?;
             let pose = self.assembly.link_offset[l] * a.pose;
-            let collider = object_shape(&a.name, &a.shape, true)?
-                .position(pose_to_glam(&pose))
-                .density(0.0)
-                .friction(a.friction)
-                .friction_combine_rule(CoefficientCombineRule::Max)
-                .restitution(a.restitution)
-                .restitution_combine_rule(CoefficientCombineRule::Max)
-                .collision_groups(groups)
-                .build();
+            let shape = object_shape(&a.name, &a.shape, true)?;
+            let collider = contact_collider(shape, &pose, a.friction, a.restitution, groups);
             let body = self.bodies[self.assembly.link_body[l]];
             let h = self
                 .world

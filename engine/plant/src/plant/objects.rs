@@ -2,7 +2,7 @@
 //! free, or kinematic), its collider with the collision groups of the pairs that may touch, the
 //! kinematic objects' next poses, and each object's contact with the robot.
 
-use super::rapier_parts::{object_mass_properties, object_shape};
+use super::rapier_parts::{contact_collider, object_mass_properties, object_shape};
 use super::{ObjectBody, ObjectJoint, Plant};
 use crate::convert::{pose_from_glam, pose_to_glam, vec_from_glam, vec_to_glam};
 use crate::error::PlantError;
@@ -93,15 +93,14 @@ impl Plant {
         };
         let body = self.world.bodies.insert(builder.pose(pose));
         let moves = !matches!(object.mount, Mount::Fixed);
-        let collider = object_shape(&object.name, &object.shape, moves)?
-            .position(pose_to_glam(&object.shape_origin))
-            .density(0.0)
-            .friction(object.friction)
-            .friction_combine_rule(CoefficientCombineRule::Max)
-            .restitution(object.restitution)
-            .restitution_combine_rule(CoefficientCombineRule::Max)
-            .collision_groups(groups)
-            .build();
+        let shape = object_shape(&object.name, &object.shape, moves)?;
+        let collider = contact_collider(
+            shape,
+            &object.shape_origin,
+            object.friction,
+            object.restitution,
+            groups,
+        );
         let collider =
             self.world
                 .colliders

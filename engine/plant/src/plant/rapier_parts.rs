@@ -180,6 +180,27 @@ pub(super) fn object_shape(
     Ok(builder)
 }
 
+/// The collider of an object or an attachment: massless (the body's mass is given apart), at
+/// `pose` on its body, with its friction and restitution (a pair takes the larger of its two)
+/// and the collision groups of the pairs it may touch.
+pub(super) fn contact_collider(
+    shape: ColliderBuilder,
+    pose: &Isometry3<f64>,
+    friction: f64,
+    restitution: f64,
+    groups: InteractionGroups,
+) -> Collider {
+    shape
+        .position(pose_to_glam(pose))
+        .density(0.0)
+        .friction(friction)
+        .friction_combine_rule(CoefficientCombineRule::Max)
+        .restitution(restitution)
+        .restitution_combine_rule(CoefficientCombineRule::Max)
+        .collision_groups(groups)
+        .build()
+}
+
 /// Mass properties of `shape` filled with `density_kg_m3`, about its centre of mass, object axes
 /// (a mesh as its convex hull): for objects whose mass the scene gives as a density.
 pub fn shape_mass(shape: &ObjectShape, density_kg_m3: f64) -> Result<BodyMass, PlantError> {
