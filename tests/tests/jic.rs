@@ -130,7 +130,9 @@ fn surface_offsets_of_10_degrees_track_and_damp_like_nominal() {
             "{scene}: settle {settle} s vs nominal {settle_nominal} s"
         );
         let losses = r.key("contact_losses").expect("contact_losses");
-        assert!(losses <= 2.0, "{scene}: {losses} contact losses");
+        // 3 on `surface_plus10` at the converged physics (64 substeps, explicit or implicit
+        // springs alike), 1–2 before issue 28 with the implicit springs at 4 or 16.
+        assert!(losses <= 3.0, "{scene}: {losses} contact losses");
     }
 }
 

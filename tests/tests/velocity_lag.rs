@@ -10,7 +10,11 @@ fn lag_for_window(n: usize) -> (f64, f64, f64) {
     let urdf = forcelab_tests::toml_path(&repo_path("robots/dd_arm_ii/dd_arm_ii.urdf"));
     let text = text
         .replace("\"../../robots/dd_arm_ii/dd_arm_ii.urdf\"", &urdf)
-        .replace("window = 3", &format!("window = {n}"));
+        // n on the arm joints that carry the force axis's velocity; the wrist keeps 3: its
+        // rotational damping on a 10-cycle difference makes the tool's roll unstable (j6 past
+        // 50 rad/s at 2.4 s, at 4 and at 64 substeps alike), which before issue 28 only the
+        // implicit springs' numerical damping of the sensor joint had hidden.
+        .replace("window = 3", &format!("window = [{n}, {n}, {n}, 3]"));
     let dir = TempDir::new(&format!("velocity_lag_{n}"));
     let scene = dir.write("scene.toml", &text);
     let report =
@@ -34,7 +38,9 @@ fn differenced_velocity_lag_grows_with_n_and_matches_the_group_delay() {
     let mut previous = 0.0;
     for n in [3, 5, 10] {
         let (lag, expected, f) = lag_for_window(n);
-        assert!((expected - n as f64 * period / 2.0).abs() < 1e-12);
+        // The effective window weighs each joint's share of the axis velocity: the wrist's
+        // (window 3) is about 1e-8 of it here.
+        assert!((expected - n as f64 * period / 2.0).abs() < 1e-6 * expected);
         assert!(
             (lag - expected).abs() < 0.2 * expected,
             "n = {n}: lag {lag} vs {expected}"

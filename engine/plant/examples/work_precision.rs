@@ -136,6 +136,7 @@ fn run_plant(
         substeps,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis,
+        springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
         initial_qd: vec![0.0; model.dof],

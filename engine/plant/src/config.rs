@@ -23,6 +23,8 @@ pub struct PlantConfig {
     /// (Rapier's semi-implicit treatment) instead of evaluating them at each substep's start
     /// (`false`, explicit: semi-implicit Euler, half the error; BENCHMARKS.md, "Coriolis").
     pub semi_implicit_coriolis: bool,
+    /// How the compliant joints' springs are integrated (BENCHMARKS.md, "Springs").
+    pub springs: SpringIntegration,
     /// Gravity in the world (= robot base) frame, m/s².
     pub gravity_m_s2: Vector3<f64>,
     /// Initial joint positions in the model's dof order, rad or m.
@@ -45,6 +47,35 @@ pub struct PlantConfig {
     pub objects: Vec<ObjectConfig>,
     /// Shapes the robot's links carry beside their URDF collisions (contact geometry).
     pub attachments: Vec<Attachment>,
+}
+
+/// How the plant integrates the springs of its compliant joints (the sensor joint's six axes,
+/// the compliant mounts, the environment's), per multibody (`timing.springs`). Damping is
+/// integrated implicitly either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SpringIntegration {
+    /// Explicit (the force at the substep's start: symplectic Euler, no numerical damping) in
+    /// each multibody whose spring modes the substep resolves, implicit in the others: the
+    /// default. A multibody's springs are explicit when `h·ω̂ ≤ 1.5` (three quarters of
+    /// symplectic Euler's stability limit), with `h` the substep and `ω̂` its highest
+    /// spring-mode angular frequency (the largest eigenvalue of `M⁻¹·K`, a hardening spring at
+    /// its hardest segment), found when the plant is built and when a stiffness changes.
+    #[default]
+    Auto,
+    /// Implicit everywhere (backward Euler at the substep's end position: stable at any
+    /// stiffness, with a numerical damping ratio of about `h·ω/2` on each spring mode): Rapier's
+    /// own treatment, forcelab's before issue 28.
+    Implicit,
+}
+
+impl SpringIntegration {
+    /// The scene-file spelling (`"auto"`, `"implicit"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Implicit => "implicit",
+        }
+    }
 }
 
 /// Rapier's default substeps per physics step, forcelab's default too (`timing.substeps`: the

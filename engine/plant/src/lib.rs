@@ -28,12 +28,15 @@ pub mod sensor;
 pub mod springs;
 
 pub use config::{
-    EnvironmentConfig, PlantConfig, SensorJointConfig, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS,
+    EnvironmentConfig, PlantConfig, SensorJointConfig, SpringIntegration,
+    DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS,
 };
 pub use error::PlantError;
 pub use objects::{
     Attachment, CompliantMount, Mount, ObjectConfig, ObjectShape, Touches, Trajectory,
     ENVIRONMENT_OBJECT, MAX_OBJECTS,
 };
-pub use plant::{shape_mass, ContactTruth, ObjectContact, Plant};
+pub use plant::{
+    shape_mass, ContactTruth, ObjectContact, Plant, SpringChoice, EXPLICIT_SPRING_LIMIT,
+};
 pub use springs::SpringHardening;

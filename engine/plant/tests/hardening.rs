@@ -76,6 +76,7 @@ fn config(hardening: Option<SpringHardening>) -> PlantConfig {
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         semi_implicit_coriolis: false,
+        springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
         initial_q: vec![0.0],
         initial_qd: vec![0.0],
@@ -202,4 +203,55 @@ fn hardening_is_set_while_running_and_checked() {
     assert!(Plant::new(&slider(), &cfg).is_err());
     cfg.environment = config(None).environment;
     assert!(Plant::new(&slider(), &cfg).is_ok());
+}
+
+/// The treatment of the environment's spring (`[timing] springs`): explicit while the substep
+/// resolves it, implicit beyond, a hardening spring judged at its hard segment; implicit
+/// everywhere on request. A spring too stiff for the substep still rests stably.
+#[test]
+fn the_spring_treatment_follows_the_stiffest_segment() {
+    let treatment = |hardening, springs| {
+        let mut cfg = config(hardening);
+        cfg.springs = springs;
+        let plant = Plant::new(&slider(), &cfg).expect("plant");
+        let choice = plant.spring_choices()[0].clone();
+        assert_eq!(choice.name, "environment");
+        (choice.explicit, choice.h_omega)
+    };
+    let auto = forcelab_plant::SpringIntegration::Auto;
+    // k₁ = 500 N/m on 0.2 kg: ω = 50 rad/s, h = 25 µs.
+    let (explicit, h_omega) = treatment(None, auto);
+    assert!(explicit);
+    assert!((h_omega - 2.5e-5 * 50.0).abs() < 1e-9, "{h_omega}");
+    // Hardened to 2e6 N/m: ω ≈ 3162 rad/s, h·ω ≈ 0.079, still resolved.
+    assert!(treatment(sheet(), auto).0);
+    // Hardened to 2e10 N/m: h·ω ≈ 7.9, implicit.
+    let rock = Some(SpringHardening {
+        depth_m: DEPTH_M,
+        stiffness_n_m: 2.0e10,
+    });
+    let (explicit, h_omega) = treatment(rock, auto);
+    assert!(!explicit && h_omega > 7.0, "{h_omega}");
+    let implicit = forcelab_plant::SpringIntegration::Implicit;
+    assert!(!treatment(None, implicit).0);
+}
+
+#[test]
+fn a_spring_too_stiff_for_the_substep_is_implicit_and_stable() {
+    let mut cfg = config(None);
+    if let Some(env) = cfg.environment.as_mut() {
+        env.stiffness_n_m = 2.0e10;
+    }
+    let mut plant = Plant::new(&slider(), &cfg).expect("plant");
+    assert!(!plant.spring_choices()[0].explicit);
+    plant.set_joint_efforts(&[-(5.0 - SLIDER_KG * G)]);
+    for _ in 0..5_000 {
+        plant.step();
+    }
+    let x = plant.contact().env_deflection_m;
+    // 5 N plus the surface's own weight preload, on 2e10 N/m: a fraction of a nanometre.
+    assert!(x.is_finite() && x.abs() < 1e-8, "deflection {x} m");
+    // The event path chooses again: back to a soft surface, explicit.
+    plant.set_surface_material(K1, 3.0);
+    assert!(plant.spring_choices()[0].explicit);
 }

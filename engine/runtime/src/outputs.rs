@@ -7,6 +7,18 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
+/// One multibody's spring treatment in `manifest.json` (`spring_treatment`).
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SpringTreatment {
+    /// `robot`, or the compliant object's name.
+    pub name: String,
+    /// `"explicit"` or `"implicit"`.
+    pub treatment: &'static str,
+    /// The substep times the bound of its highest spring mode's angular frequency (explicit
+    /// up to 1 under `springs = "auto"`).
+    pub h_omega: f64,
+}
+
 /// `manifest.json`: what exactly was run.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Manifest {
@@ -44,6 +56,10 @@ pub struct Manifest {
     pub solver_iterations: usize,
     /// How the velocity-product forces are integrated (`timing.coriolis`).
     pub coriolis: &'static str,
+    /// How the compliant joints' springs are integrated (`timing.springs`).
+    pub springs: &'static str,
+    /// The treatment each multibody with springs got when the plant was built.
+    pub spring_treatment: Vec<SpringTreatment>,
     /// How long one controller step may take before the supervising process kills the run,
     /// s: `controller.max_step_ms`, else the default (see `step_deadline_source`).
     pub step_deadline_s: f64,

@@ -279,6 +279,7 @@ fn plant_config(
         substeps: scene.timing.substeps,
         solver_iterations: scene.timing.solver_iterations,
         semi_implicit_coriolis: scene.timing.coriolis == forcelab_scene::Coriolis::SemiImplicit,
+        springs: scene.timing.springs,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,

@@ -20,7 +20,7 @@ use crate::events::EventCursor;
 use crate::object_truth::ObjectTruth;
 use crate::observer::{Interruption, Quiet, RunObserver, StepView};
 use crate::options::{output_dir, GivenController, RunOptions, RunReport, StepDeadline};
-use crate::outputs::{remove_stale_outputs, sha256_bytes, write_json, Manifest};
+use crate::outputs::{remove_stale_outputs, sha256_bytes, write_json, Manifest, SpringTreatment};
 use crate::preflight::{build_devices, build_plant, Devices};
 use crate::recorder::RunLog;
 use crate::references::References;
@@ -202,7 +202,7 @@ impl Simulation {
             &ObjectTruth::logged(&plant),
         );
         check_plot_channels(scene, &layout)?;
-        let manifest = manifest(scene, &prepared, plugin, &layout);
+        let manifest = manifest(scene, &prepared, plugin, &layout, &plant);
         write_json(&out_dir.join("manifest.json"), &manifest)?;
         let log = RunLog::create(out_dir.join("log.csv"), layout)?;
         let tool = ToolAxis::new(prepared.robot.tool_link, &plant);
@@ -764,6 +764,7 @@ fn manifest(
     prepared: &Prepared,
     plugin: PluginIdentity,
     layout: &Layout,
+    plant: &Plant,
 ) -> Manifest {
     Manifest {
         forcelab_version: env!("CARGO_PKG_VERSION").into(),
@@ -783,6 +784,16 @@ fn manifest(
         substeps: scene.timing.substeps,
         solver_iterations: scene.timing.solver_iterations,
         coriolis: scene.timing.coriolis.name(),
+        springs: scene.timing.springs.name(),
+        spring_treatment: plant
+            .spring_choices()
+            .iter()
+            .map(|c| SpringTreatment {
+                name: c.name.clone(),
+                treatment: if c.explicit { "explicit" } else { "implicit" },
+                h_omega: c.h_omega,
+            })
+            .collect(),
         step_deadline_s: StepDeadline::of(scene).seconds,
         step_deadline_source: StepDeadline::of(scene).source(),
         channels: layout.channels.clone(),

@@ -103,6 +103,8 @@ pub struct Timing {
     pub solver_iterations: usize,
     /// How the plant integrates the velocity-product forces (`timing.coriolis`).
     pub coriolis: Coriolis,
+    /// How the plant integrates the compliant joints' springs (`timing.springs`).
+    pub springs: forcelab_plant::SpringIntegration,
     /// Compute latency: when the command of a tick is applied.
     pub latency: forcelab_devices::latency::LatencySpec,
 }

@@ -1663,32 +1663,65 @@ fn solver_iterations_default_to_rapier_s_and_are_checked() {
     );
 }
 
-#[test]
-fn coriolis_defaults_to_explicit_and_is_checked() {
-    use crate::Coriolis;
-    assert_eq!(scene(BASE).timing.coriolis, Coriolis::Explicit);
+/// A `[timing]` key of two named treatments: absent is `default`, each name reads as its
+/// value, `bad` and a number are errors at the key (line 6, column `column`).
+fn check_treatment_key<T: PartialEq + std::fmt::Debug>(
+    key: &str,
+    read: impl Fn(&Scene) -> T,
+    (default, other): ((&str, T), (&str, T)),
+    (bad, column, message): (&str, usize, &str),
+) {
+    assert_eq!(read(&scene(BASE)), default.1);
     let with = |value: &str| {
         BASE.replace(
             "control_rate_hz = 1000.0",
-            &format!("control_rate_hz = 1000.0\ncoriolis = {value}"),
+            &format!("control_rate_hz = 1000.0\n{key} = {value}"),
         )
     };
+    assert_eq!(read(&scene(&with(&format!("\"{}\"", other.0)))), other.1);
     assert_eq!(
-        scene(&with("\"semi_implicit\"")).timing.coriolis,
-        Coriolis::SemiImplicit
+        read(&scene(&with(&format!("\"{}\"", default.0)))),
+        default.1
     );
-    assert_eq!(
-        scene(&with("\"explicit\"")).timing.coriolis,
-        Coriolis::Explicit
+    let at = format!("timing.{key}");
+    assert_error(&with(&format!("\"{bad}\"")), 6, column, &at, message);
+    assert_error(&with("1"), 6, column, &at, "a string");
+}
+
+#[test]
+fn coriolis_defaults_to_explicit_and_is_checked() {
+    use crate::Coriolis;
+    check_treatment_key(
+        "coriolis",
+        |s| s.timing.coriolis,
+        (
+            ("explicit", Coriolis::Explicit),
+            ("semi_implicit", Coriolis::SemiImplicit),
+        ),
+        (
+            "implicit",
+            12,
+            "unknown coriolis treatment `implicit`; expected \"explicit\" (the default) or \"semi_implicit\"",
+        ),
     );
-    assert_error(
-        &with("\"implicit\""),
-        6,
-        12,
-        "timing.coriolis",
-        "unknown coriolis treatment `implicit`; expected \"explicit\" (the default) or \"semi_implicit\"",
+}
+
+#[test]
+fn springs_default_to_auto_and_are_checked() {
+    use forcelab_plant::SpringIntegration;
+    check_treatment_key(
+        "springs",
+        |s| s.timing.springs,
+        (
+            ("auto", SpringIntegration::Auto),
+            ("implicit", SpringIntegration::Implicit),
+        ),
+        (
+            "explicit",
+            11,
+            "unknown spring treatment `explicit`; expected \"auto\" (the default) or \"implicit\"",
+        ),
     );
-    assert_error(&with("1"), 6, 12, "timing.coriolis", "a string");
 }
 
 #[test]

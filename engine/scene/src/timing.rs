@@ -1,6 +1,6 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
-use forcelab_plant::{DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS};
+use forcelab_plant::{SpringIntegration, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS};
 
 use crate::model::{Coriolis, Timing};
 use crate::ranges::{
@@ -61,17 +61,25 @@ fn read_count(
     Ok(n as usize)
 }
 
-/// `timing.coriolis`: `"explicit"` (default) or `"semi_implicit"`.
-fn read_coriolis(table: &mut Table<'_>) -> Result<Coriolis> {
-    let Some(field) = table.opt("coriolis") else {
-        return Ok(Coriolis::default());
+/// One of two named treatments at `key` (`what` in the error): `(default, other)`, each with
+/// its scene-file spelling; the default when the key is absent.
+fn read_treatment<T: Copy>(
+    table: &mut Table<'_>,
+    key: &'static str,
+    what: &str,
+    (default, other): ((&str, T), (&str, T)),
+) -> Result<T> {
+    let Some(field) = table.opt(key) else {
+        return Ok(default.1);
     };
     match field.text()? {
-        "explicit" => Ok(Coriolis::Explicit),
-        "semi_implicit" => Ok(Coriolis::SemiImplicit),
-        other => Err(field.error(format!(
-            "unknown coriolis treatment `{}`; expected \"explicit\" (the default) or \"semi_implicit\"",
-            crate::error::quote(other)
+        name if name == default.0 => Ok(default.1),
+        name if name == other.0 => Ok(other.1),
+        name => Err(field.error(format!(
+            "unknown {what} `{}`; expected \"{}\" (the default) or \"{}\"",
+            crate::error::quote(name),
+            default.0,
+            other.0
         ))),
     }
 }
@@ -112,7 +120,27 @@ pub(crate) fn read_timing(
     }
     let substeps = read_substeps(&mut table)?;
     let solver_iterations = read_solver_iterations(&mut table)?;
-    let coriolis = read_coriolis(&mut table)?;
+    let coriolis = read_treatment(
+        &mut table,
+        "coriolis",
+        "coriolis treatment",
+        (
+            (Coriolis::Explicit.name(), Coriolis::Explicit),
+            (Coriolis::SemiImplicit.name(), Coriolis::SemiImplicit),
+        ),
+    )?;
+    let springs = read_treatment(
+        &mut table,
+        "springs",
+        "spring treatment",
+        (
+            (SpringIntegration::Auto.name(), SpringIntegration::Auto),
+            (
+                SpringIntegration::Implicit.name(),
+                SpringIntegration::Implicit,
+            ),
+        ),
+    )?;
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;
     table.finish()?;
     Ok(Timing {
@@ -123,6 +151,7 @@ pub(crate) fn read_timing(
         substeps,
         solver_iterations,
         coriolis,
+        springs,
         latency,
     })
 }

@@ -44,6 +44,8 @@ impl Plant {
             environment: None,
             objects: Vec::with_capacity(config.objects.len() + 1),
             tool_colliders: Vec::new(),
+            spring_integration: config.springs,
+            spring_choices: Vec::new(),
             steps: 0,
         };
         plant.insert_joints(model, config.sensor.as_ref())?;
@@ -55,10 +57,11 @@ impl Plant {
                 config: env.clone(),
                 object: 0,
             });
-            plant.set_surface_material(env.stiffness_n_m, env.damping_n_s_m);
+            plant.apply_surface_material(env.stiffness_n_m, env.damping_n_s_m);
         }
         plant.set_initial_state(model, config);
         plant.set_coriolis_treatment(config.semi_implicit_coriolis);
+        plant.choose_spring_treatment();
         Ok(plant)
     }
 

@@ -9,12 +9,13 @@
 //! - `step`: the physics step ([`Plant::step`]), applying the joint efforts as torques;
 //! - `objects`: the world's objects: bodies, colliders and collision groups, compliant joints,
 //!   kinematic trajectories, contact with the robot;
+//! - `spring_treatment`: explicit or implicit springs, per multibody;
 //! - `surface`: changing the environment between steps (move it, its material, its hardening);
 //! - `state`: reading ground truth: joint positions and velocities, poses, the sensor wrench,
 //!   contact truth, energy.
 
 use crate::assembly::Assembly;
-use crate::config::EnvironmentConfig;
+use crate::config::{EnvironmentConfig, SpringIntegration};
 use crate::convert::vec_from_glam;
 use crate::objects::ObjectConfig;
 use crate::sensor::SensorJoint;
@@ -25,12 +26,14 @@ use rapier3d_f64::prelude::*;
 mod build;
 mod objects;
 mod rapier_parts;
+mod spring_treatment;
 mod state;
 mod step;
 mod surface;
 
 pub use objects::ObjectContact;
 pub use rapier_parts::shape_mass;
+pub use spring_treatment::{SpringChoice, EXPLICIT_SPRING_LIMIT};
 
 /// Ground truth about the tool–environment contact after the last step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -127,6 +130,8 @@ pub struct Plant {
     environment: Option<Environment>,
     objects: Vec<ObjectBody>,
     tool_colliders: Vec<ColliderHandle>,
+    spring_integration: SpringIntegration,
+    spring_choices: Vec<SpringChoice>,
     steps: u64,
 }
 

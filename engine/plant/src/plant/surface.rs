@@ -56,8 +56,15 @@ impl Plant {
         Ok(())
     }
 
-    /// Changes the surface's stiffness (N/m, k₁ of a hardening spring) and damping (N·s/m).
+    /// Changes the surface's stiffness (N/m, k₁ of a hardening spring) and damping (N·s/m),
+    /// and chooses its spring treatment again.
     pub fn set_surface_material(&mut self, stiffness_n_m: f64, damping_n_s_m: f64) {
+        self.apply_surface_material(stiffness_n_m, damping_n_s_m);
+        self.choose_spring_treatment();
+    }
+
+    /// Sets the surface's stiffness and damping on its object and its joint.
+    pub(super) fn apply_surface_material(&mut self, stiffness_n_m: f64, damping_n_s_m: f64) {
         let gravity = self.gravity();
         let Some(env) = self.environment.as_mut() else {
             return;
