@@ -14,8 +14,8 @@ pub struct SpringTreatment {
     pub name: String,
     /// `"explicit"` or `"implicit"`.
     pub treatment: &'static str,
-    /// The substep times the bound of its highest spring mode's angular frequency (explicit
-    /// up to 1 under `springs = "auto"`).
+    /// The substep times its highest spring mode's angular frequency (explicit up to
+    /// [`forcelab_plant::EXPLICIT_SPRING_LIMIT`] under `springs = "auto"`).
     pub h_omega: f64,
 }
 
