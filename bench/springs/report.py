@@ -1,6 +1,8 @@
-"""Tables of bench/springs/run.sh: per case, each substep count and spring treatment, the
-measured figure, its error against the 32-substep "auto" run, and the wall time per simulated
-second. Usage: report.py OUT_DIR (the sweeps' parent). Writes OUT_DIR/results.json."""
+"""Tables of bench/springs/run.sh (and bench/second_order/run.sh): per case, each substep count
+and treatment, the measured figure, its error against the 32-substep run of the reference
+treatment, and the wall time per simulated second. Usage: report.py OUT_DIR [AXIS REFERENCE]
+(the sweeps' parent; the treatment's sweep axis, default timing.springs, and its reference
+value, default auto). Writes OUT_DIR/results.json."""
 
 import csv
 import json
@@ -32,6 +34,9 @@ def figures(run: Path) -> dict:
 
 def main() -> None:
     out = Path(sys.argv[1])
+    axis = sys.argv[2] if len(sys.argv) > 2 else "timing.springs"
+    reference = sys.argv[3] if len(sys.argv) > 3 else "auto"
+    name = axis.split(".")[-1]
     results = {}
     for case, keys in [
         ("press", ["held_force_n", "peak_contact_force_n"]),
@@ -42,15 +47,15 @@ def main() -> None:
         with open(out / case / "sweep.csv", newline="") as f:
             for row in csv.DictReader(f):
                 run = out / case / "runs" / row["id"]
-                runs[(int(row["timing.substeps"]), row["timing.springs"])] = figures(run)
-        ref = runs[(32, "auto")]
-        print(f"\n{case} (reference: 32 substeps, auto)\n")
-        print("| substeps | springs | " + " | ".join(f"{k} (error)" for k in keys)
+                runs[(int(row["timing.substeps"]), row[axis])] = figures(run)
+        ref = runs[(32, reference)]
+        print(f"\n{case} (reference: 32 substeps, {reference})\n")
+        print(f"| substeps | {name} | " + " | ".join(f"{k} (error)" for k in keys)
               + " | contact losses | wall s / sim s | steps/s |")
         print("|---|---|" + "---:|" * (len(keys) + 3))
-        for (n, springs), fig in sorted(runs.items()):
+        for (n, treatment), fig in sorted(runs.items()):
             cells = [f"{fig[k]:.5g} ({fig[k] - ref[k]:+.3g})" for k in keys]
-            print(f"| {n} | {springs} | " + " | ".join(cells)
+            print(f"| {n} | {treatment} | " + " | ".join(cells)
                   + f" | {fig['contact_losses']} | {fig['wall_s_per_sim_s']:.3f} | {fig['steps_per_s']:,.0f} |")
         results[case] = {f"{n}/{s}": fig for (n, s), fig in runs.items()}
     (out / "results.json").write_text(json.dumps(results, indent=1))

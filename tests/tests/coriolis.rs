@@ -1,8 +1,8 @@
 //! `[timing] coriolis` reaches Rapier: the DD Arm II swinging under joint PD (velocities large
 //! enough for the Coriolis and gyroscopic forces to matter) runs differently with
-//! `"explicit"` (the default) and `"semi_implicit"`; the two converge towards each other as
-//! the substeps shrink (both are first-order in the substep); `manifest.json` records the
-//! treatment; an unknown value is a scene error at its line.
+//! `"explicit"` (the default), `"midpoint"` and `"semi_implicit"`; they converge towards each
+//! other as the substeps shrink; `manifest.json` records the treatment; an unknown value is a
+//! scene error at its line.
 
 use forcelab_tests::{
     dd_arm_hold_scene, forcelab_check, forcelab_run, max_abs_diff, read_manifest, Csv, TempDir,
@@ -37,7 +37,7 @@ fn run(dir: &TempDir, coriolis: Option<&str>, substeps: u32) -> Vec<f64> {
 }
 
 #[test]
-fn explicit_and_semi_implicit_differ_and_converge_to_each_other() {
+fn the_treatments_differ_and_converge_to_each_other() {
     let dir = TempDir::new("coriolis");
     let default = run(&dir, None, 4);
     let explicit_4 = run(&dir, Some("explicit"), 4);
@@ -46,6 +46,7 @@ fn explicit_and_semi_implicit_differ_and_converge_to_each_other() {
         0.0,
         "the default is explicit"
     );
+    let midpoint_4 = run(&dir, Some("midpoint"), 4);
     let semi_4 = run(&dir, Some("semi_implicit"), 4);
     let explicit_16 = run(&dir, Some("explicit"), 16);
     let semi_16 = run(&dir, Some("semi_implicit"), 16);
@@ -62,6 +63,16 @@ fn explicit_and_semi_implicit_differ_and_converge_to_each_other() {
     assert!(
         gap_16 < 0.5 * gap_4,
         "no convergence: {gap_4:.3e} at 4 substeps, {gap_16:.3e} at 16"
+    );
+    // Midpoint against explicit: the staggering of the logged velocities (h/2·q̈) and the
+    // explicit step's first-order error, both shrinking with the substep.
+    let midpoint_16 = run(&dir, Some("midpoint"), 16);
+    let staggered_4 = max_abs_diff(&midpoint_4, &explicit_4);
+    let staggered_16 = max_abs_diff(&midpoint_16, &explicit_16);
+    eprintln!("max |Δq̇| midpoint − explicit: {staggered_4:.3e} rad/s at 4 substeps, {staggered_16:.3e} at 16");
+    assert!(
+        staggered_4 > 1e-9 && staggered_16 < 0.5 * staggered_4,
+        "midpoint against explicit: {staggered_4:.3e} at 4 substeps, {staggered_16:.3e} at 16"
     );
 }
 

@@ -28,7 +28,7 @@ fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f6
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q.to_vec(),
@@ -158,7 +158,7 @@ fn rnea_hold_torques_keep_a_moving_arm_at_constant_velocity() {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
@@ -223,7 +223,7 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: nalgebra::Vector3::zeros(),
         initial_q: vec![0.0],
@@ -248,5 +248,102 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
         ((inertia - ixx) / ixx).abs() < 1e-9,
         "the plant turns link6 about its axis with inertia {inertia:.6e} kg·m², the URDF says Ixx = {ixx:.6e} (Iyy = Izz = {:.6e})",
         model.links[1].inertial.as_ref().map_or(f64::NAN, |i| i.inertia_kg_m2[(1, 1)])
+    );
+}
+
+/// 0.3 s of free fall of the DD Arm II (zero torque, no joint limits) at the default step and
+/// substeps with `coriolis`; returns the final joint positions.
+fn plant_free_fall(
+    model: &RobotModel,
+    q0: &[f64; 6],
+    coriolis: forcelab_plant::Coriolis,
+) -> [f64; 6] {
+    let config = PlantConfig {
+        dt_s: DT_S,
+        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
+        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
+        coriolis,
+        springs: forcelab_plant::SpringIntegration::Auto,
+        gravity_m_s2: model.gravity_m_s2,
+        initial_q: q0.to_vec(),
+        initial_qd: vec![0.0; 6],
+        joint_dynamics: false,
+        damping_scale: 1.0,
+        friction_scale: 1.0,
+        sensor: None,
+        contact_links: vec![],
+        environment: None,
+        objects: Vec::new(),
+        attachments: Vec::new(),
+    };
+    let mut plant = Plant::new(model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+    plant.set_joint_efforts(&[0.0; 6]);
+    for _ in 0..FALL_STEPS {
+        plant.step();
+    }
+    let mut q = [0.0; 6];
+    plant.joint_positions(&mut q);
+    q
+}
+
+/// Steps of [`plant_free_fall`] (0.3 s).
+const FALL_STEPS: usize = 3000;
+
+/// The same fall by classical RK4 on `forcelab-model`'s dynamics (CRBA mass matrix, RNEA bias),
+/// at a tenth of the plant's step.
+fn rk4_free_fall(model: &RobotModel, q0: &[f64; 6]) -> [f64; 6] {
+    let mut dynamics = Dynamics::new(model);
+    let mut qdd = |q: &[f64; 6], qd: &[f64; 6]| -> [f64; 6] {
+        let mut mass = nalgebra::DMatrix::zeros(6, 6);
+        dynamics.mass_matrix(model, q, &mut mass);
+        let mut bias = [0.0; 6];
+        dynamics.inverse_dynamics(model, q, qd, &[0.0; 6], &mut bias);
+        let rhs = nalgebra::DVector::from_iterator(6, bias.iter().map(|b| -b));
+        let x = mass.cholesky().expect("positive definite").solve(&rhs);
+        std::array::from_fn(|i| x[i])
+    };
+    let h = DT_S / 10.0;
+    let add = |a: &[f64; 6], b: &[f64; 6], s: f64| -> [f64; 6] {
+        std::array::from_fn(|i| a[i] + s * b[i])
+    };
+    let (mut q, mut qd) = (*q0, [0.0; 6]);
+    for _ in 0..FALL_STEPS * 10 {
+        let (k1q, k1v) = (qd, qdd(&q, &qd));
+        let (q2, v2) = (add(&q, &k1q, h / 2.0), add(&qd, &k1v, h / 2.0));
+        let (k2q, k2v) = (v2, qdd(&q2, &v2));
+        let (q3, v3) = (add(&q, &k2q, h / 2.0), add(&qd, &k2v, h / 2.0));
+        let (k3q, k3v) = (v3, qdd(&q3, &v3));
+        let (q4, v4) = (add(&q, &k3q, h), add(&qd, &k3v, h));
+        let (k4q, k4v) = (v4, qdd(&q4, &v4));
+        q = std::array::from_fn(|i| {
+            q[i] + h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i])
+        });
+        qd = std::array::from_fn(|i| {
+            qd[i] + h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i])
+        });
+    }
+    q
+}
+
+#[test]
+fn midpoint_free_motion_is_far_closer_to_rk4_than_explicit() {
+    let mut model = dd_arm();
+    model.gravity_m_s2 = nalgebra::Vector3::new(0.0, 0.0, -9.81);
+    for joint in &mut model.joints {
+        joint.lower = f64::NEG_INFINITY;
+        joint.upper = f64::INFINITY;
+    }
+    let q0 = [0.1, 0.35, -1.92, 0.2, 0.3, 0.1];
+    let reference = rk4_free_fall(&model, &q0);
+    let error = |c| forcelab_tests::max_abs_diff(&plant_free_fall(&model, &q0, c), &reference);
+    let explicit = error(forcelab_plant::Coriolis::Explicit);
+    let midpoint = error(forcelab_plant::Coriolis::Midpoint);
+    println!(
+        "0.3 s free fall against RK4: explicit {explicit:.3e} rad, midpoint {midpoint:.3e} rad"
+    );
+    // Measured over 1 s (bench/second_order): 5.8e-3 rad explicit, 3.8e-7 rad midpoint.
+    assert!(
+        midpoint < 1e-5 && midpoint < 0.01 * explicit,
+        "midpoint {midpoint:.3e} rad against explicit {explicit:.3e} rad"
     );
 }

@@ -16,7 +16,7 @@
 //! `bench/work_precision/run.sh`; not part of CI.
 
 use forcelab_model::{load_urdf, Dynamics, LoadOptions, RobotModel};
-use forcelab_plant::{Plant, PlantConfig};
+use forcelab_plant::{Coriolis, Plant, PlantConfig};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -25,9 +25,19 @@ use std::time::Instant;
 const DURATION_S: f64 = 1.0;
 /// Steps per simulated second of the plant: 10 200 is the scenes' default 98.04 µs step.
 const PLANT_STEPS: [u32; 5] = [2550, 5100, 10200, 20400, 40800];
-/// Rapier substeps per step and Coriolis treatment (semi-implicit or not) of the convergence
-/// study (`timing.substeps`, `timing.coriolis`; 4 substeps, explicit, is the default).
-const CONFIGS: [(usize, bool); 5] = [(1, false), (2, false), (4, false), (8, false), (4, true)];
+/// Rapier substeps per step and Coriolis treatment of the convergence study
+/// (`timing.substeps`, `timing.coriolis`; 4 substeps, midpoint, is the default).
+const CONFIGS: [(usize, Coriolis); 9] = [
+    (1, Coriolis::Midpoint),
+    (2, Coriolis::Midpoint),
+    (4, Coriolis::Midpoint),
+    (8, Coriolis::Midpoint),
+    (1, Coriolis::Explicit),
+    (2, Coriolis::Explicit),
+    (4, Coriolis::Explicit),
+    (8, Coriolis::Explicit),
+    (4, Coriolis::SemiImplicit),
+];
 /// Reference: RK4 at a tenth of the default step.
 const REFERENCE_STEPS: u32 = 102_000;
 /// Initial joint positions j1…j6, rad: a non-singular pose (elbow bent, wrist off its j5 = 0
@@ -129,13 +139,13 @@ fn run_plant(
     model: &RobotModel,
     q0: &[f64],
     steps: u32,
-    (substeps, semi_implicit_coriolis): (usize, bool),
+    (substeps, coriolis): (usize, Coriolis),
 ) -> Result<(Vec<f64>, Vec<f64>, f64), String> {
     let config = PlantConfig {
         dt_s: DURATION_S / f64::from(steps),
         substeps,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis,
+        coriolis,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
@@ -211,14 +221,14 @@ fn main() -> Result<(), String> {
 
     // Every case once per round, the rounds one after another: on a shared machine a slow
     // spell then costs each case one of its repeats, not all of them.
-    let cases: Vec<(usize, bool, u32)> = CONFIGS
+    let cases: Vec<(usize, Coriolis, u32)> = CONFIGS
         .iter()
-        .flat_map(|&(substeps, semi)| PLANT_STEPS.iter().map(move |&n| (substeps, semi, n)))
+        .flat_map(|&(substeps, c)| PLANT_STEPS.iter().map(move |&n| (substeps, c, n)))
         .collect();
     let mut results = Vec::with_capacity(cases.len());
     for round in 0..repeats.max(1) {
-        for (i, &(substeps, semi_implicit, steps)) in cases.iter().enumerate() {
-            let (q, qd, wall_s) = run_plant(&model, &q0, steps, (substeps, semi_implicit))?;
+        for (i, &(substeps, coriolis, steps)) in cases.iter().enumerate() {
+            let (q, qd, wall_s) = run_plant(&model, &q0, steps, (substeps, coriolis))?;
             if round == 0 {
                 results.push((q, qd, wall_s));
             } else if let Some(best) = results.get_mut(i) {
@@ -227,12 +237,8 @@ fn main() -> Result<(), String> {
         }
     }
     let mut runs = Vec::new();
-    for (&(substeps, semi_implicit, steps), (q, qd, wall_s)) in cases.iter().zip(results) {
-        let coriolis = if semi_implicit {
-            "semi-implicit"
-        } else {
-            "explicit"
-        };
+    for (&(substeps, treatment, steps), (q, qd, wall_s)) in cases.iter().zip(results) {
+        let coriolis = treatment.name();
         {
             let err = max_abs_diff(&q, &q_ref);
             let drift = (ode.energy_j(&q, &qd) - e0) / e0.abs();
@@ -247,7 +253,7 @@ fn main() -> Result<(), String> {
                  \"substeps\": {substeps}, \"coriolis\": \"{coriolis}\", \"dt_s\": {:.9e}, \"steps\": {steps}, \
                  \"max_err_rad\": {err:.6e}, \"wall_s_per_sim_s\": {:.6e}, \
                  \"energy_drift_rel\": {drift:.6e}, \"q_final\": {}}}",
-                if substeps == forcelab_plant::DEFAULT_SUBSTEPS && !semi_implicit {
+                if substeps == forcelab_plant::DEFAULT_SUBSTEPS && treatment == Coriolis::default() {
                     ", default"
                 } else {
                     ""

@@ -19,10 +19,8 @@ pub struct PlantConfig {
     /// Gauss–Seidel iterations of the constraint solver per substep
     /// (`IntegrationParameters::num_internal_pgs_iterations`; Rapier's default is 1).
     pub solver_iterations: usize,
-    /// Linearize the Coriolis, centrifugal and gyroscopic forces into the acceleration's matrix
-    /// (Rapier's semi-implicit treatment) instead of evaluating them at each substep's start
-    /// (`false`, explicit: semi-implicit Euler, half the error; BENCHMARKS.md, "Coriolis").
-    pub semi_implicit_coriolis: bool,
+    /// How free motion and its velocity-product forces are integrated in each substep.
+    pub coriolis: Coriolis,
     /// How the compliant joints' springs are integrated (BENCHMARKS.md, "Springs").
     pub springs: SpringIntegration,
     /// Gravity in the world (= robot base) frame, m/s².
@@ -47,6 +45,41 @@ pub struct PlantConfig {
     pub objects: Vec<ObjectConfig>,
     /// Shapes the robot's links carry beside their URDF collisions (contact geometry).
     pub attachments: Vec<Attachment>,
+}
+
+/// How the plant integrates free motion in each substep: its velocity-product (Coriolis,
+/// centrifugal and gyroscopic) forces and the staggering of the velocities (`timing.coriolis`;
+/// BENCHMARKS.md, "Coriolis" and "Second-order free motion"), in the robot's and the compliant
+/// objects' multibodies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coriolis {
+    /// At the substep's start velocities, the acceleration solved with the mass matrix
+    /// (semi-implicit Euler, as MuJoCo's `Euler`): first order, its energy drifting; the
+    /// default.
+    #[default]
+    Explicit,
+    /// Störmer–Verlet (leapfrog): the velocities staggered half a substep behind the positions
+    /// (a half kick on the first substep) and the velocity-product forces evaluated at the
+    /// midpoint velocity `v + h/2·a`: second order in free motion (the 1 s free fall of the DD
+    /// Arm II 3.8e-7 rad from RK4 at the default step, against 5.8e-3), 10–20 % more per
+    /// substep; through an impact no better than first order, with a larger error than
+    /// `Explicit` at few substeps (BENCHMARKS.md, "Second-order free motion").
+    Midpoint,
+    /// Linearized in the velocities into the acceleration's matrix (Rapier's own treatment):
+    /// more damping of fast rotations, about twice the explicit error, and a second,
+    /// non-symmetric factorization per substep.
+    SemiImplicit,
+}
+
+impl Coriolis {
+    /// The scene-file spelling (`"explicit"`, `"midpoint"`, `"semi_implicit"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Explicit => "explicit",
+            Self::Midpoint => "midpoint",
+            Self::SemiImplicit => "semi_implicit",
+        }
+    }
 }
 
 /// How the plant integrates the springs of its compliant joints (the sensor joint's six axes,

@@ -75,7 +75,7 @@ fn config(hardening: Option<SpringHardening>) -> PlantConfig {
         dt_s: DT,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
         initial_q: vec![0.0],

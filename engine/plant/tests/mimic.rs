@@ -30,7 +30,7 @@ fn config(q: [f64; 2], dt_s: f64) -> PlantConfig {
         dt_s,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: Vector3::new(0.0, 0.0, -9.81),
         initial_q: q.to_vec(),

@@ -87,7 +87,7 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
         dt_s,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        semi_implicit_coriolis: false,
+        coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
         gravity_m_s2: gravity,
         initial_q: vec![0.0; dof],

@@ -278,7 +278,7 @@ fn plant_config(
         dt_s: scene.timing.physics_dt_s,
         substeps: scene.timing.substeps,
         solver_iterations: scene.timing.solver_iterations,
-        semi_implicit_coriolis: scene.timing.coriolis == forcelab_scene::Coriolis::SemiImplicit,
+        coriolis: scene.timing.coriolis,
         springs: scene.timing.springs,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,

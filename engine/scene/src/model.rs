@@ -59,29 +59,8 @@ pub struct Scene {
     pub locations: crate::Locations,
 }
 
-/// How the plant integrates the velocity-product (Coriolis, centrifugal and gyroscopic) forces
-/// of the robot's multibody in each substep (`timing.coriolis`; BENCHMARKS.md, "Coriolis").
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Coriolis {
-    /// Evaluated at the substep's start velocities; the acceleration is solved with the mass
-    /// matrix (semi-implicit Euler, as MuJoCo's `Euler`): the default.
-    #[default]
-    Explicit,
-    /// Linearized in the velocities into the acceleration's matrix (Rapier's own treatment):
-    /// more damping of fast rotations, about twice the integration error, and a second,
-    /// non-symmetric factorization per substep.
-    SemiImplicit,
-}
-
-impl Coriolis {
-    /// The scene-file spelling (`"explicit"`, `"semi_implicit"`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Explicit => "explicit",
-            Self::SemiImplicit => "semi_implicit",
-        }
-    }
-}
+/// How the plant integrates free motion and its velocity-product forces (`timing.coriolis`).
+pub use forcelab_plant::Coriolis;
 
 /// Control rate and the physics step that divides it.
 #[derive(Debug, Clone, Copy, PartialEq)]

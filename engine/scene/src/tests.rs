@@ -1663,12 +1663,12 @@ fn solver_iterations_default_to_rapier_s_and_are_checked() {
     );
 }
 
-/// A `[timing]` key of two named treatments: absent is `default`, each name reads as its
-/// value, `bad` and a number are errors at the key (line 6, column `column`).
-fn check_treatment_key<T: PartialEq + std::fmt::Debug>(
+/// A `[timing]` key of named treatments: absent is `default`, each name reads as its value,
+/// `bad` and a number are errors at the key (line 6, column `column`).
+fn check_treatment_key<T: PartialEq + std::fmt::Debug + Copy>(
     key: &str,
     read: impl Fn(&Scene) -> T,
-    (default, other): ((&str, T), (&str, T)),
+    (default, others): ((&str, T), &[(&str, T)]),
     (bad, column, message): (&str, usize, &str),
 ) {
     assert_eq!(read(&scene(BASE)), default.1);
@@ -1678,7 +1678,9 @@ fn check_treatment_key<T: PartialEq + std::fmt::Debug>(
             &format!("control_rate_hz = 1000.0\n{key} = {value}"),
         )
     };
-    assert_eq!(read(&scene(&with(&format!("\"{}\"", other.0)))), other.1);
+    for other in others {
+        assert_eq!(read(&scene(&with(&format!("\"{}\"", other.0)))), other.1);
+    }
     assert_eq!(
         read(&scene(&with(&format!("\"{}\"", default.0)))),
         default.1
@@ -1696,12 +1698,15 @@ fn coriolis_defaults_to_explicit_and_is_checked() {
         |s| s.timing.coriolis,
         (
             ("explicit", Coriolis::Explicit),
-            ("semi_implicit", Coriolis::SemiImplicit),
+            &[
+                ("midpoint", Coriolis::Midpoint),
+                ("semi_implicit", Coriolis::SemiImplicit),
+            ],
         ),
         (
             "implicit",
             12,
-            "unknown coriolis treatment `implicit`; expected \"explicit\" (the default) or \"semi_implicit\"",
+            "unknown coriolis treatment `implicit`; expected \"explicit\" (the default), \"midpoint\" or \"semi_implicit\"",
         ),
     );
 }
@@ -1714,7 +1719,7 @@ fn springs_default_to_auto_and_are_checked() {
         |s| s.timing.springs,
         (
             ("auto", SpringIntegration::Auto),
-            ("implicit", SpringIntegration::Implicit),
+            &[("implicit", SpringIntegration::Implicit)],
         ),
         (
             "explicit",

@@ -67,21 +67,27 @@ fn read_treatment<T: Copy>(
     table: &mut Table<'_>,
     key: &'static str,
     what: &str,
-    (default, other): ((&str, T), (&str, T)),
+    (default, others): ((&str, T), &[(&str, T)]),
 ) -> Result<T> {
     let Some(field) = table.opt(key) else {
         return Ok(default.1);
     };
-    match field.text()? {
-        name if name == default.0 => Ok(default.1),
-        name if name == other.0 => Ok(other.1),
-        name => Err(field.error(format!(
-            "unknown {what} `{}`; expected \"{}\" (the default) or \"{}\"",
-            crate::error::quote(name),
-            default.0,
-            other.0
-        ))),
+    let name = field.text()?;
+    if let Some((_, value)) = std::iter::once(&default)
+        .chain(others)
+        .find(|(spelling, _)| *spelling == name)
+    {
+        return Ok(*value);
     }
+    let mut expected = format!("\"{}\" (the default)", default.0);
+    for (i, (spelling, _)) in others.iter().enumerate() {
+        let joint = if i + 1 == others.len() { " or" } else { "," };
+        expected.push_str(&format!("{joint} \"{spelling}\""));
+    }
+    Err(field.error(format!(
+        "unknown {what} `{}`; expected {expected}",
+        crate::error::quote(name)
+    )))
 }
 
 /// Reads and checks `[timing]` for a scene of `duration_s` (read from `duration`): at least
@@ -126,7 +132,10 @@ pub(crate) fn read_timing(
         "coriolis treatment",
         (
             (Coriolis::Explicit.name(), Coriolis::Explicit),
-            (Coriolis::SemiImplicit.name(), Coriolis::SemiImplicit),
+            &[
+                (Coriolis::Midpoint.name(), Coriolis::Midpoint),
+                (Coriolis::SemiImplicit.name(), Coriolis::SemiImplicit),
+            ],
         ),
     )?;
     let springs = read_treatment(
@@ -135,10 +144,10 @@ pub(crate) fn read_timing(
         "spring treatment",
         (
             (SpringIntegration::Auto.name(), SpringIntegration::Auto),
-            (
+            &[(
                 SpringIntegration::Implicit.name(),
                 SpringIntegration::Implicit,
-            ),
+            )],
         ),
     )?;
     let latency = crate::realism::read_latency(&mut table, control_period_s)?;

@@ -9,7 +9,7 @@ use super::rapier_parts::{
 };
 use super::{coordinate_axis, Actuated, Environment, Follower, Plant};
 use crate::assembly::Assembly;
-use crate::config::{check_config, PlantConfig, SensorJointConfig};
+use crate::config::{check_config, Coriolis, PlantConfig, SensorJointConfig};
 use crate::convert::{pose_to_glam, vec_to_glam};
 use crate::environment::environment_object;
 use crate::error::PlantError;
@@ -60,13 +60,13 @@ impl Plant {
             plant.apply_surface_material(env.stiffness_n_m, env.damping_n_s_m);
         }
         plant.set_initial_state(model, config);
-        plant.set_coriolis_treatment(config.semi_implicit_coriolis);
+        plant.set_coriolis_treatment(config.coriolis);
         plant.choose_spring_treatment();
         Ok(plant)
     }
 
     /// Sets the Coriolis treatment of the robot's and the compliant objects' multibodies.
-    fn set_coriolis_treatment(&mut self, semi_implicit: bool) {
+    fn set_coriolis_treatment(&mut self, coriolis: Coriolis) {
         let robot = self.robot_joint;
         let objects = self
             .objects
@@ -75,7 +75,8 @@ impl Plant {
         let handles: Vec<MultibodyJointHandle> = robot.into_iter().chain(objects).collect();
         for handle in handles {
             if let Some((mb, _)) = self.world.multibody_joints.get_mut(handle) {
-                mb.set_implicit_coriolis(semi_implicit);
+                mb.set_implicit_coriolis(coriolis == Coriolis::SemiImplicit);
+                mb.set_second_order(coriolis == Coriolis::Midpoint);
             }
         }
     }
