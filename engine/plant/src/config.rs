@@ -62,8 +62,8 @@ pub enum Coriolis {
     /// (a half kick on the first substep) and the velocity-product forces evaluated at the
     /// midpoint velocity `v + h/2·a`: second order in free motion (the 1 s free fall of the DD
     /// Arm II 3.8e-7 rad from RK4 at the default step, against 5.8e-3), 10–20 % more per
-    /// substep; through an impact no better than first order, with a larger error than
-    /// `Explicit` at few substeps (BENCHMARKS.md, "Second-order free motion").
+    /// substep; through an impact no better than first order, the staggering moving the
+    /// impact's phase within the step (BENCHMARKS.md, "Second-order free motion").
     Midpoint,
     /// Linearized in the velocities into the acceleration's matrix (Rapier's own treatment):
     /// more damping of fast rotations, about twice the explicit error, and a second,
