@@ -19,20 +19,23 @@ fn dd_arm() -> RobotModel {
         .model
 }
 
-/// One step from (q, q̇) under the RNEA torques of q̈_des; returns (q̇⁺ − q̇)/dt.
-fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
-    let mut dynamics = Dynamics::new(model);
-    let mut tau = [0.0; 6];
-    dynamics.inverse_dynamics(model, q, qd, qdd, &mut tau);
+/// A plant of `model` alone (no sensor, environment, contact, joint friction or damping) at
+/// `DT_S` and the default substeps, starting at `(q, q̇)`.
+fn bare_plant(
+    model: &RobotModel,
+    (q, qd): (Vec<f64>, Vec<f64>),
+    gravity_m_s2: nalgebra::Vector3<f64>,
+    coriolis: forcelab_plant::Coriolis,
+) -> Plant {
     let config = PlantConfig {
         dt_s: DT_S,
         substeps: forcelab_plant::DEFAULT_SUBSTEPS,
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        coriolis: forcelab_plant::Coriolis::Explicit,
+        coriolis,
         springs: forcelab_plant::SpringIntegration::Auto,
-        gravity_m_s2: model.gravity_m_s2,
-        initial_q: q.to_vec(),
-        initial_qd: qd.to_vec(),
+        gravity_m_s2,
+        initial_q: q,
+        initial_qd: qd,
         joint_dynamics: false,
         damping_scale: 1.0,
         friction_scale: 1.0,
@@ -42,7 +45,20 @@ fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f6
         objects: Vec::new(),
         attachments: Vec::new(),
     };
-    let mut plant = Plant::new(model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+    Plant::new(model, &config).unwrap_or_else(|e| panic!("plant: {e}"))
+}
+
+/// One step from (q, q̇) under the RNEA torques of q̈_des; returns (q̇⁺ − q̇)/dt.
+fn plant_acceleration(model: &RobotModel, q: &[f64; 6], qd: &[f64; 6], qdd: &[f64; 6]) -> [f64; 6] {
+    let mut dynamics = Dynamics::new(model);
+    let mut tau = [0.0; 6];
+    dynamics.inverse_dynamics(model, q, qd, qdd, &mut tau);
+    let mut plant = bare_plant(
+        model,
+        (q.to_vec(), qd.to_vec()),
+        model.gravity_m_s2,
+        forcelab_plant::Coriolis::Explicit,
+    );
     let mut before = [0.0; 6];
     plant.joint_velocities(&mut before);
     assert_eq!(&before, qd, "the plant must start at the given velocities");
@@ -154,25 +170,12 @@ fn rnea_hold_torques_keep_a_moving_arm_at_constant_velocity() {
     let model = dd_arm();
     let q0 = [0.3, -0.5, 1.0, 0.5, -0.7, 0.9];
     let qd0 = [0.2, -0.3, 0.4, 0.6, -0.5, 0.8];
-    let config = PlantConfig {
-        dt_s: DT_S,
-        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
-        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        coriolis: forcelab_plant::Coriolis::Explicit,
-        springs: forcelab_plant::SpringIntegration::Auto,
-        gravity_m_s2: model.gravity_m_s2,
-        initial_q: q0.to_vec(),
-        initial_qd: qd0.to_vec(),
-        joint_dynamics: false,
-        damping_scale: 1.0,
-        friction_scale: 1.0,
-        sensor: None,
-        contact_links: vec![],
-        environment: None,
-        objects: Vec::new(),
-        attachments: Vec::new(),
-    };
-    let mut plant = Plant::new(&model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+    let mut plant = bare_plant(
+        &model,
+        (q0.to_vec(), qd0.to_vec()),
+        model.gravity_m_s2,
+        forcelab_plant::Coriolis::Explicit,
+    );
     let mut dynamics = Dynamics::new(&model);
     let (mut q, mut qd, mut tau) = ([0.0; 6], [0.0; 6], [0.0; 6]);
     let steps = 2000; // 0.2 s
@@ -219,25 +222,12 @@ fn plant_keeps_the_axial_inertia_of_an_axisymmetric_link() {
         dof: 1,
         gravity_m_s2: nalgebra::Vector3::zeros(),
     };
-    let config = PlantConfig {
-        dt_s: DT_S,
-        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
-        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
-        coriolis: forcelab_plant::Coriolis::Explicit,
-        springs: forcelab_plant::SpringIntegration::Auto,
-        gravity_m_s2: nalgebra::Vector3::zeros(),
-        initial_q: vec![0.0],
-        initial_qd: vec![0.0],
-        joint_dynamics: false,
-        damping_scale: 1.0,
-        friction_scale: 1.0,
-        sensor: None,
-        contact_links: vec![],
-        environment: None,
-        objects: Vec::new(),
-        attachments: Vec::new(),
-    };
-    let mut plant = Plant::new(&model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+    let mut plant = bare_plant(
+        &model,
+        (vec![0.0], vec![0.0]),
+        nalgebra::Vector3::zeros(),
+        forcelab_plant::Coriolis::Explicit,
+    );
     plant.set_joint_efforts(&[1.0]);
     plant.step();
     let mut qd = [0.0];
@@ -258,25 +248,12 @@ fn plant_free_fall(
     q0: &[f64; 6],
     coriolis: forcelab_plant::Coriolis,
 ) -> [f64; 6] {
-    let config = PlantConfig {
-        dt_s: DT_S,
-        substeps: forcelab_plant::DEFAULT_SUBSTEPS,
-        solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
+    let mut plant = bare_plant(
+        model,
+        (q0.to_vec(), vec![0.0; 6]),
+        model.gravity_m_s2,
         coriolis,
-        springs: forcelab_plant::SpringIntegration::Auto,
-        gravity_m_s2: model.gravity_m_s2,
-        initial_q: q0.to_vec(),
-        initial_qd: vec![0.0; 6],
-        joint_dynamics: false,
-        damping_scale: 1.0,
-        friction_scale: 1.0,
-        sensor: None,
-        contact_links: vec![],
-        environment: None,
-        objects: Vec::new(),
-        attachments: Vec::new(),
-    };
-    let mut plant = Plant::new(model, &config).unwrap_or_else(|e| panic!("plant: {e}"));
+    );
     plant.set_joint_efforts(&[0.0; 6]);
     for _ in 0..FALL_STEPS {
         plant.step();
