@@ -205,6 +205,24 @@ def only_keys(table, allowed, where):
         raise SystemExit(f"{where}: keys {sorted(extra)} are not ported to the MuJoCo side")
 
 
+ENVIRONMENT_KEYS = ["preset", "surface_point_m", "surface_normal", "size_m", "friction",
+                    "stiffness_n_m", "damping_n_s_m", "mass_kg", "d0_m"]
+
+
+def read_environment(env):
+    """The scene's `[environment]` (a preset and its overrides) as add_environment takes it."""
+    only_keys(env, ENVIRONMENT_KEYS, "[environment]")
+    k, c, m = PRESETS[env["preset"]]
+    normal = np.array(env.get("surface_normal", [0, 0, 1.0]), float)
+    return {
+        "k": env.get("stiffness_n_m", k), "c": env.get("damping_n_s_m", c),
+        "m": env.get("mass_kg", m), "friction": env.get("friction", DEFAULT_ENV_FRICTION),
+        "point": np.array(env["surface_point_m"], float) + env.get("d0_m", 0.0) * normal,
+        "normal": normal,
+        "size": np.array(env.get("size_m", [0.2, 0.2, 0.05]), float),
+    }
+
+
 def read_scene(path):
     """The numbers of the scene the port needs (defaults as forcelab's scene reader has them)."""
     path = Path(path).resolve()
@@ -217,8 +235,6 @@ def read_scene(path):
                       "sensor", "gravity_m_s2"], "[robot]")
     only_keys(robot["sensor"], ["joint"] + list(SENSOR_DEFAULTS), "[robot.sensor]")
     env = s["environment"]
-    only_keys(env, ["preset", "surface_point_m", "surface_normal", "size_m", "friction",
-                    "stiffness_n_m", "damping_n_s_m", "mass_kg", "d0_m"], "[environment]")
     act = s.get("actuators", {})
     only_keys(act, ["friction_scale", "damping_scale"], "[actuators]")
     ctl = s["controller"]
@@ -227,7 +243,6 @@ def read_scene(path):
     params = ctl["params"]
     only_keys(params, ["kp_nm_rad", "kd_nm_s_rad", "velocity_window", "gravity_compensation"],
               "[controller.params]")
-    k, c, m = PRESETS[env["preset"]]
     sensor = {key: robot["sensor"].get(key, v) for key, v in SENSOR_DEFAULTS.items()}
     return {
         "scene": str(path),
@@ -243,14 +258,7 @@ def read_scene(path):
         "sensor_joint": robot["sensor"]["joint"],
         "sensor_stiffness": sensor["stiffness_n_m"] + sensor["stiffness_nm_rad"],
         "sensor_damping": sensor["damping_n_s_m"] + sensor["damping_nm_s_rad"],
-        "env": {
-            "k": env.get("stiffness_n_m", k), "c": env.get("damping_n_s_m", c),
-            "m": env.get("mass_kg", m), "friction": env.get("friction", DEFAULT_ENV_FRICTION),
-            "point": np.array(env["surface_point_m"], float)
-            + env.get("d0_m", 0.0) * np.array(env.get("surface_normal", [0, 0, 1.0])),
-            "normal": np.array(env.get("surface_normal", [0, 0, 1.0]), float),
-            "size": np.array(env.get("size_m", [0.2, 0.2, 0.05]), float),
-        },
+        "env": read_environment(env),
         "kp": params["kp_nm_rad"], "kd": params["kd_nm_s_rad"],
         "windows": [int(w) for w in params.get("velocity_window", [1] * 6)],
         "gravity_compensation": params.get("gravity_compensation", True),
@@ -304,20 +312,46 @@ def build_model(p, n_per_tick, integrator, contact_tc_dt=STIFF["timeconst_dt"],
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     solref = [contact_tc_dt * dt, 1.0]
     solimp = [contact_d, contact_d, 0.001, 0.5, 2.0]
-    # The sensor joint: 3 slides, then 3 hinges, along the child link's axes.
-    tool = spec.body(SENSOR_CHILD[p["sensor_joint"]])
+    add_sensor_joint(spec.body(SENSOR_CHILD[p["sensor_joint"]]), p["sensor_stiffness"],
+                     p["sensor_damping"])
+    add_contact_geoms(spec, p["urdf"], p["contact_links"], p["env"]["friction"], solref, solimp)
+    add_environment(spec, p["env"], p["gravity"], solref, solimp)
+    m = spec.compile()
+    arm = arm_joints(m)
+    dyn = 1.0 if p["joint_dynamics"] else 0.0
+    urdf_damping, urdf_friction = m.dof_damping[arm].copy(), m.dof_frictionloss[arm].copy()
+    m.dof_damping[arm] = urdf_damping * dyn * p["damping_scale"]
+    m.dof_frictionloss[arm] = urdf_friction * dyn * p["friction_scale"]
+    if not friction_soft:
+        m.dof_solref[arm] = solref
+        m.dof_solimp[arm] = solimp
+    return m
+
+
+def add_sensor_joint(body, stiffness, damping):
+    """forcelab's compliant sensor joint on `body` (plant.rs `free_joint`): 3 slides, then 3
+    hinges, along the child link's axes, each a spring (rest 0) and a damper; `stiffness` and
+    `damping` are [x, y, z, rot x, rot y, rot z] in N/m, N m/rad, N s/m, N m s/rad."""
     for i, (kind, axis) in enumerate([(mujoco.mjtJoint.mjJNT_SLIDE, a) for a in np.eye(3)] +
                                      [(mujoco.mjtJoint.mjJNT_HINGE, a) for a in np.eye(3)]):
-        tool.add_joint(name=f"sensor_{'xyz'[i % 3]}{'_rot' if i >= 3 else ''}", type=kind,
-                       axis=axis, stiffness=p["sensor_stiffness"][i], springref=0.0,
-                       damping=p["sensor_damping"][i])
-    for link, pos, radius in contact_spheres(p["urdf"], p["contact_links"]):
+        body.add_joint(name=f"sensor_{'xyz'[i % 3]}{'_rot' if i >= 3 else ''}", type=kind,
+                       axis=axis, stiffness=stiffness[i], springref=0.0, damping=damping[i])
+
+
+def add_contact_geoms(spec, urdf, links, friction, solref, solimp):
+    """The contact links' collision spheres (the only robot geometry that touches)."""
+    for link, pos, radius in contact_spheres(urdf, links):
         spec.body(link).add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0],
                                  pos=pos, contype=2, conaffinity=0, condim=3,
-                                 friction=[p["env"]["friction"], 0, 0], solref=solref,
+                                 friction=[friction, 0, 0], solref=solref,
                                  solimp=solimp, name=f"contact_{link}")
-    env = p["env"]
-    g_n = float(np.dot(p["gravity"], env["normal"]))
+
+
+def add_environment(spec, env, gravity, solref, solimp):
+    """The compliant environment (plant.rs `insert_environment`, environment.rs): a body of the
+    preset's mass on a slide along the normal from a fixed anchor on the surface, its box
+    behind the surface, the spring's rest m g / k so the surface rests at its place."""
+    g_n = float(np.dot(gravity, env["normal"]))
     block = spec.worldbody.add_body(name="surface", pos=env["point"], quat=quat_x_to(env["normal"]),
                                     mass=env["m"], inertia=[SURFACE_INERTIA_KG_M2] * 3,
                                     explicitinertial=True)
@@ -329,16 +363,6 @@ def build_model(p, n_per_tick, integrator, contact_tc_dt=STIFF["timeconst_dt"],
                    pos=[-half[2], 0, 0], contype=0, conaffinity=2, condim=3,
                    friction=[env["friction"], 0, 0], solref=solref, solimp=solimp,
                    name="surface")
-    m = spec.compile()
-    arm = arm_joints(m)
-    dyn = 1.0 if p["joint_dynamics"] else 0.0
-    urdf_damping, urdf_friction = m.dof_damping[arm].copy(), m.dof_frictionloss[arm].copy()
-    m.dof_damping[arm] = urdf_damping * dyn * p["damping_scale"]
-    m.dof_frictionloss[arm] = urdf_friction * dyn * p["friction_scale"]
-    if not friction_soft:
-        m.dof_solref[arm] = solref
-        m.dof_solimp[arm] = solimp
-    return m
 
 
 SENSOR_CHILD = {"tool_mount": "end_effector"}  # the URDF's tool_mount: ft_sensor -> end_effector

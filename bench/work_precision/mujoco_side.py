@@ -42,11 +42,9 @@ def urdf_for_mujoco(urdf_path, keep_dynamics=False, fusestatic=True):
     text = re.sub(r"<material[^>]*>.*?</material>", "", text, flags=re.S)
     text = re.sub(r"<material[^>]*/>", "", text)
     fuse = "" if fusestatic else " fusestatic=\"false\""
-    return text.replace(
-        "<robot name=\"dd_arm_ii\">",
-        "<robot name=\"dd_arm_ii\"><mujoco><compiler discardvisual=\"true\" "
-        f"balanceinertia=\"false\" inertiafromgeom=\"false\"{fuse}/></mujoco>",
-    )
+    compiler = ("<mujoco><compiler discardvisual=\"true\" balanceinertia=\"false\" "
+                f"inertiafromgeom=\"false\"{fuse}/></mujoco>")
+    return re.sub(r"<robot name=\"[^\"]*\">", lambda tag: tag.group(0) + compiler, text, count=1)
 
 
 def load_model(urdf_path):

@@ -159,31 +159,41 @@ def load_mujoco(out_dir, ref):
 
 
 def plot(rows, ref, path, mujoco=None):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.5, 5.0))
+    curves = []
     for n in sorted({r["substeps"] for r in rows}):
         pts = sorted((r for r in rows if r["substeps"] == n and r is not ref),
                      key=lambda r: -r["dt_s"])
-        pts = [r for r in pts if r["held_err_n"] > 0]
-        ax.loglog([r["wall_s_per_sim_s"] for r in pts], [r["held_err_n"] for r in pts],
-                  "o-", label=f"{n} substep{'s' if n > 1 else ''}")
+        curves.append((f"{n} substep{'s' if n > 1 else ''}", "o-",
+                       [(r["wall_s_per_sim_s"], r["held_err_n"]) for r in pts]))
     title = "arm_press: force after impact, forcelab (dt 196 / 98 / 49 / 24.5 us)"
     if mujoco:
         mref = mujoco["reference"]
         for name in dict.fromkeys(r["integrator"] for r in mujoco["rows"]):
-            pts = sorted((r for r in mujoco["rows"] if r["integrator"] == name and r["stable"]
-                          and r["held_err_n"] > 0), key=lambda r: -r["dt_s"])
-            ax.loglog([r["wall_s_per_sim_s"] for r in pts], [r["held_err_n"] for r in pts],
-                      "s--", label=f"MuJoCo {name} (against its finest RK4)")
+            pts = sorted((r for r in mujoco["rows"] if r["integrator"] == name and r["stable"]),
+                         key=lambda r: -r["dt_s"])
+            curves.append((f"MuJoCo {name} (against its finest RK4)", "s--",
+                           [(r["wall_s_per_sim_s"], r["held_err_n"]) for r in pts]))
         title += (f"\nand MuJoCo; references: forcelab {ref['held_force_n']:.2f} N, "
                   f"MuJoCo {mref['held_force_n']:.2f} N")
+    loglog(path, curves, "held-force error against the finest run (N)", title)
+
+
+def loglog(path, curves, ylabel, title):
+    """A log-log plot of error against cost: `curves` of (label, style, [(cost, error)]),
+    points with a zero error left out (the reference itself)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7.5, 5.0 + 0.2 * len(curves)))
+    for label, style, pts in curves:
+        pts = [(x, y) for x, y in pts if y > 0]
+        ax.loglog([x for x, _ in pts], [y for _, y in pts], style, label=label)
     ax.set_xlabel("wall time per simulated second (s), whole run, one core")
-    ax.set_ylabel("held-force error against the finest run (N)")
+    ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, ncol=2 if mujoco else 1)
+    # Below the axes: the curves fill every corner of them.
+    ax.legend(fontsize=8, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.14))
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     print(f"wrote {path}")

@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Work-precision benchmark (issue 15, item 1): DD Arm II, 1 s free fall, forcelab vs MuJoCo;
 # then the arm press (force after impact), forcelab at 4 steps x 6 substep counts against its
-# finest run, and MuJoCo on the same scene against its own finest run. One command: builds the
+# finest run, and MuJoCo on the same scene against its own finest run; then the beam rig's
+# impact (issue 28: scenes/jic/rate_tap.toml, forcelab at 6 substep counts x 2 treatments of
+# the velocity-product forces, MuJoCo at 6 steps x 2 contact settings). One command: builds the
 # forcelab side (release), creates the benchmark-only venv with mujoco, numpy and matplotlib on
 # first use, runs both cases, prints the tables and writes
 # out/work_precision/{forcelab.json,results.json,work_precision.png,press.json,press.png,
-# mujoco_press.json} (the press sweep's variants under out/work_precision/press/; the press's
-# MuJoCo side by mujoco_press.py). Not part of CI.
+# mujoco_press.json,beam.json,beam.png,mujoco_beam.json} (the sweeps' variants under
+# out/work_precision/{press,beam}/; the MuJoCo sides by mujoco_press.py and mujoco_beam.py).
+# Set ONLY=beam to run the beam part alone. Not part of CI.
 # Env: REPEATS (best of, default 3), PRESS_REPEATS (rounds of the press sweep, default 2),
 # PRESS_CORE (the core mujoco_press.py is pinned to, default 1), CARGO_TARGET_DIR (default target/).
 set -euo pipefail
@@ -24,6 +27,21 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import mujoco, numpy,
 fi
 (cd "$root" && cargo build --release -q --workspace &&
     cargo build --release -q -p forcelab-plant --example work_precision)
+beam() { # the beam rig: 12 whole runs per round, then MuJoCo (about 5 minutes), one core each
+    local dirs=()
+    for round in $(seq "${PRESS_REPEATS:-2}"); do
+        taskset -c 0 "$target/release/forcelab" sweep "$here/beam.toml" --jobs 1 \
+            --out "$out/beam/round$round"
+        dirs+=("$out/beam/round$round")
+    done
+    taskset -c "${PRESS_CORE:-$(($(nproc) > 1 ? 1 : 0))}" "$venv/bin/python" \
+        "$here/mujoco_beam.py" "$root/scenes/jic/rate_tap.toml" "$out" "$repeats"
+    "$venv/bin/python" "$here/beam.py" "$out" "${dirs[@]}"
+}
+if [ "${ONLY:-}" = beam ]; then
+    beam
+    exit 0
+fi
 "$target/release/examples/work_precision" "$urdf" "$out/forcelab.json" "$repeats"
 "$venv/bin/python" "$here/mujoco_side.py" "$urdf" "$out/forcelab.json" "$out" "$repeats"
 # The arm press: 24 whole runs of scenes/demo/arm_press.toml, one at a time (their wall times
@@ -40,3 +58,4 @@ done
 taskset -c "${PRESS_CORE:-$(($(nproc) > 1 ? 1 : 0))}" "$venv/bin/python" "$here/mujoco_press.py" \
     "$root/scenes/demo/arm_press.toml" "$out" "$repeats" --contact-check
 "$venv/bin/python" "$here/press.py" "$out" "${press_dirs[@]}" --iterations "$out/press/iterations"
+beam
