@@ -22,26 +22,14 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from press import loglog, sweep_variants  # noqa: E402  (shared with the press's report)
+from press import loglog, summary_figures, sweep_variants  # noqa: E402  (shared)
 
 REFERENCE = (32, "explicit")
 
 
 def variants(sweep_dir):
-    out = []
-    for row, substeps, coriolis in sweep_variants(sweep_dir):
-        s = row["summary"]
-        out.append({
-            "id": row["id"],
-            "substeps": substeps,
-            "coriolis": coriolis,
-            "peak_contact_force_n": s["peak_contact_force_n"],
-            "first_contact_time_s": s["first_contact_time_s"],
-            "contact_losses": s["contact_losses"],
-            "wall_s_per_sim_s": s["wall_time_s"] / s["sim_time_s"],
-            "steps_per_s": s["physics_steps"] / s["wall_time_s"],
-        })
-    return out
+    return [{"id": row["id"], "substeps": substeps, "coriolis": coriolis, **summary_figures(row)}
+            for row, substeps, coriolis in sweep_variants(sweep_dir)]
 
 
 def best_of(sweep_dirs):

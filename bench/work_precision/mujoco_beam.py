@@ -191,18 +191,6 @@ class RateServo:
         return self.gain * float(np.clip(raw, -limit, limit))
 
 
-def contact_force(m, d, tip_geoms, surface_geom, buf):
-    """Normal force of the tip-block contacts of the last step, N."""
-    total = 0.0
-    for i in range(d.ncon):
-        c = d.contact[i]
-        pair = {int(c.geom[0]), int(c.geom[1])}
-        if surface_geom in pair and pair & tip_geoms and c.efc_address >= 0:
-            mujoco.mj_contactForce(m, d, i, buf)
-            total += buf[0]
-    return total
-
-
 def simulate(p, m, per_step):
     """One run. per_step: one physics step at a time, the contact force after each; else nstep
     per servo period (timed). Returns (wall s, per-step forces or None, stable, steps)."""
@@ -223,7 +211,7 @@ def simulate(p, m, per_step):
         if per_step:
             for s in range(n):
                 mujoco.mj_step(m, d)
-                forces[k * n + s] = contact_force(m, d, tip_geoms, surface, buf)
+                forces[k * n + s] = mujoco_press.contact_force(m, d, tip_geoms, surface, buf)
         else:
             mujoco.mj_step(m, d, nstep=n)
         if not np.all(np.isfinite(d.qvel)) or \

@@ -78,21 +78,23 @@ def iterations(sweep_dir):
     return out
 
 
+def summary_figures(row):
+    """A sweep row's figures from its summary.json: peak, first contact, contact losses, cost."""
+    s = row["summary"]
+    return {
+        "peak_contact_force_n": s["peak_contact_force_n"],
+        "first_contact_time_s": s["first_contact_time_s"],
+        "contact_losses": s["contact_losses"],
+        "wall_s_per_sim_s": s["wall_time_s"] / s["sim_time_s"],
+        "steps_per_s": s["physics_steps"] / s["wall_time_s"],
+    }
+
+
 def variants(sweep_dir):
-    out = []
-    for row, dt_s, substeps in sweep_variants(sweep_dir):
-        s = row["summary"]
-        out.append({
-            "id": row["id"],
-            "dt_s": dt_s,
-            "substeps": substeps,
-            "held_force_n": held_force(sweep_dir / "runs" / row["id"] / "log.csv"),
-            "peak_contact_force_n": s["peak_contact_force_n"],
-            "first_contact_time_s": s["first_contact_time_s"],
-            "wall_s_per_sim_s": s["wall_time_s"] / s["sim_time_s"],
-            "steps_per_s": s["physics_steps"] / s["wall_time_s"],
-        })
-    return out
+    return [{"id": row["id"], "dt_s": dt_s, "substeps": substeps,
+             "held_force_n": held_force(sweep_dir / "runs" / row["id"] / "log.csv"),
+             **summary_figures(row)}
+            for row, dt_s, substeps in sweep_variants(sweep_dir)]
 
 
 def main():
