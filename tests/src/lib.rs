@@ -150,6 +150,43 @@ pub fn run_scene_file(
     forcelab_runtime::run_scene(&scene, &options, &mut forcelab_runtime::Quiet)
 }
 
+/// Runs a copy of the bundled scene `scene` (relative to the repository) with `timing_keys`
+/// (TOML lines) added to its `[timing]`, written to `dir` as `name.toml` (its robot and table
+/// paths made absolute), through the library into `dir/name`; returns that directory.
+pub fn run_bundled_variant(dir: &TempDir, scene: &str, name: &str, timing_keys: &str) -> PathBuf {
+    let path = repo_path(scene);
+    let text = std::fs::read_to_string(&path).expect("scene");
+    let scene_dir = path.parent().expect("scene dir");
+    let text = text
+        .replace(
+            "\"../../robots/",
+            &format!("\"{}/", toml_path(&repo_path("robots")).trim_matches('"')),
+        )
+        .replace(
+            "\"rate_table.csv\"",
+            &toml_path(&scene_dir.join("rate_table.csv")),
+        )
+        .replacen("[timing]", &format!("[timing]\n{timing_keys}"), 1);
+    let file = dir.write(&format!("{name}.toml"), &text);
+    let out = dir.join(name);
+    run_scene_file(&file, &out).unwrap_or_else(|e| panic!("{scene} {name}: {e}"));
+    out
+}
+
+/// The mean true contact force over the last 0.5 s of a run's log, N (the press's held force).
+pub fn held_force_n(out: &Path) -> f64 {
+    let log = Csv::log(out);
+    let (t, f) = (log.col("time_s"), log.col("true_contact_force_n"));
+    let end = t.last().copied().unwrap_or(0.0);
+    let held: Vec<f64> = t
+        .iter()
+        .zip(&f)
+        .filter(|(t, _)| **t >= end - 0.5)
+        .map(|(_, f)| *f)
+        .collect();
+    held.iter().sum::<f64>() / held.len() as f64
+}
+
 /// Reads `summary.json` of a run.
 pub fn read_summary(out: &Path) -> serde_json::Value {
     read_json(out, "summary.json")

@@ -33,6 +33,7 @@ fn bare_plant(
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         coriolis,
         springs: forcelab_plant::SpringIntegration::Auto,
+        impact: None,
         gravity_m_s2,
         initial_q: q,
         initial_qd: qd,

@@ -4,47 +4,13 @@
 //! the reference path). Both converge to the same physics; the explicit springs converge faster,
 //! and the choice each multibody got is in `manifest.json`.
 
-use forcelab_tests::{read_manifest, repo_path, run_scene_file, toml_path, Csv, TempDir};
+use forcelab_tests::{held_force_n, read_manifest, run_bundled_variant, Csv, TempDir};
 
 /// Runs the bundled scene `scene` (relative to the repository) with `[timing]` given `substeps`
 /// and `springs`, in `dir`; returns the output directory.
 fn run_variant(dir: &TempDir, scene: &str, substeps: usize, springs: &str) -> std::path::PathBuf {
-    let path = repo_path(scene);
-    let text = std::fs::read_to_string(&path).expect("scene");
-    let scene_dir = path.parent().expect("scene dir");
-    let text = text
-        .replace(
-            "\"../../robots/",
-            &format!("\"{}/", toml_path(&repo_path("robots")).trim_matches('"')),
-        )
-        .replace(
-            "\"rate_table.csv\"",
-            &toml_path(&scene_dir.join("rate_table.csv")),
-        )
-        .replacen(
-            "[timing]",
-            &format!("[timing]\nsubsteps = {substeps}\nsprings = \"{springs}\""),
-            1,
-        );
-    let name = format!("{substeps}_{springs}");
-    let file = dir.write(&format!("{name}.toml"), &text);
-    let out = dir.join(&name);
-    run_scene_file(&file, &out).unwrap_or_else(|e| panic!("{scene} {name}: {e}"));
-    out
-}
-
-/// The mean true contact force over the last 0.5 s of a run, N.
-fn held_force_n(out: &std::path::Path) -> f64 {
-    let log = Csv::log(out);
-    let (t, f) = (log.col("time_s"), log.col("true_contact_force_n"));
-    let end = t.last().copied().unwrap_or(0.0);
-    let held: Vec<f64> = t
-        .iter()
-        .zip(&f)
-        .filter(|(t, _)| **t >= end - 0.5)
-        .map(|(_, f)| *f)
-        .collect();
-    held.iter().sum::<f64>() / held.len() as f64
+    let timing = format!("substeps = {substeps}\nsprings = \"{springs}\"");
+    run_bundled_variant(dir, scene, &format!("{substeps}_{springs}"), &timing)
 }
 
 fn summary_number(out: &std::path::Path, key: &str) -> f64 {

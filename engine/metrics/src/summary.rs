@@ -149,6 +149,8 @@ pub struct Summary {
     /// `engine/runtime/SCHEMA.md`.
     #[serde(flatten)]
     pub regime: RegimeFigures,
+    /// Physics steps run with `timing.impact_substeps` (around impacts), null when that is off.
+    pub impact_refined_steps: Option<u64>,
     /// The declared parameters a program changed between ticks
     /// (`Simulation::set_param`), in order; absent when none was.
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -284,7 +286,7 @@ mod tests {
             velocity_lag_s oscillation_hz velocity_phase_deg velocity_window_n \
             velocity_lag_expected_s velocity_loop_delay_expected_s velocity_lag_paper_s \
             rise_time_s overshoot_rel steady_state_error_rel rms_force_error_n settle_time_s \
-            final_force_n regime_switch_time_s intermediate_period_s";
+            final_force_n regime_switch_time_s intermediate_period_s impact_refined_steps";
         assert_eq!(keys, expected.split_whitespace().collect::<Vec<_>>());
     }
 }

@@ -147,6 +147,7 @@ fn run_plant(
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         coriolis,
         springs: forcelab_plant::SpringIntegration::Auto,
+        impact: None,
         gravity_m_s2: model.gravity_m_s2,
         initial_q: q0.to_vec(),
         initial_qd: vec![0.0; model.dof],

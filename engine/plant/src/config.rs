@@ -23,6 +23,9 @@ pub struct PlantConfig {
     pub coriolis: Coriolis,
     /// How the compliant joints' springs are integrated (BENCHMARKS.md, "Springs").
     pub springs: SpringIntegration,
+    /// More substeps around the impacts of the robot's contact links (`None`: `substeps` at
+    /// every step; BENCHMARKS.md, "Impact substeps").
+    pub impact: Option<ImpactSubsteps>,
     /// Gravity in the world (= robot base) frame, m/s².
     pub gravity_m_s2: Vector3<f64>,
     /// Initial joint positions in the model's dof order, rad or m.
@@ -80,6 +83,29 @@ impl Coriolis {
             Self::SemiImplicit => "semi_implicit",
         }
     }
+}
+
+/// More substeps for the steps around each impact of the robot's contact links
+/// (`timing.impact_substeps`, `timing.impact_window_s`): a step runs `substeps` of them (or
+/// the plant's `substeps` if that is more) when a contact point of a contact link is closing so
+/// fast that it would touch within two steps, and for `window_s` after each contact onset (the
+/// first step with a contact impulse after one without: the rebound and the stick that follow
+/// an impact); the plant's `substeps` at every other step. The impact and what follows it are
+/// then resolved as finely as with `substeps` everywhere, the free motion before it and the
+/// steady contact after it at the cost of fewer.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactSubsteps {
+    /// Substeps of a step around an impact (the plant's `substeps` if those are more).
+    pub substeps: usize,
+    /// How long the steps stay refined after each contact onset, s (≥ 0).
+    pub window_s: f64,
+}
+
+impl ImpactSubsteps {
+    /// The default of `window_s`, s: an impact's rebound and the stick that sets the force
+    /// held after it take about 0.1 s on the DD Arm II press (BENCHMARKS.md, "Impact
+    /// substeps").
+    pub const DEFAULT_WINDOW_S: f64 = 0.1;
 }
 
 /// How the plant integrates the springs of its compliant joints (the sensor joint's six axes,
@@ -184,6 +210,14 @@ pub(crate) fn check_config(model: &RobotModel, config: &PlantConfig) -> Result<(
             "physics step must be positive, got {} s",
             config.dt_s
         )));
+    }
+    if let Some(impact) = config.impact {
+        if !(impact.window_s.is_finite() && impact.window_s >= 0.0) {
+            return Err(PlantError::InvalidValue(format!(
+                "impact substeps: the window must be a finite time ≥ 0, got {} s",
+                impact.window_s
+            )));
+        }
     }
     check_hardening(
         config

@@ -28,7 +28,7 @@ pub mod sensor;
 pub mod springs;
 
 pub use config::{
-    Coriolis, EnvironmentConfig, PlantConfig, SensorJointConfig, SpringIntegration,
+    Coriolis, EnvironmentConfig, ImpactSubsteps, PlantConfig, SensorJointConfig, SpringIntegration,
     DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS,
 };
 pub use error::PlantError;

@@ -77,6 +77,7 @@ fn config(hardening: Option<SpringHardening>) -> PlantConfig {
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
+        impact: None,
         gravity_m_s2: Vector3::new(0.0, 0.0, -G),
         initial_q: vec![0.0],
         initial_qd: vec![0.0],

@@ -32,6 +32,7 @@ fn config(q: [f64; 2], dt_s: f64) -> PlantConfig {
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
+        impact: None,
         gravity_m_s2: Vector3::new(0.0, 0.0, -9.81),
         initial_q: q.to_vec(),
         initial_qd: vec![0.0; 2],

@@ -89,6 +89,7 @@ fn config(dof: usize, dt_s: f64, gravity: Vector3<f64>) -> PlantConfig {
         solver_iterations: forcelab_plant::DEFAULT_SOLVER_ITERATIONS,
         coriolis: forcelab_plant::Coriolis::Explicit,
         springs: forcelab_plant::SpringIntegration::Auto,
+        impact: None,
         gravity_m_s2: gravity,
         initial_q: vec![0.0; dof],
         initial_qd: vec![0.0; dof],

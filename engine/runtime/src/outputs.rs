@@ -52,6 +52,11 @@ pub struct Manifest {
     pub steps_per_tick: u32,
     /// Rapier substeps per physics step (`timing.substeps`).
     pub substeps: usize,
+    /// Substeps of the steps around an impact (`timing.impact_substeps`; null: off).
+    pub impact_substeps: Option<usize>,
+    /// How long the steps after a contact onset keep them, s (`timing.impact_window_s`; null:
+    /// off).
+    pub impact_window_s: Option<f64>,
     /// Constraint-solver iterations per substep (`timing.solver_iterations`).
     pub solver_iterations: usize,
     /// How the velocity-product forces are integrated (`timing.coriolis`).

@@ -280,6 +280,7 @@ fn plant_config(
         solver_iterations: scene.timing.solver_iterations,
         coriolis: scene.timing.coriolis,
         springs: scene.timing.springs,
+        impact: scene.timing.impact,
         gravity_m_s2: Vector3::from(robot.gravity_m_s2),
         initial_q: initial_q(scene, model, warnings)?,
         initial_qd: per_dof(scene, model, "robot.initial_qd", &robot.initial_qd)?,

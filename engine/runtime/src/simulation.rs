@@ -632,6 +632,7 @@ impl Simulation {
             error,
             sim_time_s,
             physics_steps: self.plant.steps(),
+            impact_refined_steps: self.plant.impact_refined_steps(),
             control_ticks: self.ticks,
             wall_time_s: self.wall_time_s,
             real_time_factor: if self.wall_time_s > 0.0 {
@@ -782,6 +783,8 @@ fn manifest(
         physics_dt_s: scene.timing.physics_dt_s,
         steps_per_tick: scene.timing.steps_per_tick,
         substeps: scene.timing.substeps,
+        impact_substeps: scene.timing.impact.map(|i| i.substeps),
+        impact_window_s: scene.timing.impact.map(|i| i.window_s),
         solver_iterations: scene.timing.solver_iterations,
         coriolis: scene.timing.coriolis.name(),
         springs: scene.timing.springs.name(),

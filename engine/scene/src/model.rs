@@ -76,6 +76,9 @@ pub struct Timing {
     /// Rapier substeps per physics step (`timing.substeps`; its `num_solver_iterations`;
     /// default [`forcelab_plant::DEFAULT_SUBSTEPS`]).
     pub substeps: usize,
+    /// More substeps around the impacts of the robot's contact links
+    /// (`timing.impact_substeps`, `timing.impact_window_s`; `None`: off, the default).
+    pub impact: Option<forcelab_plant::ImpactSubsteps>,
     /// Gauss–Seidel iterations of the constraint solver per substep
     /// (`timing.solver_iterations`; Rapier's `num_internal_pgs_iterations`; default
     /// [`forcelab_plant::DEFAULT_SOLVER_ITERATIONS`]).

@@ -18,6 +18,9 @@ pub(crate) const SUBSTEPS: (u64, u64) = (1, 64);
 /// `timing.solver_iterations`: constraint-solver iterations per substep (Rapier's
 /// `num_internal_pgs_iterations`), 1 … 64.
 pub(crate) const SOLVER_ITERATIONS: (u64, u64) = (1, 64);
+/// `timing.impact_window_s`: how long the steps after a contact onset keep the impact
+/// substeps, 0 … 10 s.
+pub(crate) const IMPACT_WINDOW_S: Bounds = Bounds::NON_NEGATIVE.at_most(10.0);
 /// Shortest `timing.physics_dt_s`, s (0.1 µs; the longest is the control period).
 pub(crate) const MIN_PHYSICS_DT_S: f64 = 1e-7;
 

@@ -1630,6 +1630,60 @@ fn substeps_default_to_rapier_s_and_are_checked() {
 }
 
 #[test]
+fn impact_substeps_are_off_by_default_and_checked() {
+    use forcelab_plant::ImpactSubsteps;
+    assert_eq!(scene(BASE).timing.impact, None);
+    let with = |keys: &str| {
+        BASE.replace(
+            "control_rate_hz = 1000.0",
+            &format!("control_rate_hz = 1000.0\n{keys}"),
+        )
+    };
+    assert_eq!(
+        scene(&with("impact_substeps = 16")).timing.impact,
+        Some(ImpactSubsteps {
+            substeps: 16,
+            window_s: ImpactSubsteps::DEFAULT_WINDOW_S
+        })
+    );
+    assert_eq!(
+        scene(&with(
+            "substeps = 1\nimpact_substeps = 4\nimpact_window_s = 0.02"
+        ))
+        .timing,
+        Timing {
+            substeps: 1,
+            impact: Some(ImpactSubsteps {
+                substeps: 4,
+                window_s: 0.02
+            }),
+            ..scene(&with("substeps = 1")).timing
+        }
+    );
+    assert_error(
+        &with("impact_substeps = 65"),
+        6,
+        19,
+        "timing.impact_substeps",
+        "65 impact_substeps: must be a whole number from 1 to 64 (substeps of the steps around an impact; default 4)",
+    );
+    assert_error(
+        &with("impact_substeps = 8\nimpact_window_s = -1.0"),
+        7,
+        19,
+        "timing.impact_window_s",
+        "-1 is out of range",
+    );
+    assert_error(
+        &with("impact_window_s = 0.1"),
+        6,
+        19,
+        "timing.impact_window_s",
+        "impact_window_s is used only with impact_substeps",
+    );
+}
+
+#[test]
 fn solver_iterations_default_to_rapier_s_and_are_checked() {
     assert_eq!(scene(BASE).timing.solver_iterations, 1);
     let with = |value: &str| {

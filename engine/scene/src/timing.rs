@@ -1,10 +1,13 @@
 //! `[timing]`: the control rate and a physics step that divides its period.
 
-use forcelab_plant::{SpringIntegration, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS};
+use forcelab_plant::{
+    ImpactSubsteps, SpringIntegration, DEFAULT_SOLVER_ITERATIONS, DEFAULT_SUBSTEPS,
+};
 
 use crate::model::{Coriolis, Timing};
 use crate::ranges::{
-    CONTROL_RATE_HZ, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SOLVER_ITERATIONS, SUBSTEPS,
+    CONTROL_RATE_HZ, IMPACT_WINDOW_S, MAX_PHYSICS_STEPS, MIN_PHYSICS_DT_S, SOLVER_ITERATIONS,
+    SUBSTEPS,
 };
 use crate::reader::{number_text, Bounds, Field, Result, Table};
 
@@ -37,6 +40,34 @@ fn read_solver_iterations(table: &mut Table<'_>) -> Result<usize> {
         DEFAULT_SOLVER_ITERATIONS,
         "constraint-solver iterations per substep",
     )
+}
+
+/// `timing.impact_substeps` (a whole number in [`SUBSTEPS`]) with `timing.impact_window_s` (in
+/// [`IMPACT_WINDOW_S`], default [`ImpactSubsteps::DEFAULT_WINDOW_S`]); `None` without the
+/// first, and the second alone is an error.
+fn read_impact(table: &mut Table<'_>) -> Result<Option<ImpactSubsteps>> {
+    if table.opt("impact_substeps").is_none() {
+        return match table.opt("impact_window_s") {
+            Some(window) => Err(window.error(
+                "impact_window_s is used only with impact_substeps (the substeps of the steps \
+                 around an impact)",
+            )),
+            None => Ok(None),
+        };
+    }
+    let substeps = read_count(
+        table,
+        "impact_substeps",
+        SUBSTEPS,
+        DEFAULT_SUBSTEPS,
+        "substeps of the steps around an impact",
+    )?;
+    let window_s = table.number_in_or(
+        "impact_window_s",
+        IMPACT_WINDOW_S,
+        ImpactSubsteps::DEFAULT_WINDOW_S,
+    )?;
+    Ok(Some(ImpactSubsteps { substeps, window_s }))
 }
 
 /// An optional whole number `key` in `lo..=hi`, `default` when absent; `what` names it in the
@@ -125,6 +156,7 @@ pub(crate) fn read_timing(
         )));
     }
     let substeps = read_substeps(&mut table)?;
+    let impact = read_impact(&mut table)?;
     let solver_iterations = read_solver_iterations(&mut table)?;
     let coriolis = read_treatment(
         &mut table,
@@ -158,6 +190,7 @@ pub(crate) fn read_timing(
         physics_dt_s: control_period_s / f64::from(steps),
         steps_per_tick: steps,
         substeps,
+        impact,
         solver_iterations,
         coriolis,
         springs,

@@ -2,6 +2,7 @@
 //! moving (or sensor) joint, `<mimic>` couplings, the contact links' colliders, the world's
 //! objects (`[environment]`'s surface first), and the initial state.
 
+use super::impact::ImpactRefinement;
 use super::objects::{object_bit, ROBOT_BIT};
 use super::rapier_parts::{
     axis_joint, configure_integration, contact_collider, contact_shape, free_joint,
@@ -46,6 +47,9 @@ impl Plant {
             tool_colliders: Vec::new(),
             spring_integration: config.springs,
             spring_choices: Vec::new(),
+            impact: config
+                .impact
+                .map(|i| ImpactRefinement::new(i, config.substeps.max(1), config.dt_s)),
             steps: 0,
         };
         plant.insert_joints(model, config.sensor.as_ref())?;

@@ -7,6 +7,7 @@
 //! - `rapier_parts`: the Rapier form of one model piece: integration parameters, exact mass
 //!   properties, axis and free joints, contact shapes;
 //! - `step`: the physics step ([`Plant::step`]), applying the joint efforts as torques;
+//! - `impact`: the substeps of each step, more around the impacts of the contact links;
 //! - `objects`: the world's objects: bodies, colliders and collision groups, compliant joints,
 //!   kinematic trajectories, contact with the robot;
 //! - `spring_treatment`: explicit or implicit springs, per multibody;
@@ -24,6 +25,7 @@ use nalgebra::Vector3;
 use rapier3d_f64::prelude::*;
 
 mod build;
+mod impact;
 mod objects;
 mod rapier_parts;
 mod spring_treatment;
@@ -132,6 +134,8 @@ pub struct Plant {
     tool_colliders: Vec<ColliderHandle>,
     spring_integration: SpringIntegration,
     spring_choices: Vec<SpringChoice>,
+    /// More substeps around impacts, and where that stands (`None`: off).
+    impact: Option<impact::ImpactRefinement>,
     steps: u64,
 }
 

@@ -1,6 +1,6 @@
-//! The physics step: the joint efforts applied exactly as torques (or forces) on each joint's
-//! two bodies, the hardening springs' segments of the coming step, the kinematic objects' next
-//! poses, then Rapier's step.
+//! The physics step: its substeps (more around impacts), the joint efforts applied exactly as
+//! torques (or forces) on each joint's two bodies, the hardening springs' segments of the
+//! coming step, the kinematic objects' next poses, then Rapier's step.
 
 use super::Plant;
 use crate::objects::Mount;
@@ -17,6 +17,7 @@ impl Plant {
 
     /// Advances the world by one physics step with the efforts last set.
     pub fn step(&mut self) {
+        self.choose_substeps();
         self.apply_efforts();
         self.harden_springs();
         self.drive_moving_objects();
