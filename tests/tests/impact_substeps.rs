@@ -4,7 +4,9 @@
 //! with 4 substeps everywhere, at a fraction of the steps refined; `manifest.json` and
 //! `summary.json` say so; without the key nothing changes.
 
-use forcelab_tests::{held_force_n, read_manifest, read_summary, run_bundled_variant, TempDir};
+use forcelab_tests::{
+    forcelab_run, held_force_n, read_manifest, read_summary, run_bundled_variant, TempDir,
+};
 
 const PRESS: &str = "scenes/demo/arm_press.toml";
 
@@ -53,6 +55,17 @@ fn the_press_at_one_substep_with_four_around_the_impact_holds_the_four_substep_f
         (window_steps..2 * window_steps + 2).contains(&refined_steps),
         "{refined_steps} refined steps for two onsets with a {window_steps}-step window"
     );
+    // The CLI says so, and its log is the library's.
+    let cli = dir.join("refined_cli");
+    let (code, stdout, stderr) = forcelab_run(&dir.join("refined.toml"), &cli);
+    assert_eq!(code, Some(0), "{stderr}");
+    let line = format!("impact substeps: {refined_steps} of 25500 physics steps refined");
+    assert!(
+        stdout.contains(&line) || stderr.contains(&line),
+        "{stdout}{stderr}"
+    );
+    let log = |out: &std::path::Path| std::fs::read(out.join("log.csv")).expect("log.csv");
+    assert!(log(&cli) == log(&refined), "CLI and library logs differ");
     let manifest = read_manifest(&refined);
     assert_eq!(manifest["impact_substeps"], 4);
     assert_eq!(manifest["impact_window_s"], 0.1);

@@ -135,6 +135,12 @@ fn print_report(name: &str, report: &RunReport) {
             .map(|e| format!(", final force error {e:.4} N"))
             .unwrap_or_default()
     );
+    if let Some(refined) = s.impact_refined_steps {
+        say!(
+            "impact substeps: {refined} of {} physics steps refined",
+            s.physics_steps
+        );
+    }
     for line in controller_lines(s) {
         say!("{line}");
     }

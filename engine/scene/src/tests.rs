@@ -1665,7 +1665,7 @@ fn impact_substeps_are_off_by_default_and_checked() {
         6,
         19,
         "timing.impact_substeps",
-        "65 impact_substeps: must be a whole number from 1 to 64 (substeps of the steps around an impact; default 4)",
+        "65 impact_substeps: must be a whole number from 1 to 64 (the substeps of the steps around an impact; off when absent)",
     );
     assert_error(
         &with("impact_substeps = 8\nimpact_window_s = -1.0"),

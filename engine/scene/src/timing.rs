@@ -46,7 +46,7 @@ fn read_solver_iterations(table: &mut Table<'_>) -> Result<usize> {
 /// [`IMPACT_WINDOW_S`], default [`ImpactSubsteps::DEFAULT_WINDOW_S`]); `None` without the
 /// first, and the second alone is an error.
 fn read_impact(table: &mut Table<'_>) -> Result<Option<ImpactSubsteps>> {
-    if table.opt("impact_substeps").is_none() {
+    let Some(field) = table.opt("impact_substeps") else {
         return match table.opt("impact_window_s") {
             Some(window) => Err(window.error(
                 "impact_window_s is used only with impact_substeps (the substeps of the steps \
@@ -54,20 +54,25 @@ fn read_impact(table: &mut Table<'_>) -> Result<Option<ImpactSubsteps>> {
             )),
             None => Ok(None),
         };
+    };
+    let n = field.u64()?;
+    let (lo, hi) = SUBSTEPS;
+    if !(lo..=hi).contains(&n) {
+        return Err(field.error(format!(
+            "{n} impact_substeps: must be a whole number from {lo} to {hi} (the substeps of the \
+             steps around an impact; off when absent)"
+        )));
     }
-    let substeps = read_count(
-        table,
-        "impact_substeps",
-        SUBSTEPS,
-        DEFAULT_SUBSTEPS,
-        "substeps of the steps around an impact",
-    )?;
     let window_s = table.number_in_or(
         "impact_window_s",
         IMPACT_WINDOW_S,
         ImpactSubsteps::DEFAULT_WINDOW_S,
     )?;
-    Ok(Some(ImpactSubsteps { substeps, window_s }))
+    Ok(Some(ImpactSubsteps {
+        // `hi` fits a usize.
+        substeps: n as usize,
+        window_s,
+    }))
 }
 
 /// An optional whole number `key` in `lo..=hi`, `default` when absent; `what` names it in the
