@@ -7,17 +7,9 @@
 # windows; one run at a time pinned to one core; prints each figure with its error against the
 # case's 32-substep run (BENCHMARKS.md, "Impact substeps"). Not part of CI.
 # Env: CPU (the core, default 0).
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-out="$root/out/impact_substeps"
-cpu="${CPU:-0}"
-target="${CARGO_TARGET_DIR:-$root/target}"
-mkdir -p "$out"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" impact_substeps
 (cd "$root" && cargo build --release -q --workspace)
 for sweep in press_base press press_window rate_tap_base rate_tap nominal_sim_base nominal_sim; do
-    rm -rf "${out:?}/$sweep"
-    taskset -c "$cpu" "$target/release/forcelab" sweep "$here/$sweep.toml" --jobs 1 \
-        --out "$out/$sweep" >/dev/null
+    pinned_sweep "$here/$sweep.toml" "$out/$sweep"
 done
 python3 "$here/report.py" "$out"

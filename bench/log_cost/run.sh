@@ -10,13 +10,9 @@
 # The base is checked out with `git worktree` under out/log_cost/base-src and built with its own
 # target dir (out/log_cost/base-target; seed it with `cp -a target out/log_cost/base-target`).
 # Env: REPEATS (default 9). Not part of CI.
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" log_cost
 base_rev="${1:-d987ed1}"
 repeats="${REPEATS:-9}"
-out="$root/out/log_cost"
-mkdir -p "$out"
 base_src="$out/base-src"
 if [ ! -d "$base_src" ]; then
     git -C "$root" worktree add --detach "$base_src" "$base_rev" >/dev/null
@@ -24,7 +20,7 @@ fi
 git -C "$base_src" checkout -q --detach "$base_rev"
 (cd "$base_src" && CARGO_TARGET_DIR="$out/base-target" cargo build --release -q -p forcelab -p joint_pd)
 (cd "$root" && cargo build --release -q -p forcelab -p joint_pd)
-new_dir="${CARGO_TARGET_DIR:-$root/target}/release"
+new_dir="$target/release"
 base_dir="$out/base-target/release"
 
 for case in scenes/demo/arm_press.toml bench/log_cost/beam_10k.toml; do

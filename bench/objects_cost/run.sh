@@ -10,12 +10,8 @@
 #   cargo build --release --workspace && bench/objects_cost/run.sh
 #
 # Env: REPEATS (default 9). Not part of CI.
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" objects_cost
 repeats="${REPEATS:-9}"
-out="$root/out/objects_cost"
-mkdir -p "$out"
 write_case() {  # $1: file, $2: fixed | free
     sed 's#"\.\./\.\./robots/#"'"$root"'/robots/#' "$root/scenes/demo/arm_press.toml" >"$1"
     python3 - "$2" >>"$1" <<'PY'

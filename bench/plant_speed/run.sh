@@ -11,14 +11,9 @@
 # most of that).
 # Env: REPEATS (default 3), CPU (the core to pin each run to with taskset, default 0).
 # Writes out/plant_speed/results.json and prints the table. Not part of CI.
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" plant_speed
 base_rev="${1:-5758934}"
 repeats="${REPEATS:-3}"
-cpu="${CPU:-0}"
-out="$root/out/plant_speed"
-mkdir -p "$out"
 
 base_src="$out/base-src"
 if [ ! -d "$base_src" ]; then
@@ -27,7 +22,7 @@ fi
 git -C "$base_src" checkout -q --detach "$base_rev"
 (cd "$base_src" && CARGO_TARGET_DIR="$out/base-target" cargo build --release -q -p forcelab -p joint_pd -p jic)
 (cd "$root" && cargo build --release -q -p forcelab -p joint_pd -p jic)
-new_bin="${CARGO_TARGET_DIR:-$root/target}/release/forcelab"
+new_bin="$target/release/forcelab"
 base_bin="$out/base-target/release/forcelab"
 
 # case name, scene path (relative to the checkout root: both trees run their own copy of the

@@ -8,20 +8,12 @@
 # treatments, one run at a time pinned to one core, each against its 32-substep "midpoint"
 # run (BENCHMARKS.md, "Second-order free motion"). Not part of CI.
 # Env: CPU (the core, default 0), REPEATS (free fall: best of, default 3).
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-out="$root/out/second_order"
-cpu="${CPU:-0}"
-target="${CARGO_TARGET_DIR:-$root/target}"
-mkdir -p "$out"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" second_order
 (cd "$root" && cargo build --release -q --workspace &&
     cargo build --release -q -p forcelab-plant --example work_precision)
 taskset -c "$cpu" "$target/release/examples/work_precision" \
     "$root/robots/dd_arm_ii/dd_arm_ii.urdf" "$out/free_fall.json" "${REPEATS:-3}"
 for case in press rate_tap nominal_sim; do
-    rm -rf "$out/$case"
-    taskset -c "$cpu" "$target/release/forcelab" sweep "$here/$case.toml" --jobs 1 \
-        --out "$out/$case" >/dev/null
+    pinned_sweep "$here/$case.toml" "$out/$case"
 done
 python3 "$root/bench/springs/report.py" "$out" timing.coriolis midpoint

@@ -4,13 +4,9 @@
 # figures side by side (BENCHMARKS.md, "Springs"). Writes out/springs/every_scene/<scene>.<variant>/
 # and prints the table. Needs the release build (cargo build --release --workspace) and the
 # FMU of scenes/demo/fmu_pi_force.toml (tests/scripts/golden_logs.sh builds it). Not part of CI.
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-out="$root/out/springs/every_scene"
-bin="${CARGO_TARGET_DIR:-$root/target}/release/forcelab"
-export FORCELAB_PLUGIN_PATH="${CARGO_TARGET_DIR:-$root/target}/release"
-mkdir -p "$out"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" springs/every_scene
+bin="$target/release/forcelab"
+export FORCELAB_PLUGIN_PATH="$target/release"
 cd "$root"
 mapfile -t scenes < <(find scenes -name '*.toml' -not -path '*/sweeps/*' | sort)
 run() { # scene variant timing-lines (';'-separated)

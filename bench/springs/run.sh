@@ -6,15 +6,9 @@
 # times are the cost) pinned to one core, prints the tables (BENCHMARKS.md, "Springs") and
 # writes out/springs/<case>/ (the sweeps) and out/springs/results.json. Not part of CI.
 # Env: CPU (the core, default 0).
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-out="$root/out/springs"
-cpu="${CPU:-0}"
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" springs
 (cd "$root" && cargo build --release -q --workspace)
-bin="${CARGO_TARGET_DIR:-$root/target}/release/forcelab"
 for case in press rate_tap nominal_sim; do
-    rm -rf "$out/$case"
-    taskset -c "$cpu" "$bin" sweep "$here/$case.toml" --jobs 1 --out "$out/$case" >/dev/null
+    pinned_sweep "$here/$case.toml" "$out/$case"
 done
 python3 "$here/report.py" "$out"

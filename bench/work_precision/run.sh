@@ -11,15 +11,13 @@
 # out/work_precision/{press,beam}/; the MuJoCo sides by mujoco_press.py and mujoco_beam.py).
 # Set ONLY=beam to run the beam part alone. Not part of CI.
 # Env: REPEATS (best of, default 3), PRESS_REPEATS (rounds of the press sweep, default 2),
-# PRESS_CORE (the core mujoco_press.py is pinned to, default 1), CARGO_TARGET_DIR (default target/).
-set -euo pipefail
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-root="$(cd "$here/../.." && pwd)"
-out="${OUT_DIR:-$root/out/work_precision}"
-repeats="${REPEATS:-3}"
-target="${CARGO_TARGET_DIR:-$root/target}"
-urdf="$root/robots/dd_arm_ii/dd_arm_ii.urdf"
+# PRESS_CORE (the cores mujoco_press.py and mujoco_beam.py are pinned to, default 1), CPU (the
+# core of the beam's forcelab sweeps, default 0), CARGO_TARGET_DIR (default target/).
+source "$(dirname "${BASH_SOURCE[0]}")/../common.sh" work_precision
+out="${OUT_DIR:-$out}"
 mkdir -p "$out"
+repeats="${REPEATS:-3}"
+urdf="$root/robots/dd_arm_ii/dd_arm_ii.urdf"
 venv="$here/.venv"
 if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c "import mujoco, numpy, matplotlib" 2>/dev/null; then
     python3 -m venv "$venv"
@@ -30,8 +28,7 @@ fi
 beam() { # the beam rig: 12 whole runs per round, then MuJoCo (about 5 minutes), one core each
     local dirs=()
     for round in $(seq "${PRESS_REPEATS:-2}"); do
-        taskset -c 0 "$target/release/forcelab" sweep "$here/beam.toml" --jobs 1 \
-            --out "$out/beam/round$round"
+        pinned_sweep "$here/beam.toml" "$out/beam/round$round"
         dirs+=("$out/beam/round$round")
     done
     taskset -c "${PRESS_CORE:-$(($(nproc) > 1 ? 1 : 0))}" "$venv/bin/python" \
