@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from press import loglog, summary_figures, sweep_variants  # noqa: E402  (shared)
+from press import best_of, loglog, summary_figures, sweep_variants  # noqa: E402  (shared)
 
 REFERENCE = (32, "explicit")
 
@@ -32,23 +32,9 @@ def variants(sweep_dir):
             for row, substeps, coriolis in sweep_variants(sweep_dir)]
 
 
-def best_of(sweep_dirs):
-    """The first round's rows with each variant's best cost over the rounds."""
-    rows = variants(sweep_dirs[0])
-    for again in sweep_dirs[1:]:
-        for row, other in zip(rows, variants(again)):
-            same = ("id", "peak_contact_force_n", "first_contact_time_s")
-            if any(row[k] != other[k] for k in same):
-                raise SystemExit(f"{again}: variant {other['id']} differs from the first round")
-            if other["wall_s_per_sim_s"] < row["wall_s_per_sim_s"]:
-                row["wall_s_per_sim_s"] = other["wall_s_per_sim_s"]
-                row["steps_per_s"] = other["steps_per_s"]
-    return rows
-
-
 def main():
     out_dir, sweep_dirs = Path(sys.argv[1]), [Path(a) for a in sys.argv[2:]]
-    rows = best_of(sweep_dirs)
+    rows = best_of(sweep_dirs, variants, ("id", "peak_contact_force_n", "first_contact_time_s"))
     ref = next(r for r in rows if (r["substeps"], r["coriolis"]) == REFERENCE)
     for r in rows:
         r["peak_err_n"] = abs(r["peak_contact_force_n"] - ref["peak_contact_force_n"])

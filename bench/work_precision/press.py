@@ -97,6 +97,21 @@ def variants(sweep_dir):
             for row, dt_s, substeps in sweep_variants(sweep_dir)]
 
 
+def best_of(sweep_dirs, read, same):
+    """The rows `read` gives for the first round's sweep, each with its best cost over the rounds
+    (`sweep_dirs`); exits when a later round's variant differs in a key of `same` (the physics
+    is deterministic: the rounds differ in their wall times only)."""
+    rows = read(sweep_dirs[0])
+    for again in sweep_dirs[1:]:
+        for row, other in zip(rows, read(again)):
+            if any(row[k] != other[k] for k in same):
+                raise SystemExit(f"{again}: variant {other['id']} differs from the first round")
+            if other["wall_s_per_sim_s"] < row["wall_s_per_sim_s"]:
+                row["wall_s_per_sim_s"] = other["wall_s_per_sim_s"]
+                row["steps_per_s"] = other["steps_per_s"]
+    return rows
+
+
 def main():
     args = sys.argv[2:]
     iterations_dir = None
@@ -105,15 +120,7 @@ def main():
         iterations_dir = Path(args[k + 1])
         args = args[:k] + args[k + 2:]
     out_dir, sweep_dirs = Path(sys.argv[1]), [Path(a) for a in args]
-    rows = variants(sweep_dirs[0])
-    for again in sweep_dirs[1:]:
-        # The physics is deterministic: the rounds differ in their wall times only.
-        for row, other in zip(rows, variants(again)):
-            if (row["id"], row["held_force_n"]) != (other["id"], other["held_force_n"]):
-                raise SystemExit(f"{again}: variant {other['id']} differs from the first round")
-            if other["wall_s_per_sim_s"] < row["wall_s_per_sim_s"]:
-                row["wall_s_per_sim_s"] = other["wall_s_per_sim_s"]
-                row["steps_per_s"] = other["steps_per_s"]
+    rows = best_of(sweep_dirs, variants, ("id", "held_force_n"))
     ref = min(rows, key=lambda r: (r["dt_s"] / r["substeps"], -r["substeps"]))
     for r in rows:
         r["held_err_n"] = abs(r["held_force_n"] - ref["held_force_n"])
