@@ -89,11 +89,11 @@ impl Plant {
                 };
                 for manifold in pair.manifolds() {
                     closing |= manifold.points.iter().any(|p| {
-                        let at = c1.position().transform_point(p.local_p1);
-                        let gap_rate = self.normal_velocity(manifold, at);
-                        p.data.impulse == 0.0
-                            && p.dist > 0.0
-                            && p.dist + gap_rate * horizon_s <= 0.0
+                        // The velocities only for the points at a gap that took no impulse.
+                        p.data.impulse == 0.0 && p.dist > 0.0 && {
+                            let at = c1.position().transform_point(p.local_p1);
+                            p.dist + self.normal_velocity(manifold, at) * horizon_s <= 0.0
+                        }
                     });
                 }
             }
